@@ -133,9 +133,11 @@ def reliability_factor(reliability: float) -> float:
     float
         k_e (0.814 at 0.99).
     """
-    from scipy.stats import norm
+    # The standard library's normal quantile: importing scipy.stats for one ppf costs
+    # about 0.4 s of start-up on every command.
+    from statistics import NormalDist
 
-    return 1.0 - 0.08 * float(norm.ppf(reliability))
+    return 1.0 - 0.08 * NormalDist().inv_cdf(reliability)
 
 
 def shear_endurance(uts: float, ka: float = 1.0, kb: float = 1.0, ke: float = 1.0,
