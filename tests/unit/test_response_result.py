@@ -134,10 +134,10 @@ def test_cli_response_json_csv_plot(tmp_path, capsys):
     assert len(d["speeds_rpm"]) == 40 and d["verdicts"] == []
     assert (tmp_path / "p" / "angle.png").stat().st_size > 1000
     assert (tmp_path / "c" / "angle.csv").exists()
-    rc = main(["response", str(p), "--sweep", "0:1000", "--orders", "1,2", "--points", "5"])
+    rc = main(["response", str(p), "--sweep", "0:1000", "--orders", "2", "--points", "5"])
     assert rc == 0
     out = capsys.readouterr().out
-    assert "5 speeds" in out and "2 orders" in out
+    assert "5 speeds" in out and "1 orders" in out
 
 
 def test_cli_response_errors(tmp_path, capsys):

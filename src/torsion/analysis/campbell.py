@@ -48,6 +48,11 @@ ORDER_THRESHOLD = 0.01
 #: Relative strength below which a crossing is not significant.
 SIGNIFICANCE = 0.02
 
+#: A crossing whose modal excitation is below this fraction of the largest source
+#: harmonic (any order, any station, at its speed) is numerically zero: never
+#: significant.
+EXCITATION_FLOOR = 1e-9
+
 
 @dataclass(frozen=True)
 class Crossing:
@@ -68,7 +73,14 @@ class Crossing:
     strength : float or None
         ``|sum_s T_s phi_s|`` with ``max |phi| = 1``, N*m (None without sources).
     relative_strength : float or None
-        ``strength`` over the largest strength of the same mode's crossings.
+        Resonant response measure of the crossing over the largest of the train's
+        crossings from standstill to the top of the margin band (see the module
+        notes); may exceed 1 for a crossing above that band.
+    significant : bool
+        ``relative_strength >= significance`` and the excitation above
+        :data:`EXCITATION_FLOOR` (always True without sources).
+    in_sweep : bool
+        False for a crossing outside the sweep but inside the margin band.
     """
 
     order: float
@@ -78,6 +90,8 @@ class Crossing:
     in_operating_range: bool
     strength: float | None = None
     relative_strength: float | None = None
+    significant: bool = True
+    in_sweep: bool = True
 
     def to_dict(self) -> dict:
         """JSON-ready dict (rpm and Hz)."""
@@ -87,7 +101,8 @@ class Crossing:
                 "in_operating_range": bool(self.in_operating_range),
                 "strength_n_m": None if self.strength is None else float(self.strength),
                 "relative_strength": None if self.relative_strength is None
-                else float(self.relative_strength)}
+                else float(self.relative_strength),
+                "significant": bool(self.significant), "in_sweep": bool(self.in_sweep)}
 
 
 @dataclass(frozen=True)
@@ -111,8 +126,7 @@ class Margin:
     passed : bool
         ``margin_percent >= required_percent``.
     significant : bool
-        Whether the order's relative strength for this mode reaches the
-        significance threshold (always True without sources).
+        As in :class:`Crossing`.
     relative_strength : float or None
         As in :class:`Crossing`.
     """
@@ -155,10 +169,9 @@ class CampbellResult:
     orders : numpy.ndarray
         Orders shown, of the reference speed.
     crossings : tuple of Crossing
-        Every crossing within the sweep, by speed.
+        Every crossing within the sweep or the margin band, by speed.
     margins : tuple of Margin
-        Every (mode, order) with a critical speed in the sweep (empty without an
-        operating range).
+        One per crossing (empty without an operating range).
     operating_range : tuple of float or None
         rad/s.
     required_margin : float
@@ -172,6 +185,14 @@ class CampbellResult:
         ``line_crossings``.
     line_crossings : tuple of dict
         ``{"source", "mode", "speed_rpm", "frequency_hz"}``.
+    significance : dict
+        ``threshold``, ``excitation_floor``, ``interval_rpm`` (the speeds whose
+        crossings set the reference) and ``reference`` (``mode``, ``order``,
+        ``speed_rpm`` of the strongest crossing, or None).
+    order_matching : tuple of dict
+        For typed orders of a model with sources: ``{"typed", "order",
+        "nearest_source_order"}``, ``order`` None when no source order is within
+        0.1 %.
     """
 
     model: str
@@ -186,6 +207,8 @@ class CampbellResult:
     order_strength: dict = field(default_factory=dict)
     lines: tuple = ()
     line_crossings: tuple = ()
+    significance: dict = field(default_factory=dict)
+    order_matching: tuple = ()
 
     @property
     def passed(self) -> bool | None:
@@ -210,6 +233,8 @@ class CampbellResult:
             "margins": [m.to_dict() for m in self.margins],
             "pass": self.passed,
             "line_crossings": list(self.line_crossings),
+            "significance": dict(self.significance),
+            "order_matching": list(self.order_matching),
         }
 
     def to_json(self, **kw) -> str:
@@ -321,14 +346,17 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
         Overrides ``model.operating``.
     orders : sequence of float, optional
         Orders of the reference speed to show; default ``operating.orders``, else
-        those the sources produce (above :data:`ORDER_THRESHOLD`).
+        those the sources produce (above :data:`ORDER_THRESHOLD`).  A typed order
+        within 0.1 % of a source's order is taken for it
+        (:func:`torsion.excitation.evaluation.match_orders`).
     count : int, optional
         Number of lowest elastic modes (default: all, at most 20).
     frequencies : array_like, shape (n_speeds, n_modes), optional
         Speed-dependent natural frequencies on ``operating.speed_grid()``, rad/s
-        (the mode shapes are still those of the linear train).
+        (the mode shapes are still those of the linear train).  The sweep must then
+        cover the margin band.
     significance : float, optional
-        Relative strength from which an order counts as significant for a mode.
+        Relative strength from which a crossing counts as significant.
 
     Returns
     -------
@@ -341,7 +369,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     """
     from ..analysis.modal import natural_modes
     from ..assembly.system import assemble
-    from ..excitation.evaluation import evaluate
+    from ..excitation.evaluation import evaluate, match_orders
 
     if not 0.0 <= significance <= 1.0:
         raise AnalysisError(f"significance must be a fraction in [0, 1], got {significance}")
@@ -352,68 +380,159 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     if system is None:
         system = assemble(model.train)
     grid = op.speed_grid()
-    top = op.range[1] if op.range is not None else op.sweep[1]
+    rng = op.range
+    top = rng[1] if rng is not None else op.sweep[1]
+    has_src = any(getattr(type(s), "periodic", True) for s in model.excitations)
     o_src, strength = default_orders(model, system, top)
+    src_all = evaluate(model, system, [top]).orders if has_src else np.zeros(0)
     if orders is None:
         orders = op.orders
+    matching = []
     if orders is None:
         orders = o_src
+    elif src_all.size:
+        typed = np.asarray(orders, dtype=float)
+        matched, nearest = match_orders(typed, src_all)
+        matching = [{"typed": float(t), "order": None if np.isnan(m) else float(m),
+                     "nearest_source_order": float(n)}
+                    for t, m, n in zip(typed, matched, nearest, strict=True)]
+        orders = np.where(np.isnan(matched), typed, matched)
     orders = np.unique(np.asarray(orders, dtype=float))
+    unmatched = {g["typed"] for g in matching if g["order"] is None}
     has_lines = any(hasattr(s, "campbell_line") for s in model.excitations)
     if orders.size == 0 and not has_lines:
         raise AnalysisError("no excitation orders: add [[excitation]] sources or "
                             "[operating] orders = [...] to the model, or give --orders")
+    n_el = max(1, system.n_dofs - system.rigid_body_count)
     if count is None:
-        count = min(20, max(1, system.n_dofs - system.rigid_body_count))
-    modes = natural_modes(system, count=count)
-    nm = len(modes)
+        count = min(20, n_el)
+    # the significance reference runs over all modes (up to 20) whatever ``count``
+    modes = natural_modes(system, count=max(count, min(20, n_el)))
+    nm = min(count, len(modes))
     if frequencies is None:
-        freq = np.tile(modes.omega, (len(grid), 1))
+        freq = np.tile(modes.omega[:nm], (len(grid), 1))
     else:
         freq = np.asarray(frequencies, dtype=float)
         if freq.shape != (len(grid), nm):
             raise AnalysisError(f"frequencies must have shape {(len(grid), nm)}, got "
                                 f"{freq.shape}")
-    rng = op.range
-    raw = []  # (order, mode index, speed, frequency)
+    band = None
+    if rng is not None:
+        band = (max(0.0, rng[0] * (1 - op.margin / 100)), rng[1] * (1 + op.margin / 100))
+        if frequencies is not None and (band[0] < grid[0] or band[1] > grid[-1]):
+            raise AnalysisError(
+                "speed-dependent frequencies are known on the sweep only: widen the "
+                f"sweep to cover the margin band {band[0] / RPM:.6g} to "
+                f"{band[1] / RPM:.6g} rpm")
+    ref_top = band[1] if band is not None else op.sweep[1]
+
+    def listed(sp):
+        in_sweep = grid[0] * (1 - 1e-12) <= sp <= grid[-1] * (1 + 1e-12)
+        in_band = band is not None and band[0] * (1 - 1e-12) <= sp <= band[1] * (1 + 1e-12)
+        return in_sweep or in_band, in_sweep
+
+    # crossings shown: (order, mode index, speed, frequency, in sweep)
+    raw = []
     for n in orders:
         for m in range(nm):
-            for sp, fr in _crossings(grid, freq[:, m], n):
-                raw.append((float(n), m, sp, fr))
+            if frequencies is None:
+                cand = [(modes.omega[m] / n, modes.omega[m])]
+            else:
+                cand = _crossings(grid, freq[:, m], n)
+            for sp, fr in cand:
+                show, in_sweep = listed(sp)
+                if show:
+                    raw.append((float(n), m, float(sp), float(fr), in_sweep))
     raw.sort(key=lambda c: (c[2], c[1]))
-    has_src = any(getattr(type(s), "periodic", True) for s in model.excitations)
+    # the sweep-independent reference set: every source order against every mode, from
+    # standstill to the top of the margin band (of the sweep without a range)
+    ref = []
+    if has_src and src_all.size:
+        if frequencies is None:
+            om = modes.omega
+            sp = om[None, :] / src_all[:, None]
+            kk, mm = np.nonzero(sp <= ref_top * (1 + 1e-12))
+            ref = [(float(src_all[k]), int(m), float(sp[k, m]), float(om[m]))
+                   for k, m in zip(kk, mm, strict=True)]
+        else:
+            ref = [(float(n), m, s_, f_) for n in src_all for m in range(nm)
+                   for s_, f_ in _crossings(grid, freq[:, m], n) if s_ <= ref_top]
     strengths = [None] * len(raw)
+    rel = [None] * len(raw)
+    sig = [True] * len(raw)
+    info = {"threshold": float(significance), "excitation_floor": EXCITATION_FLOOR,
+            "interval_rpm": [0.0, float(ref_top / RPM)], "reference": None}
     if has_src and raw:
-        load = evaluate(model, system, np.array([c[2] for c in raw]))
-        phi = modes.shapes
-        for i, (n, m, _sp, _fr) in enumerate(raw):
-            k = np.flatnonzero(np.abs(load.orders - n) < 1e-6)
-            if k.size == 0:
-                strengths[i] = 0.0
+        items = [(n, m, sp, fr) for n, m, sp, fr, _ in raw] + ref
+        st, energy, floor = _modal_excitation(model, system, modes, items, src_all.size)
+        e_ref = float(np.max(energy[len(raw):])) if ref else 0.0
+        if ref:
+            j = len(raw) + int(np.argmax(energy[len(raw):]))
+            info["reference"] = {"mode": items[j][1] + 1, "order": items[j][0],
+                                 "speed_rpm": items[j][2] / RPM}
+        for i, (n, _m, _sp, _fr, _) in enumerate(raw):
+            if n in unmatched:  # no source makes it: checked like a hand-given order
                 continue
-            shape = phi[:, m] / np.max(np.abs(phi[:, m]))
-            strengths[i] = float(abs(load.torque[i, k[0], :] @ shape))
-    smax: dict = {}
-    for (_n, m, _sp, _fr), st in zip(raw, strengths, strict=True):
-        if st is not None:
-            smax[m] = max(smax.get(m, 0.0), st)
+            strengths[i] = float(st[i])
+            rel[i] = float(energy[i] / e_ref) if e_ref > 0 else 0.0
+            sig[i] = bool(st[i] > floor[i] and rel[i] >= significance)
     crossings = []
-    for (n, m, sp, fr), st in zip(raw, strengths, strict=True):
+    for (n, m, sp, fr, in_sweep), s_, r_, g_ in zip(raw, strengths, rel, sig, strict=True):
         inside = rng is not None and rng[0] - 1e-9 <= sp <= rng[1] + 1e-9
-        rel = None if st is None else (st / smax[m] if smax[m] > 0 else 0.0)
-        crossings.append(Crossing(n, m + 1, sp, fr, bool(inside), st, rel))
+        crossings.append(Crossing(n, m + 1, sp, fr, bool(inside), s_, r_, g_, in_sweep))
     margins = []
     if rng is not None:
         for c in crossings:
             mp, side = separation_margin(c.speed, rng)
-            sig = True if c.relative_strength is None else c.relative_strength >= significance
             margins.append(Margin(c.mode, c.order, c.speed, mp, side, op.margin,
-                                  mp >= op.margin, bool(sig), c.relative_strength))
+                                  mp >= op.margin, c.significant, c.relative_strength))
         margins.sort(key=lambda g: (g.mode, g.order))
     lines, lcross = _other_lines(model, system, grid, freq)
     return CampbellResult(model.train.name, system.train.reference_station, grid, freq,
                           orders, tuple(crossings), tuple(margins), rng, op.margin,
-                          strength, lines, lcross)
+                          strength, lines, lcross, info, tuple(matching))
+
+
+def _modal_excitation(model, system, modes, items, n_orders):
+    """Modal excitation of crossings ``(order, mode index, speed, frequency)``.
+
+    Returns ``(strength, torque, floor)``: ``|phi^T T_n|`` with ``max |phi| = 1`` (N*m);
+    the resonant vibratory torque at a unit dynamic magnifier,
+    ``max_e |k_e dphi_e| |phi^T T_n| / (w^2 phi^T J phi)`` (N*m, free of the shape's
+    scaling); and the absolute floor ``EXCITATION_FLOOR * max |T|`` at that speed.
+    The load is evaluated in chunks of speeds so that a long train with many orders
+    does not hold every order at every speed at once.
+    """
+    from ..excitation.evaluation import evaluate
+
+    phi = modes.shapes
+    scale = np.max(np.abs(phi), axis=0)
+    # largest elastic torque of each scaled shape over its elements, N*m per rad
+    k_twist = np.max(np.abs(modes.element_stiffness[:, None] * modes.twist), axis=0,
+                     initial=0.0)
+    n = len(items)
+    strength, energy, floor = np.zeros(n), np.zeros(n), np.zeros(n)
+    speeds = np.array([it[2] for it in items])
+    order_of = np.array([it[0] for it in items])
+    mode_of = np.array([it[1] for it in items], dtype=int)
+    freq_of = np.array([it[3] for it in items])
+    chunk = max(1, int(2e6 // (max(1, n_orders) * max(1, phi.shape[0]))))
+    for a in range(0, n, chunk):
+        b = min(n, a + chunk)
+        load = evaluate(model, system, speeds[a:b])
+        if load.orders.size == 0:
+            continue
+        k = np.argmin(np.abs(load.orders[None, :] - order_of[a:b, None]), axis=1)
+        hit = np.abs(load.orders[k] - order_of[a:b]) <= 1e-9 * np.abs(order_of[a:b])
+        rows = np.arange(b - a)
+        tq = load.torque[rows, k, :]                       # (chunk, n_stations)
+        f = np.abs(np.einsum("ij,ji->i", tq, phi[:, mode_of[a:b]]))
+        f = np.where(hit, f, 0.0)
+        strength[a:b] = f / scale[mode_of[a:b]]
+        mo = mode_of[a:b]
+        energy[a:b] = f * k_twist[mo] / (freq_of[a:b] ** 2 * modes.modal_inertia[mo])
+        floor[a:b] = EXCITATION_FLOOR * np.abs(load.torque).reshape(b - a, -1).max(axis=1)
+    return strength, energy, floor
 
 
 def _crossings(grid, f, n):

@@ -21,8 +21,10 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     sweep : str, optional
         ``"LO:HI"`` in rpm, overriding ``[operating] sweep``.
     orders : str, optional
-        Comma-separated orders to keep (overriding ``[operating] orders``); an order no
-        source produces is kept with zero amplitude.
+        Comma-separated orders to keep (overriding ``[operating] orders``).  A typed
+        order is the source order within 0.1 % of it
+        (:func:`torsion.excitation.evaluation.match_orders`, so ``3.333`` is 10/3); an
+        order no source produces is refused with the nearest one.
     points : int, optional
         Number of speeds, overriding ``[operating] points``.
     method : str, optional
@@ -49,7 +51,9 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds)
     if op.orders is not None:
-        load = _select_orders(load, np.asarray(op.orders, float))
+        where = ("option --orders" if orders is not None else
+                 f"{model.source or model.name}: [operating] orders")
+        load = _select_orders(load, np.asarray(op.orders, float), where)
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "
                             "periodic order")
@@ -57,9 +61,20 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
                              model=model.name)
 
 
-def _select_orders(load, wanted):
+def _select_orders(load, wanted, where="orders"):
+    from ..errors import ModelError
     from ..excitation.base import HarmonicLoad
+    from ..excitation.evaluation import ORDER_RTOL, match_orders
 
+    matched, nearest = match_orders(wanted, load.orders)
+    bad = np.flatnonzero(np.isnan(matched))
+    if bad.size:
+        o = wanted[bad[0]]
+        near = (f"the nearest is {nearest[bad[0]]:.6g}" if np.isfinite(nearest[bad[0]])
+                else "they give none")
+        raise ModelError(f"{where}: no excitation source produces order {o:g} (within "
+                         f"{ORDER_RTOL * 100:g} %); {near}")
+    wanted = np.unique(matched)
     tq = np.zeros(load.torque.shape[:1] + (wanted.size,) + load.torque.shape[2:], complex)
     for j, o in enumerate(wanted):
         hit = np.flatnonzero(np.abs(load.orders - o) < 1e-9)
