@@ -429,7 +429,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     def listed(sp):
         in_sweep = grid[0] * (1 - 1e-12) <= sp <= grid[-1] * (1 + 1e-12)
         in_band = band is not None and band[0] * (1 - 1e-12) <= sp <= band[1] * (1 + 1e-12)
-        return in_sweep or in_band, in_sweep
+        return bool(in_sweep or in_band), bool(in_sweep)
 
     # crossings shown: (order, mode index, speed, frequency, in sweep)
     raw = []

@@ -106,6 +106,13 @@ def campbell_text(result) -> str:
     sw = result.speeds
     out.append(f"sweep {sw[0] / RPM:g} to {sw[-1] / RPM:g} rpm; orders "
                + ", ".join(f"{o:g}" for o in result.orders))
+    for g in result.order_matching:
+        if g["order"] is None:
+            out.append(f"order {g['typed']:g}: no source makes it (nearest "
+                       f"{g['nearest_source_order']:.6g}); checked as significant")
+        elif g["order"] != g["typed"]:
+            out.append(f"order {g['typed']:g} taken for the source order "
+                       f"{g['order']:.6g} (within 0.1 %)")
     f0 = result.frequencies[0] / (2 * np.pi)
     out.append("modes (Hz): " + ", ".join(f"{i + 1}: {f:.5g}" for i, f in enumerate(f0)))
     if result.operating_range is None:
@@ -121,7 +128,16 @@ def campbell_text(result) -> str:
         rs = "-" if c.relative_strength is None else f"{c.relative_strength:.3f}"
         inside = "yes" if c.in_operating_range else "no"
         out.append(f"{c.order:>6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
-                   f"{c.frequency / (2 * np.pi):>10.4g} {inside:>8} {rs:>13}")
+                   f"{c.frequency / (2 * np.pi):>10.4g} {inside:>8} {rs:>13}"
+                   + ("" if c.in_sweep else "  (past the sweep, in the margin band)"))
+    sg = result.significance
+    if sg.get("reference"):
+        ref = sg["reference"]
+        out.append(f"rel. strength: resonant vibratory torque over the largest of the "
+                   f"crossings from {sg['interval_rpm'][0]:g} to "
+                   f"{sg['interval_rpm'][1]:g} rpm (mode {ref['mode']}, order "
+                   f"{ref['order']:g} at {ref['speed_rpm']:.1f} rpm); significant from "
+                   f"{sg['threshold']:g}")
     if result.margins:
         out.append("")
         out.append(f"{'mode':>4} {'order':>6} {'N_c rpm':>10} {'margin %':>9} "

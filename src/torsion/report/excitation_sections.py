@@ -58,9 +58,12 @@ def excitation_sections(model, system=None) -> list[Section]:
                None: "<p class='note'>No operating range: margins not checked.</p>"}
     body = (verdict[r.passed]
             + f"<p class='note'>Required margin {r.required_margin:g} % (API 684-style, "
-              "from the nearer range edge); relative strength = phase-vector sum of the "
-              "order weighted by the mode shape, over the mode's strongest order; "
-              "significant from 0.02. See docs/campbell.md.</p>"
+              "from the nearer range edge); relative strength = resonant vibratory torque "
+              "of the crossing (phase-vector sum of the order weighted by the mode "
+              "shape, same dynamic magnifier in every mode) over the largest of the "
+              "train's crossings from standstill to the top of the margin band; "
+              f"significant from {r.significance.get('threshold', 0.02):g}. "
+              "See docs/campbell.md.</p>"
             + figure_html(r.plot(), "Campbell diagram")
             + "<h3>Significant margins</h3>"
             + table_html(["mode", "order", "N_c rpm", "margin %", "side", "result",
