@@ -230,3 +230,37 @@ def test_f6_response_typed_order_not_zero(capsys):
     err = capsys.readouterr().err
     assert rc == 2 and "--orders" in err and "3.2" in err and "nearest is 3.33333" in err
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("ja,jb", [(1.0, 1.0), (1.0, 3.0), (5.0, 0.5)])
+def test_resonant_torque_per_unit_magnifier_closed_form(ja, jb):
+    """The measure behind the relative strength, for a torque F at A of a free-free
+    two-mass train: at a unit dynamic magnifier the shaft carries the torque that
+    accelerates B, F J_B / (J_A + J_B) (quasi-static share; with Q it is Q times
+    that).  For one inertia on a grounded spring it is F itself."""
+    text = f"""
+[[inertia]]
+name = "A"
+inertia = {ja}
+[[inertia]]
+name = "B"
+inertia = {jb}
+[[shaft]]
+name = "s"
+from = "A"
+to = "B"
+stiffness = 4e4
+[[excitation]]
+type = "harmonic"
+at = "A"
+order = 2
+amplitude = "50 N*m"
+[operating]
+sweep = ["0 rpm", "6000 rpm"]
+"""
+    (c,) = campbell(torsion.loads(text)).crossings
+    assert c.torque == pytest.approx(50.0 * jb / (ja + jb), rel=1e-12)
+    assert c.speed == pytest.approx(math.sqrt(4e4 * (1 / ja + 1 / jb)) / 2, rel=1e-12)
+    sdof = torsion.loads(SDOF + '[operating]\nsweep = ["0 rpm", "2000 rpm"]\n')
+    t = {c.order: c.torque for c in campbell(sdof).crossings}
+    assert t == pytest.approx({3.0: 100.0, 1.0: 1.0}, rel=1e-12)

@@ -11,11 +11,27 @@ Strength of a crossing.  For mode shape ``phi`` (station angles, each in its own
 shaft's rotation) and the complex order-``n`` torques ``T_s`` of every source at every
 station at the critical speed, the modal excitation is the phase-vector sum
 ``|sum_s T_s phi_s|`` (Ker Wilson's "vector sum" of the phase diagram; Den Hartog,
-*Mechanical Vibrations*, sec. 5.7).  It is reported in N*m for the shape scaled to a
-largest amplitude of 1 (``strength_n_m``) and divided by the largest strength of the
-same mode over all its crossings in the sweep (``relative_strength``, 0..1, so the
-strongest order of each mode has 1).  An identical-cylinder minor order whose phasors cancel
-along a node-free crank has a small strength; a misfire raises it.
+*Mechanical Vibrations*, sec. 5.7), reported in N*m for the shape scaled to a largest
+amplitude of 1 (``strength_n_m``).  An identical-cylinder minor order whose phasors
+cancel along a node-free crank has a small strength; a misfire raises it.
+
+Significance.  A crossing is judged by the vibratory torque it would cause at
+resonance, in the single-mode approximation with the same dynamic magnifier
+``Q = 1 / (2 zeta)`` in every mode (its common factor cancels)::
+
+    torque = max_e |k_e (phi_a - phi_b)_e| * |phi^T T_n| / (w_r^2 phi^T J phi)
+
+(largest elastic torque over the elements ``e``, any scaling of ``phi``).
+``relative_strength`` is it over the largest of the *train's* crossings -- every
+order the sources make against every mode (up to 20) -- whose critical speed lies
+from standstill to the top of the margin band ``N_max (1 + margin)`` (to the top of
+the sweep without an operating range).  That reference set does not depend on where
+the sweep starts, nor on the orders or mode count shown; a crossing above the band can
+have a relative strength over 1.  A crossing is *significant* when its relative
+strength is at least ``significance`` (default 0.02) and its modal excitation is above
+:data:`EXCITATION_FLOOR` (1e-9) times the largest source harmonic at its speed, so a
+mode the sources cannot excite is never significant; always, when no source gives a
+strength (orders given by hand, or a typed order no source makes).
 
 Separation margin (API 684 and API 617/618 practice).  With the operating
 range ``[N_min, N_max]`` (reference shaft, rpm) and a critical speed ``N_c``::
@@ -26,9 +42,9 @@ range ``[N_min, N_max]`` (reference shaft, rpm) and a critical speed ``N_c``::
 
 i.e. ``|N_c - N_op| / N_op x 100`` with ``N_op`` the nearer range edge.  A margin
 passes when it is at least the required margin (``[operating] margin``, default 10 %).
-Margins are listed for every mode and order whose critical speed lies in the sweep; an
-order is *significant* for a mode when its relative strength is at least
-``significance`` (default 0.02), or always when no excitation source gives strengths.
+Margins are listed for every crossing in the sweep and for every crossing in the
+margin band ``N_min (1 - margin) .. N_max (1 + margin)`` even past the sweep's ends
+(for a speed-independent train the critical speeds are exact, wherever they lie).
 """
 
 from __future__ import annotations
@@ -81,6 +97,10 @@ class Crossing:
         :data:`EXCITATION_FLOOR` (always True without sources).
     in_sweep : bool
         False for a crossing outside the sweep but inside the margin band.
+    torque : float or None
+        Resonant vibratory torque per unit dynamic magnifier (the largest elastic
+        torque of the single-mode response with ``Q = 1``), N*m; multiply by the
+        mode's ``Q = 1 / (2 zeta)`` for the resonant estimate (None without sources).
     """
 
     order: float
@@ -92,6 +112,7 @@ class Crossing:
     relative_strength: float | None = None
     significant: bool = True
     in_sweep: bool = True
+    torque: float | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict (rpm and Hz)."""
@@ -102,7 +123,9 @@ class Crossing:
                 "strength_n_m": None if self.strength is None else float(self.strength),
                 "relative_strength": None if self.relative_strength is None
                 else float(self.relative_strength),
-                "significant": bool(self.significant), "in_sweep": bool(self.in_sweep)}
+                "significant": bool(self.significant), "in_sweep": bool(self.in_sweep),
+                "resonant_torque_n_m_per_q": None if self.torque is None
+                else float(self.torque)}
 
 
 @dataclass(frozen=True)
@@ -458,28 +481,33 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
             ref = [(float(n), m, s_, f_) for n in src_all for m in range(nm)
                    for s_, f_ in _crossings(grid, freq[:, m], n) if s_ <= ref_top]
     strengths = [None] * len(raw)
+    torques = [None] * len(raw)
     rel = [None] * len(raw)
     sig = [True] * len(raw)
     info = {"threshold": float(significance), "excitation_floor": EXCITATION_FLOOR,
             "interval_rpm": [0.0, float(ref_top / RPM)], "reference": None}
     if has_src and raw:
         items = [(n, m, sp, fr) for n, m, sp, fr, _ in raw] + ref
-        st, energy, floor = _modal_excitation(model, system, modes, items, src_all.size)
-        e_ref = float(np.max(energy[len(raw):])) if ref else 0.0
+        st, torque, floor = _modal_excitation(model, system, modes, items, src_all.size)
+        e_ref = float(np.max(torque[len(raw):])) if ref else 0.0
         if ref:
-            j = len(raw) + int(np.argmax(energy[len(raw):]))
+            j = len(raw) + int(np.argmax(torque[len(raw):]))
             info["reference"] = {"mode": items[j][1] + 1, "order": items[j][0],
-                                 "speed_rpm": items[j][2] / RPM}
+                                 "speed_rpm": items[j][2] / RPM,
+                                 "resonant_torque_n_m_per_q": e_ref}
         for i, (n, _m, _sp, _fr, _) in enumerate(raw):
             if n in unmatched:  # no source makes it: checked like a hand-given order
                 continue
             strengths[i] = float(st[i])
-            rel[i] = float(energy[i] / e_ref) if e_ref > 0 else 0.0
+            torques[i] = float(torque[i])
+            rel[i] = float(torque[i] / e_ref) if e_ref > 0 else 0.0
             sig[i] = bool(st[i] > floor[i] and rel[i] >= significance)
     crossings = []
-    for (n, m, sp, fr, in_sweep), s_, r_, g_ in zip(raw, strengths, rel, sig, strict=True):
+    for (n, m, sp, fr, in_sweep), s_, r_, g_, t_ in zip(raw, strengths, rel, sig, torques,
+                                                         strict=True):
         inside = rng is not None and rng[0] - 1e-9 <= sp <= rng[1] + 1e-9
-        crossings.append(Crossing(n, m + 1, sp, fr, bool(inside), s_, r_, g_, in_sweep))
+        crossings.append(Crossing(n, m + 1, sp, fr, bool(inside), s_, r_, g_, in_sweep,
+                                  t_))
     margins = []
     if rng is not None:
         for c in crossings:
@@ -511,7 +539,7 @@ def _modal_excitation(model, system, modes, items, n_orders):
     k_twist = np.max(np.abs(modes.element_stiffness[:, None] * modes.twist), axis=0,
                      initial=0.0)
     n = len(items)
-    strength, energy, floor = np.zeros(n), np.zeros(n), np.zeros(n)
+    strength, torque, floor = np.zeros(n), np.zeros(n), np.zeros(n)
     speeds = np.array([it[2] for it in items])
     order_of = np.array([it[0] for it in items])
     mode_of = np.array([it[1] for it in items], dtype=int)
@@ -530,9 +558,9 @@ def _modal_excitation(model, system, modes, items, n_orders):
         f = np.where(hit, f, 0.0)
         strength[a:b] = f / scale[mode_of[a:b]]
         mo = mode_of[a:b]
-        energy[a:b] = f * k_twist[mo] / (freq_of[a:b] ** 2 * modes.modal_inertia[mo])
+        torque[a:b] = f * k_twist[mo] / (freq_of[a:b] ** 2 * modes.modal_inertia[mo])
         floor[a:b] = EXCITATION_FLOOR * np.abs(load.torque).reshape(b - a, -1).max(axis=1)
-    return strength, energy, floor
+    return strength, torque, floor
 
 
 def _crossings(grid, f, n):
