@@ -486,7 +486,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     sig = [True] * len(raw)
     info = {"threshold": float(significance), "excitation_floor": EXCITATION_FLOOR,
             "interval_rpm": [0.0, float(ref_top / RPM)], "reference": None}
-    if has_src and raw:
+    if src_all.size and raw:
         items = [(n, m, sp, fr) for n, m, sp, fr, _ in raw] + ref
         st, torque, floor = _modal_excitation(model, system, modes, items, src_all.size)
         e_ref = float(np.max(torque[len(raw):])) if ref else 0.0
