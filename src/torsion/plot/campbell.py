@@ -120,7 +120,9 @@ def plot_campbell(result, ax=None, *, max_label_orders: int = 40):
         which = f"mode {a + 1}" if a == b else f"modes {a + 1}-{b + 1}"
         ax.text(0.995, 0.995, f"{which} ({hz[0, a]:.4g}-{hz[0, b]:.4g} Hz) above the "
                 "frame: no order shown reaches them", transform=ax.transAxes,
-                ha="right", va="top", fontsize=7, color="tab:blue")
+                ha="right", va="top", fontsize=7, color="tab:blue",
+                bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none",
+                      "alpha": 0.85})
     # orders: rays, labels where they leave the frame (top edge or right edge)
     edge = []   # (priority, edge, position in points, order, x, y)
     for n in orders:
@@ -188,5 +190,8 @@ def plot_campbell(result, ax=None, *, max_label_orders: int = 40):
     ax.set_title(f"Campbell diagram: {result.model}")
     handles, labels = ax.get_legend_handles_labels()
     if handles:
-        ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
+        leg = ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
+        for h in getattr(leg, "legend_handles", ()):
+            if hasattr(h, "set_sizes"):
+                h.set_sizes([40.0])   # one marker size in the key, not the first drawn
     return fig
