@@ -1126,6 +1126,17 @@ class _ModalSolver:
                     "them; use method='direct'")
         Phi, om, _ = _modal_basis(sysm, modes)
         self.op, self.Phi, self.om = op, Phi, om
+        # Static part of a torque on a massless coordinate: the modes span only the
+        # condensed motion q = E q_kept, in which a massless coordinate follows its
+        # neighbours; a torque acting on it also twists its own springs by
+        # K_mm^-1 F_m (masters held).  Exact: no inertia or damping acts there.
+        self.mless = np.flatnonzero(massless)
+        self.lu = None
+        if self.mless.size:
+            from scipy.sparse.linalg import splu
+
+            K = sp.csc_matrix(sysm.K)
+            self.lu = splu(sp.csc_matrix(K[self.mless][:, self.mless]))
         Phi_p = np.concatenate([Phi, np.zeros((1, Phi.shape[1]))], axis=0)
         self.V = op.ua[:, None] * Phi_p[op.ia] + op.ub[:, None] * Phi_p[op.ib]  # (ne, nm)
         Cs = (Phi * op.cq[:, None]).T @ Phi
@@ -1168,7 +1179,13 @@ class _ModalSolver:
             y = np.linalg.solve(A, f[..., None])[..., 0]
         if self.op.rigid:
             y[w == 0] = np.nan
-        return y.real @ self.Phi.T + 1j * (y.imag @ self.Phi.T)
+        q = y.real @ self.Phi.T + 1j * (y.imag @ self.Phi.T)
+        if self.lu is not None:
+            Fm = Fq[:, self.mless]
+            if np.any(Fm != 0):
+                q[:, self.mless] += (self.lu.solve(np.ascontiguousarray(Fm.real.T))
+                                     + 1j * self.lu.solve(np.ascontiguousarray(Fm.imag.T))).T
+        return q
 
 
 # ------------------------------------------------------------------- post-processing
@@ -1245,19 +1262,102 @@ def _rigid_mesh_weights(system: System):
 
 
 def _net_mean(system: System, load: HarmonicLoad) -> np.ndarray:
-    """Net mean torque referred to the reference shaft, N*m, per speed."""
+    """Net mean torque referred to the reference shaft, N*m, per speed.
+
+    ``sum_s rho_s mean_s``; a net below ``1e-12`` of the gross ``sum_s |rho_s mean_s|``
+    is round-off of a balanced train (e.g. a ``balance`` load) and reported as 0.
+    """
     if load.mean is None:
         return np.zeros(len(load.speeds))
     idx = np.array([system.station_index(s) for s in load.stations], dtype=int)
-    return np.asarray(load.mean, float) @ np.asarray(system.speed_ratio, float)[idx]
+    rho = np.asarray(system.speed_ratio, float)[idx]
+    m = np.asarray(load.mean, float)
+    net = m @ rho
+    gross = np.abs(m) @ np.abs(rho)
+    return np.where(np.abs(net) <= 1e-12 * gross, 0.0, net)
+
+
+def _mean_tree(system: System):
+    """The topology for the static mean torques, or None if it is not a tree.
+
+    Nodes are the stations and ground; edges every element (shafts, flexible meshes)
+    and rigid mesh.  An element to ground without stiffness (a dashpot) carries no
+    mean torque and is left out.  The train is statically determinate when these edges
+    form a tree (at most one tie to ground); the torque of every edge is then the sum
+    of the mean torques on one side of it.
+
+    Returns
+    -------
+    dict or None
+        ``root`` (the ground node ``n`` or the reference station), ``pos`` and
+        ``size`` (each node's place in the depth-first preorder and its subtree's
+        size: the subtree is ``order[pos:pos + size]``), ``order``, and per edge:
+        ``kind`` (0 element, 1 rigid mesh), ``col`` (element or gear index),
+        ``child`` (the end away from the root), ``child_is_to``, ``rho_from`` (speed
+        ratio of the ``from`` side; the ``to`` side's for a shaft from ground).
+    """
+    from scipy.sparse.csgraph import depth_first_order
+
+    n = len(system.stations)
+    st = {name: i for i, name in enumerate(system.stations)}
+    st[GROUND] = n
+    rho = np.asarray(system.speed_ratio, float)
+    ends, kind, col, ratio = [], [], [], []
+    for e, el in enumerate(system.elements):
+        if GROUND in (el.from_, el.to) and el.stiffness == 0:
+            continue
+        ends.append((st[el.from_], st[el.to]))
+        kind.append(0)
+        col.append(e)
+        ratio.append(el.ratio)
+    for g_i, g in enumerate(system.train.gears):
+        if g.rigid:
+            ends.append((st[g.from_], st[g.to]))
+            kind.append(1)
+            col.append(g_i)
+            ratio.append(g.ratio)
+    ab = np.asarray(ends, int).reshape(-1, 2)
+    grounded = bool(np.any(ab == n))
+    nodes = n + 1 if grounded else n
+    if len(ends) != nodes - 1:
+        return None
+    A = sp.csr_matrix((np.arange(1, len(ends) + 1, dtype=float), (ab[:, 0], ab[:, 1])),
+                      shape=(n + 1, n + 1))
+    A = (A + A.T).tocsr()
+    root = n if grounded else st[system.train.reference_station]
+    order, pred = depth_first_order(A, root, directed=False, return_predecessors=True)
+    if order.size != nodes:
+        return None
+    pos = np.full(n + 1, -1)
+    pos[order] = np.arange(order.size)
+    size = np.ones(n + 1, int)
+    for v in order[:0:-1]:  # reverse preorder: children before parents (setup, O(N))
+        size[pred[v]] += size[v]
+    child = np.where(pos[ab[:, 0]] > pos[ab[:, 1]], ab[:, 0], ab[:, 1])
+    rho_g = np.concatenate([rho, [0.0]])
+    rho_from = np.where(ab[:, 0] == n, rho_g[ab[:, 1]] * np.asarray(ratio, float),
+                        rho_g[ab[:, 0]])
+    return {"root": root, "grounded": grounded, "order": order, "pos": pos, "size": size,
+            "kind": np.asarray(kind, int), "col": np.asarray(col, int), "child": child,
+            "child_is_to": child == ab[:, 1], "rho_from": rho_from}
 
 
 def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_cols,
                  flex_cols, flex_el):
-    """Static element and mesh torques from the load's mean torques (d'Alembert for a
-    net torque: each free group accelerates as a rigid body)."""
-    import scipy.linalg as sla
+    """Static element and mesh torques from the mean torques of drivers and loads.
 
+    For a tree (see :func:`_mean_tree`) the torque of an edge is the sum of the mean
+    torques on its side away from the root, referred through the speed ratios:
+    cutting edge ``e`` (``from`` a) and rotating the part ``S`` beyond it by the speed
+    ratios twists nothing in ``S``, so ``T_e = -+ sum_{s in S} rho_s g_s / rho_a`` (minus
+    when ``S`` holds the ``to`` end).  ``g_s = tau_s - J_s rho_s alpha`` with the
+    rigid-body acceleration ``alpha = net / sum_s J_s rho_s^2`` of a free train whose
+    mean torques do not balance (d'Alembert; ``alpha = 0`` when tied to ground or when
+    ``net = 0``, the steady operating point).  One cumulative sum over the depth-first
+    order gives every subtree at every speed: O(n) per speed.  A statically
+    indeterminate train (ties to ground at both ends, parallel elements) is solved on
+    the stiffness matrix instead.
+    """
     ns = len(load.speeds)
     ne = len(system.elements)
     ng = len(system.train.gears)
@@ -1268,6 +1368,45 @@ def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_col
     tau = np.zeros((ns, len(system.stations)))
     idx = np.array([system.station_index(s) for s in load.stations], dtype=int)
     tau[:, idx] = np.asarray(load.mean, dtype=float)
+    topo = _mean_tree(system)
+    if topo is None:
+        return _mean_torque_stiffness(system, op, tau, W, rigid_cols, flex_cols, flex_el)
+    n = len(system.stations)
+    rho = np.asarray(system.speed_ratio, float)
+    J = np.asarray(system.station_inertia, float)
+    if topo["grounded"]:
+        alpha = np.zeros(ns)
+    else:
+        net = tau @ rho
+        jr = float(J @ rho**2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha = np.where(net == 0, 0.0, net / jr) if jr > 0 else \
+                np.where(net == 0, 0.0, np.nan)
+    u = np.zeros((ns, n + 1))
+    u[:, :n] = rho * (tau - np.outer(alpha, J * rho))
+    cs = np.zeros((ns, topo["order"].size + 1))
+    np.cumsum(u[:, topo["order"]], axis=1, out=cs[:, 1:])
+    c = topo["child"]
+    p0 = topo["pos"][c]
+    U = cs[:, p0 + topo["size"][c]] - cs[:, p0]
+    T = np.where(topo["child_is_to"], -U, U) / topo["rho_from"] + 0.0  # no -0
+    k = topo["kind"]
+    mean[:, topo["col"][k == 0]] = T[:, k == 0]
+    gmean[:, topo["col"][k == 1]] = T[:, k == 1]
+    if flex_cols:
+        gmean[:, flex_cols] = mean[:, flex_el]
+    return mean, gmean
+
+
+def _mean_torque_stiffness(system: System, op: _Operator, tau, W, rigid_cols, flex_cols,
+                           flex_el):
+    """Static torques of a statically indeterminate train from ``K q = f`` (d'Alembert
+    for a net torque: each free group accelerates as a rigid body)."""
+    import scipy.linalg as sla
+
+    ns = tau.shape[0]
+    mean = np.zeros((ns, len(system.elements)))
+    gmean = np.zeros((ns, len(system.train.gears)))
     f = np.zeros((ns, op.nq))
     np.add.at(f.T, op.col, (tau * op.fac).T)
     K = system.K.toarray()

@@ -6,6 +6,7 @@ import numpy as np
 
 from . import _common
 from .base import HarmonicLoad
+from .load import apply_loads
 
 
 def evaluate(model, system, speeds) -> HarmonicLoad:
@@ -16,7 +17,11 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
     model : Model
         Its ``excitations`` tuple is summed (sources whose class has ``periodic =
         False``, e.g. a motor start-up or a short circuit, are skipped: they are time
-        functions for transient analysis).
+        functions for transient analysis), and the mean torques of its ``loads``
+        (:mod:`torsion.excitation.load`) are added, a ``balance`` load absorbing the
+        net mean torque of the rest.  A ``[[load]]`` on the station of a source whose
+        class has ``mean_is_load = True`` (the propeller) replaces that source's mean
+        torque (its blade-pass orders stay).
     system : System
         ``assemble(model.train)``: fixes the stations and the speed ratios.
     speeds : array_like
@@ -29,7 +34,7 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
         whose speed is ``r`` times the reference speed contributes its own order
         ``n`` at order ``n * r`` (``system.speed_ratio[station]``).  Equal orders
         (to 1e-9) of different sources are summed as phasors.  With no periodic
-        source the load has no orders.
+        source the load has no orders.  ``mean`` holds drivers and loads.
 
     Examples
     --------
@@ -61,10 +66,18 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
     total = HarmonicLoad(speeds, np.zeros(0), np.zeros((len(speeds), 0,
                                                         len(system.stations)), complex),
                          tuple(system.stations))
+    loads = tuple(getattr(model, "loads", ()) or ())
+    loaded = {ld.at for ld in loads}
     for src in model.excitations:
         if not getattr(type(src), "periodic", True):
             continue
-        total = total + src.harmonics(system, speeds)
+        h = src.harmonics(system, speeds)
+        if getattr(type(src), "mean_is_load", False) and loaded & set(src.station_names()):
+            # a [[load]] on the station states its mean torque: the source's own
+            # load law (a propeller's) would count it twice
+            h = HarmonicLoad(h.speeds, h.orders, h.torque, h.stations, None, h.labels)
+        total = total + h
     labels = tuple(f"{o:g}" for o in total.orders)
-    return HarmonicLoad(total.speeds, total.orders, total.torque, total.stations,
-                        total.mean, labels)
+    total = HarmonicLoad(total.speeds, total.orders, total.torque, total.stations,
+                         total.mean, labels)
+    return apply_loads(total, loads, system)

@@ -55,6 +55,7 @@ class PropellerSource:
 
     type: ClassVar[str] = "propeller"
     periodic: ClassVar[bool] = True
+    mean_is_load: ClassVar[bool] = True  # a [[load]] at the station replaces the mean
 
     at: str
     blades: int

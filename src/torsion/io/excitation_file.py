@@ -1,4 +1,4 @@
-"""Reading the ``[operating]`` table and the ``[[excitation]]`` tables of a model file.
+"""Reading the ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
 
 Called from :func:`torsion.io.model_file._build`.  Each excitation ``type`` has a reader
 here that turns one table into a source object of :mod:`torsion.excitation`; unknown
@@ -143,6 +143,94 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     return tuple(out)
 
 
+def read_loads(data: dict, source: str, lines, train) -> tuple:
+    """The ``[[load]]`` tables as a tuple of :class:`~torsion.excitation.load.Load`.
+
+    Parameters
+    ----------
+    data : dict
+        The whole parsed model file.
+    source : str
+        File name for messages.
+    lines : dict
+        Header line numbers.
+    train : Train
+        The model's train (``at`` must name one of its inertias).
+
+    Returns
+    -------
+    tuple of Load
+        In file order.
+    """
+    import difflib
+
+    from ..excitation.load import LAWS, Load
+
+    v = data.get("load", [])
+    if isinstance(v, dict):
+        raise ModelFileError(f"{source}: 'load' must be an array of tables: write "
+                             "[[load]], not [load]")
+    if not isinstance(v, list):
+        raise ModelFileError(f"{source}: 'load' must be an array of tables [[load]]")
+    at = lines.get("load", [])
+    names = set(train.station_names)
+    out = []
+    balance = None
+    for i, item in enumerate(v):
+        t = Table(item, "load", i, source, at[i] if i < len(at) else None)
+        st = t.string("at")
+        if st not in names:
+            hint = difflib.get_close_matches(st, sorted(names), n=1)
+            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            raise t.error(f"no inertia is called {st!r}{more}", "at")
+        law = t.string("law", choices=LAWS)
+        name = t.string("name", "")
+        torque = speed = None
+        if law == "table":
+            if not isinstance(t.raw("torque"), list):
+                raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]",
+                              "torque")
+            torque = t.quantity_list("torque", "torque")
+            if not isinstance(t.raw("speed"), list):
+                raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
+                              "speed")
+            speed = t.quantity_list("speed", "speed", length=len(torque))
+            if len(torque) < 2:
+                raise t.error("a table needs at least 2 points", "torque")
+            if any(b <= a for a, b in zip(speed, speed[1:], strict=False)):
+                raise t.error("the speeds must be strictly increasing", "speed")
+            if speed[0] < 0:
+                raise t.error("the speeds must not be negative", "speed")
+            if any(x < 0 for x in torque):
+                raise t.error("the torques must not be negative (a load torque resists "
+                              "the rotation; give its size)", "torque")
+        elif law in ("constant", "quadratic"):
+            torque = t.quantity("torque", "torque", minimum=0.0)
+            if law == "quadratic":
+                speed = t.quantity("speed", "speed", positive=True)
+        elif law == "balance":
+            for key in ("torque", "speed"):
+                if t.has(key):
+                    raise t.error("law 'balance' takes no torque or speed: it absorbs "
+                                  "whatever mean torque the drivers deliver", key)
+            if balance is not None:
+                raise t.error(f"a second 'balance' load (the first is [[load]] "
+                              f"#{balance + 1}): the split of the drivers' torque between "
+                              "them is not defined; keep one", "law")
+            balance = i
+        t.finish()
+        try:
+            ld = Load(at=st, law=law, torque=None if torque is None else
+                      (tuple(torque) if isinstance(torque, list) else torque),
+                      speed=None if speed is None else
+                      (tuple(speed) if isinstance(speed, list) else speed),
+                      name=name, spec=copy.deepcopy(item), where=t.where())
+        except ModelError as exc:
+            raise t.error(str(exc)) from None
+        out.append(ld)
+    return tuple(out)
+
+
 def check_stations(excitations, train, source: str, lines) -> None:
     """Refuse a source whose ``at`` names no inertia of ``train``.
 
@@ -181,7 +269,8 @@ def write_sections(model) -> dict:
     Returns
     -------
     dict
-        ``{"operating": {...}, "excitation": [...]}`` (only the keys present), each
+        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the keys
+        present), each
         table as the user wrote it when the model came from a file, else built from
         the object's fields in SI.
     """
@@ -213,6 +302,10 @@ def write_sections(model) -> dict:
         ex.append(copy.deepcopy(spec))
     if ex:
         doc["excitation"] = ex
+    lds = [copy.deepcopy(ld.spec) if ld.spec is not None else ld.to_spec()
+           for ld in getattr(model, "loads", ()) or ()]
+    if lds:
+        doc["load"] = lds
     return doc
 
 

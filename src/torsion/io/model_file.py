@@ -36,6 +36,7 @@ TOP_LEVEL = {
     "gear": "gear meshes between stations on different shafts",
     "operating": "speeds analysed, operating range, required margin",
     "excitation": "excitation sources (engines, compressors, motors, ...)",
+    "load": "steady load torques (propeller, fan, generator balance, table)",
     "damping": "system-level damping: Rayleigh or modal ratios",
     "limit": "acceptance criteria (docs/model-format-limits.md)",
 }
@@ -202,16 +203,17 @@ def _build(data: dict, source: str, lines) -> Model:
 
         relocate(exc, inertias, shafts, gears)  # generated parts: their table's line
         raise type(exc)(f"{_part_location(exc, source, lines, data)}: {exc}") from None
-    from .excitation_file import check_stations, read_excitations, read_operating
+    from .excitation_file import check_stations, read_excitations, read_loads, read_operating
     from .limits_file import read_limits
 
     operating = read_operating(data, source, lines)
     excitations = read_excitations(data, source, lines)
     check_stations(excitations, train, source, lines)
+    loads = read_loads(data, source, lines, train)
     damping = read_damping(data, source, lines)
     limits = read_limits(_tables(data, "limit", source, lines), train)
     return Model(train=train, operating=operating, excitations=excitations, damping=damping,
-                 limits=limits, source=source)
+                 limits=limits, source=source, loads=loads)
 
 
 def _expand(data, source, lines, inertias, shafts, gears, reference, tabs):

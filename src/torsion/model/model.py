@@ -30,6 +30,8 @@ class Model:
         Acceptance criteria (``[[limit]]``).
     source : str, optional
         The file it was read from (not part of equality).
+    loads : tuple, optional
+        Steady load torques (``[[load]]``): :class:`torsion.excitation.load.Load`.
     """
 
     train: Train
@@ -38,6 +40,7 @@ class Model:
     damping: Any = None
     limits: tuple = ()
     source: str | None = field(default=None, compare=False)
+    loads: tuple = ()
 
     @property
     def name(self) -> str:
