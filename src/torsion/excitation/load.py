@@ -21,6 +21,9 @@ The laws, with ``Omega`` the station's own speed:
 
         -rho_b T_L + sum_{s != b} rho_s tau_s = 0.
 
+    When the other stations absorb more than they drive (loads only), ``T_L`` comes out
+    negative: the station then drives, as a motor holding the speed does.
+
     One ``balance`` load per model (two would leave the split unstated: refused).
 
 :func:`load_means` turns the loads into station mean torques; :func:`apply_loads` adds
@@ -167,7 +170,7 @@ class Load:
             out = (w < lo * (1 - 1e-12)) | (w > hi * (1 + 1e-12))
             if np.any(out):
                 bad = float(w[out].flat[0])
-                place = f"{self.where}: " if self.where else ""
+                place = f"{self.where}, key 'speed': " if self.where else ""
                 raise ModelError(f"{place}the load table covers {lo / _RPM:g} to "
                                  f"{hi / _RPM:g} rpm of its station, the analysis needs "
                                  f"{bad / _RPM:.6g} rpm: extend the table (it is not "
