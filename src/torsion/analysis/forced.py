@@ -18,7 +18,8 @@ frequencies form one flat array and are solved together:
   non-proportional and frequency-dependent damping, massless stations and rigid-body
   modes, with cost O(n) per frequency for a chain.
 * ``method="modal"``: superposition of the undamped modes (massless coordinates
-  condensed statically).  With proportional damping (none, Rayleigh, modal ratios) the
+  condensed statically; a torque on a massless coordinate adds its exact static part
+  ``K_mm^-1 F_m``).  With proportional damping (none, Rayleigh, modal ratios) the
   modal equations are uncoupled and solved by division; otherwise the projected
   ``n_m x n_m`` equations are solved.  With all modes it equals the direct solve to
   round-off (the cross-check); with ``modes=m < n`` it is truncated **without** a
@@ -201,7 +202,9 @@ class ResponseResult:
     station_heat : numpy.ndarray, shape (n_s, n_o, n_stations)
         Mean power dissipated by the absolute damping at each station, W.
     mean_torque : numpy.ndarray, shape (n_s, n_elements)
-        Static torque from the load's mean torques, N*m (zeros without a mean).
+        Static torque from the mean torques of drivers and loads, N*m (zeros without a
+        mean): with a balanced train (``net_mean_torque`` 0) the transmitted torque of
+        steady running, the sum of the mean torques on one side of the element.
     gears : tuple of str
         Gear names (rigid and flexible meshes).
     gear_torque : numpy.ndarray of complex, shape (n_s, n_o, n_gears)
@@ -224,10 +227,10 @@ class ResponseResult:
         diameter); :attr:`stress` is ``torque * stress_factor``.
     net_mean_torque : numpy.ndarray, shape (n_s,)
         Net mean torque ``sum_s rho_s mean_s`` referred to the reference shaft
-        (``rho_s`` the speed ratio), N*m.  Nonzero means the model lacks the torque that
-        balances the driver (e.g. a generator load): the train then accelerates and
-        ``mean_torque`` is the d'Alembert distribution of that acceleration, not the
-        transmitted torque of steady running.
+        (``rho_s`` the speed ratio), N*m; 0 for steady running (e.g. a ``[[load]]``
+        with ``law = "balance"``).  Nonzero means drivers and loads do not balance:
+        the train then accelerates and ``mean_torque`` is the d'Alembert distribution
+        of that acceleration, not the transmitted torque of steady running.
     """
 
     model: str

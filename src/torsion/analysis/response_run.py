@@ -143,8 +143,9 @@ def response_text(result: ResponseResult) -> str:
     if net is not None and np.any(np.abs(net) > 0):
         i = int(np.argmax(np.abs(net)))
         lines.append(f"note: the mean torques do not balance (net {net[i]:.4g} N m on the "
-                     f"reference shaft at {rpm[i]:g} rpm): no load torque absorbs the "
-                     "driver's, so mean_torque is that of an accelerating train")
+                     f"reference shaft at {rpm[i]:g} rpm): the loads do not absorb the "
+                     "drivers' torque (add a [[load]], e.g. law = \"balance\"), so "
+                     "mean_torque is that of an accelerating train")
     if np.isnan(result.angle[0]).all() and result.speeds[0] == 0:
         lines.append(f"(at {0:g} rpm the free train has no bounded response: shown as NaN)")
     _ = RPM
