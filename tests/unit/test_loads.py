@@ -176,7 +176,7 @@ def test_tree_sum_equals_the_stiffness_solve(balanced):
     m = torsion.loads(GEARED if balanced else GEARED.split("[[load]]\nname = \"motor\"")[0])
     s = torsion.assemble(m.train)
     op = _Operator(s)
-    load = evaluate(m, s, np.array([60.0, 90.0, 130.0]))
+    load = evaluate(m, s, np.array([60.0, 90.0, 130.0]), loads=True)
     if not balanced:  # a driver that the loads do not balance: the train accelerates
         mean = load.mean.copy()
         mean[:, s.station_index("MOTOR")] += 700.0
@@ -285,10 +285,24 @@ def test_a_load_at_a_propeller_replaces_its_mean_torque():
     m = torsion.load_model("tests/data/marine-7-5-2.toml")
     s = torsion.assemble(m.train)
     w = np.array([80 * RPM])
-    load = evaluate(m, s, w)
+    load = evaluate(m, s, w, loads=True)
     # the [[load]] alone: 1296 kN m (80/100)^2, not twice that
     assert load.mean[0, s.station_index("PROPELLER")] == pytest.approx(
         -1296e3 * 0.64, rel=1e-12)
     no_load = Model(m.train, m.operating, m.excitations)
-    assert evaluate(no_load, s, w).mean[0, s.station_index("PROPELLER")] == \
+    assert evaluate(no_load, s, w, loads=True).mean[0, s.station_index("PROPELLER")] == \
         pytest.approx(-1296e3 * 0.64, rel=1e-12)
+
+
+def test_campbell_does_not_need_the_loads():
+    """A load table that covers only the sweep is no obstacle to a Campbell diagram,
+    whose critical speeds may lie outside it (only the response uses mean torques)."""
+    from torsion.analysis.campbell import campbell
+
+    text = GEARED.replace('"1000 rpm", "2000 rpm", "3000 rpm"',
+                          '"1200 rpm", "2000 rpm", "2400 rpm"')
+    run_response(torsion.loads(text))  # the sweep (P2 at 1200..2400 rpm) is inside
+    wide = torsion.loads(text.replace('sweep = ["600 rpm", "1200 rpm"]',
+                                      'sweep = ["0 rpm", "30000 rpm"]'))
+    r = campbell(wide)
+    assert any(not 600 <= c.speed / RPM <= 1200 for c in r.crossings)

@@ -12,7 +12,7 @@ from .forced import ResponseResult, harmonic_response
 
 def run_response(model, *, sweep: str | None = None, orders: str | None = None,
                  points: int | None = None, method: str = "direct") -> ResponseResult:
-    """Evaluate the model's excitation over its speed grid and solve the response.
+    """Evaluate the model's excitation and loads over its speed grid and solve the response.
 
     Parameters
     ----------
@@ -47,7 +47,7 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
                             "[[excitation]], so there is nothing to respond to")
     system = assemble(model.train)
     speeds = op.speed_grid()
-    load = evaluate(model, system, speeds)
+    load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
         load = _select_orders(load, np.asarray(op.orders, float))
     if load.orders.size == 0:

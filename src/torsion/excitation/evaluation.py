@@ -9,7 +9,7 @@ from .base import HarmonicLoad
 from .load import apply_loads
 
 
-def evaluate(model, system, speeds) -> HarmonicLoad:
+def evaluate(model, system, speeds, *, loads: bool = False) -> HarmonicLoad:
     """Harmonic torques of all periodic sources of ``model`` at reference speeds.
 
     Parameters
@@ -17,15 +17,19 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
     model : Model
         Its ``excitations`` tuple is summed (sources whose class has ``periodic =
         False``, e.g. a motor start-up or a short circuit, are skipped: they are time
-        functions for transient analysis), and the mean torques of its ``loads``
-        (:mod:`torsion.excitation.load`) are added, a ``balance`` load absorbing the
-        net mean torque of the rest.  A ``[[load]]`` on the station of a source whose
-        class has ``mean_is_load = True`` (the propeller) replaces that source's mean
-        torque (its blade-pass orders stay).
+        functions for transient analysis).  A ``[[load]]`` on the station of a source
+        whose class has ``mean_is_load = True`` (the propeller) replaces that source's
+        mean torque (its blade-pass orders stay).
     system : System
         ``assemble(model.train)``: fixes the stations and the speed ratios.
     speeds : array_like
         Reference-shaft speeds, rad/s.
+    loads : bool, optional
+        Also add the mean torques of the model's ``loads``
+        (:func:`torsion.excitation.load.apply_loads`, a ``balance`` load absorbing the
+        net of the rest), as the forced response does.  Default False: the harmonic
+        orders alone (what a Campbell diagram needs; a load table need not cover its
+        critical speeds).
 
     Returns
     -------
@@ -34,7 +38,8 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
         whose speed is ``r`` times the reference speed contributes its own order
         ``n`` at order ``n * r`` (``system.speed_ratio[station]``).  Equal orders
         (to 1e-9) of different sources are summed as phasors.  With no periodic
-        source the load has no orders.  ``mean`` holds drivers and loads.
+        source the load has no orders.  ``mean`` holds the sources' mean torques (and
+        the loads' with ``loads=True``).
 
     Examples
     --------
@@ -66,8 +71,8 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
     total = HarmonicLoad(speeds, np.zeros(0), np.zeros((len(speeds), 0,
                                                         len(system.stations)), complex),
                          tuple(system.stations))
-    loads = tuple(getattr(model, "loads", ()) or ())
-    loaded = {ld.at for ld in loads}
+    model_loads = tuple(getattr(model, "loads", ()) or ())
+    loaded = {ld.at for ld in model_loads}
     for src in model.excitations:
         if not getattr(type(src), "periodic", True):
             continue
@@ -80,4 +85,4 @@ def evaluate(model, system, speeds) -> HarmonicLoad:
     labels = tuple(f"{o:g}" for o in total.orders)
     total = HarmonicLoad(total.speeds, total.orders, total.torque, total.stations,
                          total.mean, labels)
-    return apply_loads(total, loads, system)
+    return apply_loads(total, model_loads, system) if loads else total
