@@ -306,3 +306,18 @@ def test_campbell_does_not_need_the_loads():
                                       'sweep = ["0 rpm", "30000 rpm"]'))
     r = campbell(wide)
     assert any(not 600 <= c.speed / RPM <= 1200 for c in r.crossings)
+
+
+def test_gear_separation_check_uses_the_transmitted_torque_of_steady_running():
+    """The tooth-separation row compares with |mean mesh torque| = the load / ratio."""
+    from torsion.criteria import assess
+
+    m = torsion.loads(GEARED + '\n[[limit]]\ntype = "gear"\ngear = "reducer"\n'
+                               'rated_torque = "2 kN*m"\n')
+    r = run_response(m)
+    rows = [v for v in assess(m, r) if "no tooth separation" in v.criterion]
+    assert len(rows) == 1
+    v = rows[0]
+    i = int(np.argmin(np.abs(r.speeds_rpm - v.speed_rpm)))
+    t1 = 900.0 * (r.speeds_rpm[i] / 2 / 450.0) ** 2  # the pump, at the wheel's speed
+    assert v.limit == pytest.approx(t1 / 2.0, rel=1e-12)

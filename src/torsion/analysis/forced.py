@@ -1272,12 +1272,23 @@ def _net_mean(system: System, load: HarmonicLoad) -> np.ndarray:
     """
     if load.mean is None:
         return np.zeros(len(load.speeds))
-    idx = np.array([system.station_index(s) for s in load.stations], dtype=int)
-    rho = np.asarray(system.speed_ratio, float)[idx]
+    rho = np.asarray(system.speed_ratio, float)[_load_index(system, load)]
     m = np.asarray(load.mean, float)
     net = m @ rho
     gross = np.abs(m) @ np.abs(rho)
     return np.where(np.abs(net) <= 1e-12 * gross, 0.0, net)
+
+
+def _load_index(system: System, load: HarmonicLoad) -> np.ndarray:
+    """Indices of the load's stations among the system's (one dict, no list search)."""
+    if tuple(load.stations) == tuple(system.stations):
+        return np.arange(len(system.stations))
+    st = {n: i for i, n in enumerate(system.stations)}
+    try:
+        return np.array([st[s] for s in load.stations], dtype=int)
+    except KeyError as exc:
+        raise ModelError(f"the load acts on {exc.args[0]!r}, which is no station of "
+                         "the system") from None
 
 
 def _mean_tree(system: System):
@@ -1369,8 +1380,7 @@ def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_col
     if load.mean is None:
         return mean, gmean
     tau = np.zeros((ns, len(system.stations)))
-    idx = np.array([system.station_index(s) for s in load.stations], dtype=int)
-    tau[:, idx] = np.asarray(load.mean, dtype=float)
+    tau[:, _load_index(system, load)] = np.asarray(load.mean, dtype=float)
     topo = _mean_tree(system)
     if topo is None:
         return _mean_torque_stiffness(system, op, tau, W, rigid_cols, flex_cols, flex_el)
@@ -1385,14 +1395,16 @@ def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_col
         with np.errstate(divide="ignore", invalid="ignore"):
             alpha = np.where(net == 0, 0.0, net / jr) if jr > 0 else \
                 np.where(net == 0, 0.0, np.nan)
-    u = np.zeros((ns, n + 1))
-    u[:, :n] = rho * (tau - np.outer(alpha, J * rho))
-    cs = np.zeros((ns, topo["order"].size + 1))
-    np.cumsum(u[:, topo["order"]], axis=1, out=cs[:, 1:])
+    # stations along the first axis: the gathers below take whole rows
+    u = np.zeros((n + 1, ns))
+    u[:n] = rho[:, None] * (tau.T - np.outer(J * rho, alpha))
+    cs = np.zeros((topo["order"].size + 1, ns))
+    np.cumsum(u[topo["order"]], axis=0, out=cs[1:])
     c = topo["child"]
     p0 = topo["pos"][c]
-    U = cs[:, p0 + topo["size"][c]] - cs[:, p0]
-    T = np.where(topo["child_is_to"], -U, U) / topo["rho_from"] + 0.0  # no -0
+    U = cs[p0 + topo["size"][c]] - cs[p0]
+    T = (np.where(topo["child_is_to"][:, None], -U, U) / topo["rho_from"][:, None]
+         + 0.0).T  # + 0.0: no -0 in the output
     k = topo["kind"]
     mean[:, topo["col"][k == 0]] = T[:, k == 0]
     gmean[:, topo["col"][k == 1]] = T[:, k == 1]
