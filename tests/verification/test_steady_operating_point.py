@@ -54,7 +54,7 @@ def test_genset_coupling_carries_the_engine_torque(genset):
         assert r.mean_torque[2, el[name]] == pytest.approx(rating, rel=1e-3)  # issue: 0.1 %
     assert np.all(r.net_mean_torque == 0.0)
     # the nose shaft (ahead of the first cylinder) and the damper fluid carry nothing
-    assert r.mean_torque[:, el["nose"]] == pytest.approx(0.0, abs=1e-9)
+    assert np.all(r.mean_torque[:, el["nose"]] == 0.0)
     # the crank shafts carry the cylinders ahead of them: k x one cylinder's torque
     for k, name in enumerate(["crank 1-2", "crank 2-3", "crank 3-4", "crank 4-5",
                               "crank 5-6"], start=1):

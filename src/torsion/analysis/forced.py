@@ -1273,9 +1273,13 @@ def _net_mean(system: System, load: HarmonicLoad) -> np.ndarray:
     if load.mean is None:
         return np.zeros(len(load.speeds))
     rho = np.asarray(system.speed_ratio, float)[_load_index(system, load)]
-    m = np.asarray(load.mean, float)
-    net = m @ rho
-    gross = np.abs(m) @ np.abs(rho)
+    return _balanced(np.asarray(load.mean, float), rho)
+
+
+def _balanced(mean: np.ndarray, rho: np.ndarray) -> np.ndarray:
+    """``mean @ rho``, with a net below 1e-12 of the gross set to 0 (round-off)."""
+    net = mean @ rho
+    gross = np.abs(mean) @ np.abs(rho)
     return np.where(np.abs(net) <= 1e-12 * gross, 0.0, net)
 
 
@@ -1390,7 +1394,7 @@ def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_col
     if topo["grounded"]:
         alpha = np.zeros(ns)
     else:
-        net = tau @ rho
+        net = _balanced(tau, rho)
         jr = float(J @ rho**2)
         with np.errstate(divide="ignore", invalid="ignore"):
             alpha = np.where(net == 0, 0.0, net / jr) if jr > 0 else \
