@@ -12,7 +12,7 @@ from .forced import ResponseResult, harmonic_response
 
 def run_response(model, *, sweep: str | None = None, orders: str | None = None,
                  points: int | None = None, method: str = "direct") -> ResponseResult:
-    """Evaluate the model's excitation over its speed grid and solve the response.
+    """Evaluate the model's excitation and loads over its speed grid and solve the response.
 
     Parameters
     ----------
@@ -49,7 +49,7 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
                             "[[excitation]], so there is nothing to respond to")
     system = assemble(model.train)
     speeds = op.speed_grid()
-    load = evaluate(model, system, speeds)
+    load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
         where = ("option --orders" if orders is not None else
                  f"{model.source or model.name}: [operating] orders")
@@ -158,8 +158,9 @@ def response_text(result: ResponseResult) -> str:
     if net is not None and np.any(np.abs(net) > 0):
         i = int(np.argmax(np.abs(net)))
         lines.append(f"note: the mean torques do not balance (net {net[i]:.4g} N m on the "
-                     f"reference shaft at {rpm[i]:g} rpm): no load torque absorbs the "
-                     "driver's, so mean_torque is that of an accelerating train")
+                     f"reference shaft at {rpm[i]:g} rpm): the loads do not absorb the "
+                     "drivers' torque (add a [[load]], e.g. law = \"balance\"), so "
+                     "mean_torque is that of an accelerating train")
     if np.isnan(result.angle[0]).all() and result.speeds[0] == 0:
         lines.append(f"(at {0:g} rpm the free train has no bounded response: shown as NaN)")
     _ = RPM
