@@ -163,7 +163,7 @@ def cmd_report(args) -> int:
     out = Path(args.output)
     if out.parent and not out.parent.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
-    write_report(model, out)
+    write_report(model, out, speeds="sweep" if args.all_speeds else None)
     print(f"report written to {out}")
     return 0
 
@@ -219,7 +219,7 @@ def cmd_response(args) -> int:
     int
         Exit code (0).
     """
-    from .analysis.response_run import response_text, run_response, verdicts
+    from .analysis.response_run import counted_from_rpm, response_text, run_response, verdicts
 
     model = _load(args.model)
     result = run_response(model, sweep=args.sweep, orders=args.orders, points=args.points,
@@ -233,10 +233,10 @@ def cmd_response(args) -> int:
         written += [str(p) for p in save_response_plots(result, args.plot)]
     if args.json:
         d = result.to_dict()
-        d["verdicts"] = verdicts(model, result)
+        d["verdicts"] = verdicts(model, result, "sweep" if args.all_speeds else None)
         _emit_json(d)
         return 0
-    print(response_text(result))
+    print(response_text(result, counted_from_rpm(model, args.all_speeds), model.train))
     for p in written:
         print(f"written: {p}")
     return 0
@@ -310,6 +310,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("model", metavar="MODEL")
     r.add_argument("-o", "--output", default="report.html", metavar="FILE",
                    help="output file (default report.html)")
+    r.add_argument("--all-speeds", action="store_true",
+                   help="judge limits without a range over the whole sweep, not only the "
+                        "[operating] range")
     r.set_defaults(func=cmd_report)
 
     c = sub.add_parser("campbell", help="Campbell diagram: critical speeds and "
@@ -346,6 +349,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="number of speeds (overrides [operating] points)")
     rs.add_argument("--method", choices=["direct", "modal"], default="direct",
                     help="direct solve (default) or modal superposition")
+    rs.add_argument("--all-speeds", action="store_true",
+                    help="speeds below the [operating] range also set the largest figures "
+                         "and verdicts (default: they are shown, not judged)")
     rs.set_defaults(func=cmd_response)
 
     e = sub.add_parser("examples", help="list the bundled example models")

@@ -15,4 +15,4 @@ def test_excitation_benchmark_runs():
     spec.loader.exec_module(mod)
     r = mod.run(repeat=1)
     assert r["speeds"] == 601 and r["orders"] == 48 and r["stations"] == 11
-    assert r["crossings"] > 20
+    assert r["crossings"] > 10  # the example's sweep starts at idle (600 rpm)

@@ -43,7 +43,8 @@ window.addEventListener('load', function () {
 });
 </script>"""
 
-SECTIONS = ["summary", "mass-elastic", "modes", "campbell", "response", "limits", "verdicts"]
+SECTIONS = ["overall", "verdicts", "summary", "mass-elastic", "modes", "campbell", "response",
+            "limits"]
 
 
 def chromium() -> str:

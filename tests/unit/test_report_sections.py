@@ -8,7 +8,8 @@ from report_models import ENGINE_LIKE, engine_like_response
 from torsion.io.model_file import load_model, loads
 from torsion.report.html import build_report
 
-SECTIONS = ["summary", "mass-elastic", "modes", "campbell", "response", "limits", "verdicts"]
+SECTIONS = ["overall", "verdicts", "summary", "mass-elastic", "modes", "campbell", "response",
+            "limits"]
 
 
 def _ids(doc):

@@ -69,18 +69,21 @@ def _select_orders(load, wanted):
                         tuple(f"{o:g}" for o in wanted))
 
 
-def verdicts(model, result) -> list:
+def verdicts(model, result, speeds: str | None = None) -> list:
     """Verdicts of the criteria module on a response, as JSON-ready dicts.
 
-    The hook between ``torsion response --json`` and :mod:`torsion.criteria`: until that
-    module provides ``assess(model, result)`` the list is empty.
+    The hook between ``torsion response --json`` and :mod:`torsion.criteria`: the
+    separation margins and the rows of every limit (:func:`torsion.criteria.assess`).
 
     Parameters
     ----------
     model : Model
-        The model (its ``limits``).
+        The model (its ``limits`` and ``[operating]``).
     result : ResponseResult
         The response.
+    speeds : str, optional
+        ``"sweep"``: judge limits without a ``range`` over every speed analysed
+        (``--all-speeds``); default their ``speeds`` key (the operating range).
 
     Returns
     -------
@@ -90,38 +93,87 @@ def verdicts(model, result) -> list:
         from ..criteria import assess
     except ImportError:
         return []
-    return [v.to_dict() if hasattr(v, "to_dict") else v for v in assess(model, result)]
+    return [v.to_dict() if hasattr(v, "to_dict") else v
+            for v in assess(model, result, speeds=speeds)]
 
 
-def response_text(result: ResponseResult) -> str:
+def counted_from_rpm(model, all_speeds: bool = False) -> float | None:
+    """Lowest speed that sets a "largest" figure: the ``[operating] range``'s low edge.
+
+    Parameters
+    ----------
+    model : Model
+        The model (its ``operating``).
+    all_speeds : bool, optional
+        True: every speed counts (None is returned).
+
+    Returns
+    -------
+    float or None
+        rpm; None when every speed counts (no operating range, or ``all_speeds``).
+    """
+    op = getattr(model, "operating", None)
+    if all_speeds or op is None or op.range is None:
+        return None
+    return float(op.range[0] / RPM)
+
+
+def response_text(result: ResponseResult, from_rpm: float | None = None,
+                  train=None) -> str:
     """A plain-text summary: largest synthesised amplitudes and where they occur.
 
     Parameters
     ----------
     result : ResponseResult
         The response.
+    from_rpm : float, optional
+        Only speeds from this one up set the "largest" figures (the operating range's
+        low edge, :func:`counted_from_rpm`); default every speed.
+    train : Train, optional
+        The model's train: adds the largest *vibratory* angle (without the rolling,
+        rigid-body part; :func:`torsion.criteria.angle_parts`) of every station.
 
     Returns
     -------
     str
     """
     rpm = result.speeds_rpm
+    counted = np.ones(rpm.shape, dtype=bool)
+    if from_rpm is not None:
+        counted = rpm >= from_rpm - 1e-9 * max(1.0, from_rpm)
+        if not counted.any():
+            counted[:] = True
+            from_rpm = None
     lines = [f"Forced response of {result.model!r} ({result.method}): {rpm.size} speeds "
              f"{rpm[0]:g}..{rpm[-1]:g} rpm, {result.orders.size} orders "
              f"({', '.join(f'{o:g}' for o in result.orders[:12])}"
              f"{', ...' if result.orders.size > 12 else ''})",
-             "Largest synthesised amplitudes (half peak-to-peak over the cycle):",
-             f"{'station':<20}{'angle deg':>12}{'at rpm':>10}"]
+             "Largest synthesised amplitudes (half peak-to-peak over the cycle)"
+             + ("" if from_rpm is None or not (rpm < from_rpm).any() else
+                f", from {from_rpm:g} rpm (the operating range; the "
+                f"{int((~counted).sum())} speeds below it are not counted, "
+                "--all-speeds counts them)") + ":",
+             f"{'station':<20}{'angle deg':>12}{'at rpm':>10}"
+             + (f"{'vibratory deg':>15}{'at rpm':>10}" if train is not None else "")]
 
     def worst(a):
-        a = np.where(np.isfinite(a), a, -np.inf)
+        a = np.where(np.isfinite(a) & counted, a, -np.inf)
         i = int(np.argmax(a))
         return (a[i], rpm[i]) if np.isfinite(a[i]) else (np.nan, np.nan)
 
     ang = result.synthesis("angle").amplitude
+    vib = None
+    if train is not None:
+        from ..criteria.angle import angle_parts, synthesised_angles
+
+        vib = synthesised_angles(result, angle_parts(result, train)[1])
     for j, n in enumerate(result.stations):
         v, at = worst(ang[:, j])
-        lines.append(f"{n:<20}{np.degrees(v):>12.4g}{at:>10.5g}")
+        line = f"{n:<20}{np.degrees(v):>12.4g}{at:>10.5g}"
+        if vib is not None:
+            w, wat = worst(vib[:, j])
+            line += f"{np.degrees(w):>15.4g}{wat:>10.5g}"
+        lines.append(line)
     tq = result.synthesis("torque").amplitude
     st = result.synthesis("stress").amplitude
     heat = np.nansum(result.heat, axis=1)

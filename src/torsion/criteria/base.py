@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 #: SI unit of each quantity a criterion can check.
-UNITS = {"angle": "rad", "stress": "Pa", "torque": "N*m", "power": "W", "ratio": ""}
+UNITS = {"angle": "rad", "stress": "Pa", "torque": "N*m", "power": "W", "ratio": "",
+         "margin": "%"}
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,8 @@ class Verdict:
     worst : float
         The worst value, in ``unit`` (SI); NaN when nothing was assessed.
     unit : str
-        SI unit of ``limit`` and ``worst`` (``"rad"``, ``"Pa"``, ``"N*m"``, ``"W"``).
+        SI unit of ``limit`` and ``worst`` (``"rad"``, ``"Pa"``, ``"N*m"``, ``"W"``; ``"%"``
+        for separation margins, ``"rpm"`` for barred-range positions).
     speed_rpm : float or None
         Speed of the reference shaft where the worst value occurs, rpm.
     passed : bool
@@ -153,6 +155,35 @@ class Verdicts:
     def failed(self) -> list[Verdict]:
         """Rows that fail."""
         return [r for r in self.rows if not r.passed]
+
+    def worst(self, count: int = 5) -> list[Verdict]:
+        """The rows nearest to or furthest beyond their limits, worst first.
+
+        Parameters
+        ----------
+        count : int, optional
+            How many rows (default 5).
+
+        Returns
+        -------
+        list of Verdict
+            Failing rows first (rows that could not be assessed among them), then by
+            increasing ``margin_percent``.
+        """
+        def key(r):
+            m = r.margin_percent
+            return (bool(r.passed), -np.inf if not np.isfinite(m) else m)
+
+        return sorted(self.rows, key=key)[:count]
+
+    def summary(self) -> str:
+        """One line: ``"PASS: all 7 checks pass"`` or ``"FAIL: 2 of 7 checks fail"``."""
+        if not self.rows:
+            return "NO CHECKS: nothing was assessed"
+        n = len(self.failed)
+        if n == 0:
+            return f"PASS: all {len(self.rows)} checks pass"
+        return f"FAIL: {n} of {len(self.rows)} checks fail"
 
     def to_dict(self) -> list[dict]:
         """The rows as a list of JSON-ready dicts (see :meth:`Verdict.to_dict`)."""
@@ -397,9 +428,15 @@ def speed_mask(speeds_rpm, window) -> np.ndarray:
     Returns
     -------
     numpy.ndarray of bool, shape (n_s,)
+        A window inside the analysed speeds that holds no grid speed (a constant-speed
+        range ``lo == hi`` between two grid points) selects the two grid speeds that
+        bracket it, so it is judged by its neighbours rather than not at all.
     """
     s = np.asarray(speeds_rpm, dtype=float)
     if window is None:
         return np.ones(s.shape, dtype=bool)
     lo, hi = window
-    return (s >= lo - 1e-9 * max(1.0, abs(lo))) & (s <= hi + 1e-9 * max(1.0, abs(hi)))
+    m = (s >= lo - 1e-9 * max(1.0, abs(lo))) & (s <= hi + 1e-9 * max(1.0, abs(hi)))
+    if not m.any() and s.size and s.min() < lo and hi < s.max():
+        m |= (s == s[s < lo].max()) | (s == s[s > hi].min())
+    return m

@@ -203,6 +203,9 @@ class IacsM68Limit:
         Speeds of the reference shaft (rad/s) assessed.
     feature : str, optional
         The :data:`CK_FACTORS` key ``ck`` came from (for the report and round trip).
+    speeds : str, optional
+        Without ``range``: ``"sweep"`` (default for UR M68, which bounds the speeds
+        itself: up to 1.05 rated, barred ranges below) or ``"operating"``.
     """
 
     element: str
@@ -212,6 +215,7 @@ class IacsM68Limit:
     diameter: float | None = None
     range: tuple | None = None
     feature: str | None = None
+    speeds: str = "sweep"
     type: ClassVar[str] = "iacs_m68"
 
     def check(self, response, train) -> list:

@@ -139,6 +139,9 @@ class CouplingLimit:
         S_t >= 1 dividing T_KW (default 1).
     range : (float, float), optional
         Speeds of the reference shaft (rad/s) assessed.
+    speeds : str, optional
+        Without ``range``: ``"operating"`` (default) judges the model's ``[operating]
+        range`` (else the whole sweep); ``"sweep"``: every speed analysed.
     """
 
     element: str
@@ -148,6 +151,7 @@ class CouplingLimit:
     frequency_factor: bool = False
     temperature_factor: float = 1.0
     range: tuple | None = None
+    speeds: str = "operating"
     type: ClassVar[str] = "coupling"
 
     def check(self, response, train) -> list:

@@ -208,6 +208,9 @@ class GoodmanLimit:
         modulus at each speed.
     range : (float, float), optional
         Speeds of the reference shaft (rad/s) where the limit applies.
+    speeds : str, optional
+        Without ``range``: ``"operating"`` (default) judges the model's ``[operating]
+        range`` (else the whole sweep); ``"sweep"``: every speed analysed.
     """
 
     element: str
@@ -220,6 +223,7 @@ class GoodmanLimit:
     safety_factor: float = 1.0
     mean_stress: float | None = None
     range: tuple | None = None
+    speeds: str = "operating"
     type: ClassVar[str] = "uts_goodman"
 
     def factors(self, diameter: float | None) -> dict:

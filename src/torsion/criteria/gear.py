@@ -86,6 +86,9 @@ class GearLimit:
         it has one (``gear_mean_torque``).
     range : (float, float), optional
         Speeds of the reference shaft (rad/s) assessed.
+    speeds : str, optional
+        Without ``range``: ``"operating"`` (default) judges the model's ``[operating]
+        range`` (else the whole sweep); ``"sweep"``: every speed analysed.
     """
 
     gear: str
@@ -93,6 +96,7 @@ class GearLimit:
     fraction: float = 0.35
     transmitted_torque: float | None = None
     range: tuple | None = None
+    speeds: str = "operating"
     type: ClassVar[str] = "gear"
 
     def check(self, response, train) -> list:

@@ -105,6 +105,9 @@ class StressLimit:
         Speeds of the reference shaft (rad/s) where the limit applies.
     label : str, optional
         Name of the rule, shown in the verdict table (e.g. ``"DEMA"``).
+    speeds : str, optional
+        Without ``range``: ``"operating"`` (default) judges the model's ``[operating]
+        range`` (else the whole sweep); ``"sweep"``: every speed analysed.
     """
 
     element: str
@@ -113,6 +116,7 @@ class StressLimit:
     nominal: bool = False
     range: tuple | None = None
     label: str = ""
+    speeds: str = "operating"
     type: ClassVar[str] = "stress"
 
     def check(self, response, train) -> list:

@@ -10,13 +10,15 @@ are checked against the train.
 from __future__ import annotations
 
 import difflib
+from dataclasses import replace
 
 from ..criteria import CK_FACTORS, CRITERIA, DEMA_COMBINED, DEMA_PER_ORDER
-from ..criteria.angle import AngleLimit
+from ..criteria.angle import PARTS, AngleLimit, TwistLimit
 from ..criteria.classification import IacsM68Limit
 from ..criteria.coupling import CouplingLimit
 from ..criteria.endurance import SURFACE_FINISH, GoodmanLimit
 from ..criteria.gear import GearLimit
+from ..criteria.heat import HeatLimit
 from ..criteria.stress import StressLimit
 from ..model.train import Train
 from .tables import Table
@@ -43,8 +45,16 @@ def read_limits(tables: list[Table], train: Train) -> tuple:
 def _read_one(t: Table, train: Train):
     kind = t.string("type", choices=list(CRITERIA))
     lim = _READERS[kind](t, train)
+    speeds = t.string("speeds", None, choices=list(SPEEDS))
+    if speeds is not None:
+        lim = replace(lim, speeds=speeds)
     t.finish()
     return lim
+
+
+#: Values of the ``speeds`` key: the speeds a limit without ``range`` is judged over.
+SPEEDS = {"operating": "the [operating] range (the whole sweep if it has none)",
+          "sweep": "every speed analysed"}
 
 
 def _name(t: Table, key: str, names, what: str) -> str:
@@ -87,7 +97,53 @@ def _angle(t, train):
     at = _name(t, "at", train.station_names, "station")
     return AngleLimit(at, t.quantity("max", "angle", positive=True),
                       basis=t.string("basis", "order", choices=["order", "combined"]),
+                      range=_range(t), part=t.string("part", "absolute", choices=list(PARTS)))
+
+
+def _twist(t, train):
+    names = train.station_names
+    has_between = t.has("between")
+    has_ends = [t.has("from"), t.has("to")]
+    if has_between and any(has_ends):
+        raise t.error("give either 'between' or 'from' and 'to', not both", "between")
+    if has_between:
+        pair = t.raw("between")
+        if (not isinstance(pair, list) or len(pair) != 2
+                or not all(isinstance(x, str) for x in pair)):
+            raise t.error(f"expected two station names [\"A\", \"B\"], got {pair!r}",
+                          "between")
+        for x in pair:
+            if x not in names:
+                hint = difflib.get_close_matches(x, list(names), n=1, cutoff=0.5)
+                more = f" (did you mean {hint[0]!r}?)" if hint else ""
+                raise t.error(f"no station called {x!r}{more}; stations: "
+                              f"{', '.join(names)}", "between")
+        a, b = pair
+    elif all(has_ends):
+        a, b = _name(t, "from", names, "station"), _name(t, "to", names, "station")
+    else:
+        raise t.error("give the two stations: between = [\"A\", \"B\"] (or 'from' and "
+                      "'to')", "between" if not any(has_ends) else
+                      ("to" if has_ends[0] else "from"))
+    if a == b:
+        raise t.error(f"a twist needs two different stations, got {a!r} twice", "between")
+    return TwistLimit((a, b), t.quantity("max", "angle", positive=True),
+                      basis=t.string("basis", "order", choices=["order", "combined"]),
                       range=_range(t))
+
+
+def _heat(t, train):
+    has_el, has_at = t.has("element"), t.has("at")
+    if has_el == has_at:
+        raise t.error("give exactly one of 'element' (a [[shaft]], flexible [[gear]] or "
+                      "[[damper]] element) and 'at' (a station with damping)",
+                      "element" if not has_el else "at")
+    mx = t.quantity("max", "power", positive=True)
+    if has_el:
+        names = ([sh.name for sh in train.shafts]
+                 + [g.name for g in train.gears if not g.rigid])
+        return HeatLimit(mx, element=_name(t, "element", names, "element"), range=_range(t))
+    return HeatLimit(mx, at=_name(t, "at", train.station_names, "station"), range=_range(t))
 
 
 def _stress(t, train):
@@ -192,7 +248,8 @@ def _gear(t, train):
 
 
 _READERS = {"angle": _angle, "stress": _stress, "dema": _dema, "uts_goodman": _goodman,
-            "iacs_m68": _m68, "coupling": _coupling, "gear": _gear}
+            "iacs_m68": _m68, "coupling": _coupling, "gear": _gear, "twist": _twist,
+            "heat": _heat}
 
 
 # ---------------------------------------------------------------------------- saving
@@ -212,7 +269,12 @@ def limits_to_tables(limits) -> list[dict]:
     for lim in limits:
         d: dict = {"type": lim.type}
         if isinstance(lim, AngleLimit):
-            d.update(at=lim.at, max=lim.max, basis=lim.basis)
+            d.update(at=lim.at, max=lim.max, basis=lim.basis,
+                     part=None if lim.part == "absolute" else lim.part)
+        elif isinstance(lim, TwistLimit):
+            d.update(between=list(lim.between), max=lim.max, basis=lim.basis)
+        elif isinstance(lim, HeatLimit):
+            d.update(element=lim.element, at=lim.at, max=lim.max)
         elif isinstance(lim, StressLimit):
             d.update(element=lim.element, per_order=lim.per_order, combined=lim.combined,
                      nominal=lim.nominal, label=lim.label or None)
@@ -236,5 +298,8 @@ def limits_to_tables(limits) -> list[dict]:
             raise TypeError(f"cannot write a limit of type {type(lim).__name__}")
         if lim.range is not None:
             d["range"] = [float(lim.range[0]), float(lim.range[1])]
+        default = type(lim).__dataclass_fields__["speeds"].default
+        if getattr(lim, "speeds", default) != default:
+            d["speeds"] = lim.speeds
         out.append({k: v for k, v in d.items() if v is not None})
     return out

@@ -28,6 +28,9 @@ th{background:#e8eef5}td.l,th.l{text-align:left}
 img{max-width:100%;border:1px solid #ddd;margin:.4em 0}
 .note{color:#555;font-size:.9em}
 td.pass{background:#e3f4e3}td.fail{background:#fbe0e0}tr.failrow td{border-color:#d99}
+.verdict-banner{font-size:1.5em;padding:.4em .7em;border-radius:4px;display:inline-block}
+p.verdict-banner.pass{background:#e3f4e3;border:2px solid #070}
+p.verdict-banner.fail{background:#fbe0e0;border:2px solid #b00}
 """
 
 
@@ -144,8 +147,14 @@ def model_sections(model: Model) -> list[Section]:
     ]
 
 
-def build_report(model: Model, extra: list[Section] | None = None, response=None) -> str:
+def build_report(model: Model, extra: list[Section] | None = None, response=None,
+                 speeds: str | None = None) -> str:
     """Build the HTML report of a model.
+
+    The report opens with the overall verdict (PASS/FAIL, n of m checks, the worst
+    items) and the verdict table of every check (Campbell separation margins and every
+    ``[[limit]]``), then the model, its modes, excitation, Campbell diagram, forced
+    response and the plots of each check.
 
     Parameters
     ----------
@@ -156,20 +165,41 @@ def build_report(model: Model, extra: list[Section] | None = None, response=None
     response : ResponseResult, optional
         Forced response to report and assess (default: computed from the model's
         excitation and operating speeds, when it has them).
+    speeds : str, optional
+        ``"sweep"``: limits without a ``range`` are judged over the whole sweep (and
+        speeds below the operating range set the plots' scales); default: the
+        ``[operating] range``.
 
     Returns
     -------
     str
         A complete, self-contained HTML document.
     """
-    from .analysis import analysis_sections, campbell_placeholder
+    from .analysis import (
+        analysis_sections,
+        assessed,
+        campbell_placeholder,
+        forced_response,
+        overall_section,
+    )
     from .excitation_sections import excitation_sections
 
+    all_speeds = speeds == "sweep"
     excitation = excitation_sections(model)
     if not any(s.id == "campbell" for s in excitation):
         excitation.append(campbell_placeholder(model))
-    sections = (model_sections(model) + excitation + analysis_sections(model, response)
-                + list(extra or []))
+    why = ""
+    if response is None:
+        response, why = forced_response(model)
+    verdicts = assessed(model, response, all_speeds)
+    analysis = analysis_sections(model, response, verdicts, all_speeds)
+    if response is None and why:
+        analysis[0] = Section(analysis[0].id, analysis[0].title,
+                              f'<p class="note">{html.escape(why)}</p>')
+    table = [s for s in analysis if s.id == "verdicts"]
+    rest = [s for s in analysis if s.id != "verdicts"]
+    sections = ([overall_section(model, verdicts, response)] + table + model_sections(model)
+                + excitation + rest + list(extra or []))
     toc = "".join(f'<li><a href="#{s.id}">{html.escape(s.title)}</a></li>' for s in sections)
     body = "".join(f'<h2 id="{s.id}">{html.escape(s.title)}</h2>\n{s.body}\n'
                    for s in sections)
@@ -182,7 +212,7 @@ def build_report(model: Model, extra: list[Section] | None = None, response=None
             f"marked.</p><ol>{toc}</ol>{body}</body></html>")
 
 
-def write_report(model: Model, path: str | Path) -> Path:
+def write_report(model: Model, path: str | Path, speeds: str | None = None) -> Path:
     """Write the HTML report to ``path``; returns the path.
 
     Parameters
@@ -191,11 +221,13 @@ def write_report(model: Model, path: str | Path) -> Path:
         The model.
     path : str or pathlib.Path
         Output file (``.html``).
+    speeds : str, optional
+        ``"sweep"`` to judge limits over the whole sweep (see :func:`build_report`).
 
     Returns
     -------
     pathlib.Path
     """
     p = Path(path)
-    p.write_text(build_report(model), encoding="utf-8")
+    p.write_text(build_report(model, speeds=speeds), encoding="utf-8")
     return p
