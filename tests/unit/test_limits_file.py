@@ -170,3 +170,82 @@ def test_limit_must_be_array_of_tables(tmp_path, capsys):
     p.write_text(BASE + '\n[limit]\ntype = "angle"\n', encoding="utf-8")
     assert main(["modes", str(p)]) == 2
     assert "[[limit]]" in capsys.readouterr().err
+
+
+NEW = BASE + """
+[[limit]]
+type = "twist"
+between = ["crank1", "wheel"]
+max = "0.2 deg"
+[[limit]]
+type = "twist"
+from = "gen"
+to = "pinion"
+max = "0.05 deg"
+basis = "combined"
+speeds = "sweep"
+[[limit]]
+type = "angle"
+at = "crank1"
+max = "0.1 deg"
+part = "vibratory"
+[[limit]]
+type = "heat"
+element = "nosec"
+max = "1.5 kW"
+[[limit]]
+type = "heat"
+at = "gen"
+max = "200 W"
+range = ["600 rpm", "1800 rpm"]
+[[limit]]
+type = "iacs_m68"
+element = "s1"
+sigma_b = "600 N/mm^2"
+ck = 0.45
+rated_speed = "1500 rpm"
+speeds = "operating"
+"""
+
+
+def test_twist_heat_part_speeds_read_and_round_trip():
+    import math
+
+    m = loads(NEW)
+    tw, tw2, ang, heat, sheat, m68 = m.limits
+    assert tw.type == "twist" and tw.between == ("crank1", "wheel")
+    assert tw.max == pytest.approx(math.radians(0.2)) and tw.speeds == "operating"
+    assert tw2.between == ("gen", "pinion") and tw2.basis == "combined"
+    assert tw2.speeds == "sweep"
+    assert ang.part == "vibratory" and ang.speeds == "operating"
+    assert heat.element == "nosec" and heat.max == 1500.0 and heat.at is None
+    assert sheat.at == "gen" and sheat.max == 200.0
+    # UR M68 bounds its own speeds: the whole sweep unless told otherwise
+    assert loads(GOOD).limits[5].speeds == "sweep" and m68.speeds == "operating"
+    again = loads(dumps(m))
+    assert again == m and again.limits == m.limits
+
+
+BAD_NEW = [
+    ('type = "twist"\nmax = "0.1 deg"', "'between'", "give the two stations"),
+    ('type = "twist"\nbetween = ["crank1"]\nmax = "0.1 deg"', "'between'", "two station"),
+    ('type = "twist"\nbetween = ["crank1", "gem"]\nmax = "0.1 deg"', "'between'",
+     "did you mean 'gen'"),
+    ('type = "twist"\nbetween = ["gen", "gen"]\nmax = "0.1 deg"', "'between'", "different"),
+    ('type = "twist"\nfrom = "gen"\nmax = "0.1 deg"', "'to'", "give the two stations"),
+    ('type = "twist"\nbetween = ["crank1", "gen"]\nfrom = "gen"\nmax = "0.1 deg"',
+     "'between'", "not both"),
+    ('type = "angle"\nat = "crank1"\nmax = "0.1 deg"\npart = "rolling"', "'part'",
+     "vibratory"),
+    ('type = "angle"\nat = "crank1"\nmax = "0.1 deg"\nspeeds = "all"', "'speeds'",
+     "sweep"),
+    ('type = "heat"\nmax = "1 kW"', "'element'", "exactly one"),
+    ('type = "heat"\nelement = "s1"\nat = "gen"\nmax = "1 kW"', "'at'", "exactly one"),
+    ('type = "heat"\nelement = "s9"\nmax = "1 kW"', "'element'", "no element"),
+    ('type = "heat"\nelement = "s1"\nmax = "1 kN*m"', "'max'", "power"),
+]
+
+
+@pytest.mark.parametrize("body,key,text", BAD_NEW, ids=[b[1] + ":" + b[2] for b in BAD_NEW])
+def test_bad_new_limit_exit_2_one_line(tmp_path, capsys, body, key, text):
+    test_bad_limit_exit_2_one_line(tmp_path, capsys, body, key, text)
