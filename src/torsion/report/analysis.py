@@ -288,7 +288,7 @@ def overall_section(model: Model, verdicts, response=None) -> Section:
     kinds = _check_counts(verdicts)
     worst = verdicts.worst(5)
     label = "Worst items" if n else "Closest to their limits"
-    body = (head + _note("Checks: " + ", ".join(f"{c} {k}" for k, c in kinds.items())
+    body = (head + _note("Checks: " + ", ".join(f"{k} {c}" for k, c in kinds.items())
                          + ". Speeds below the operating range are not judged unless a "
                          "limit asks (docs/criteria.md).")
             + f"<h3>{label}</h3>" + verdict_table_html(type(verdicts)(verdicts.model,
