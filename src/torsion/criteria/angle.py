@@ -36,7 +36,7 @@ import numpy as np
 
 from ..errors import AnalysisError
 from ._common import index_of, per_order_verdict, rpm_window, synthesis_amplitude, window_extra
-from .base import speed_mask, verdict_from_curve
+from .base import Series, speed_mask, verdict_from_curve
 
 #: Seed 001: 0.1 deg at the crank front end, per order.
 CRANK_FRONT_END = float(np.deg2rad(0.1))
@@ -314,11 +314,19 @@ class AngleLimit:
         v = _angle_rows(self.at, what, "rad", response, curves, self.part, self.basis,
                         self.max, window)
         v.extras["part"] = self.part
-        if self.part == "absolute" and rolling is not None:
-            w = _angle_rows(self.at, "vibratory angle", "rad", response, curves, "vibratory",
-                            self.basis, self.max, window)
-            v.extras["vibratory_worst"] = w.worst if w.speed_rpm is not None else None
-            v.extras["vibratory_speed_rpm"] = w.speed_rpm
+        if rolling is not None:
+            other = "vibratory" if self.part == "absolute" else "absolute"
+            w = _angle_rows(self.at, other, "rad", response, curves, other, self.basis,
+                            self.max, window)
+            if self.part == "absolute":
+                v.extras["vibratory_worst"] = w.worst if w.speed_rpm is not None else None
+                v.extras["vibratory_speed_rpm"] = w.speed_rpm
+            # the other part drawn for comparison (no limit line: it is not judged)
+            s0 = w.series[0]
+            label = ("vibratory part (not judged)" if other == "vibratory" else
+                     "absolute, rolling included (not judged)")
+            v = replace(v, series=v.series + (Series(label, s0.speeds_rpm, s0.value,
+                                                     np.full(len(s0.value), np.nan)),))
         v.extras.update(window_extra(window))
         return [v]
 
