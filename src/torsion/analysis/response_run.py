@@ -153,8 +153,7 @@ def response_text(result: ResponseResult, from_rpm: float | None = None,
                 f", from {from_rpm:g} rpm (the operating range; the "
                 f"{int((~counted).sum())} speeds below it are not counted, "
                 "--all-speeds counts them)") + ":",
-             f"{'station':<20}{'angle deg':>12}{'at rpm':>10}"
-             + (f"{'vibratory deg':>15}{'at rpm':>10}" if train is not None else "")]
+             f"{'station':<20}{'angle deg':>12}{'at rpm':>10}"]
 
     def worst(a):
         a = np.where(np.isfinite(a) & counted, a, -np.inf)
@@ -166,7 +165,12 @@ def response_text(result: ResponseResult, from_rpm: float | None = None,
     if train is not None:
         from ..criteria.angle import angle_parts, synthesised_angles
 
-        vib = synthesised_angles(result, angle_parts(result, train)[1])
+        try:
+            vib = synthesised_angles(result, angle_parts(result, train)[1])
+        except AnalysisError:  # a response without every station: no split
+            vib = None
+    if vib is not None:
+        lines[-1] += f"{'vibratory deg':>15}{'at rpm':>10}"
     for j, n in enumerate(result.stations):
         v, at = worst(ang[:, j])
         line = f"{n:<20}{np.degrees(v):>12.4g}{at:>10.5g}"

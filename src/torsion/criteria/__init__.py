@@ -130,6 +130,8 @@ def judged_limit(lim, operating_range, speeds: str | None = None):
     mode = speeds or getattr(lim, "speeds", "operating")
     if getattr(lim, "range", None) is not None or mode == "sweep" or operating_range is None:
         return lim
+    if "range" not in getattr(lim, "__dataclass_fields__", {}):
+        return lim  # a criterion of your own without a speed window
     return replace(lim, range=tuple(operating_range))
 
 
