@@ -44,6 +44,72 @@ KINDS: dict[str, tuple[str, str]] = {
 # Kinds that are angular rates: a cycle-based unit needs the factor 2*pi.
 _RATE_KINDS = {"speed", "frequency"}
 
+#: Power of the radian in the SI unit of each kind (absent: 0).  pint treats the radian
+#: as dimensionless, so ``"8 N*m"`` would convert to N*m/rad without complaint; the
+#: power of ``radian`` in the base units is checked against this instead.  A rate
+#: kind also takes a cycle unit (power 0: ``Hz``, ``1/s``).
+ANGLE_POWER: dict[str, int] = {"stiffness": -1, "damping": -1, "speed": 1,
+                               "frequency": 1, "angle": 1}
+
+#: Longest quantity string read (characters).  pint's parser takes time quadratic in
+#: the length of an unknown unit name, and no real quantity comes near this.
+MAX_QUANTITY_LENGTH = 200
+
+
+def short(value, limit: int = 60) -> str:
+    """``repr(value)`` cut to at most ``limit`` characters, for error messages.
+
+    Parameters
+    ----------
+    value : object
+        What to show.
+    limit : int, optional
+        Longest result; a longer repr ends in ``...``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> short("x" * 100, 12)
+    "'xxxxxxxx..."
+    >>> short([1, 2])
+    '[1, 2]'
+    """
+    text = repr(value)
+    return text if len(text) <= limit else text[:max(limit - 3, 1)] + "..."
+
+
+def si_text(value: float, kind: str) -> str:
+    """A float in SI as a quantity string that reads back exactly, e.g. ``'314.0 rad/s'``.
+
+    Parameters
+    ----------
+    value : float
+        The value in the SI unit of ``kind``.
+    kind : str
+        A key of :data:`KINDS`.
+
+    Returns
+    -------
+    str
+        For writing model files where a bare number is refused (speeds, frequencies).
+
+    Examples
+    --------
+    >>> si_text(314.0, "speed")
+    '314.0 rad/s'
+    """
+    return f"{float(value)!r} {KINDS[kind][0]}".strip()
+
+
+def _angle_power(unit) -> int:
+    """Power of the radian in ``unit``'s base units (``rpm`` 1, ``N*m/rad`` -1)."""
+    ureg = registry()
+    base = ureg.Quantity(1.0, unit).to_base_units().units
+    return int(round(base._units.get("radian", 0)))
+
 
 def _has_angle(unit) -> bool:
     """True if ``unit`` contains an angle (rad, deg, rev, rpm, rps ...).
@@ -72,7 +138,7 @@ def _describe(kind: str) -> str:
     return f"{text} ({unit})" if unit else text
 
 
-def to_si(value, kind: str, where: str = "value") -> float:
+def to_si(value, kind: str, where: str = "value", *, bare: bool = True) -> float:
     """Convert a number or a quantity string to a float in SI.
 
     Parameters
@@ -85,6 +151,10 @@ def to_si(value, kind: str, where: str = "value") -> float:
         dimension and the SI unit of the result.
     where : str, optional
         Where the value came from, for the error message.
+    bare : bool, optional
+        Accept a number without a unit (taken to be SI).  With ``bare=False`` a number
+        other than 0 is refused with a hint to write the unit (the model-file readers
+        do this for speeds and frequencies, where a bare number is a trap).
 
     Returns
     -------
@@ -94,13 +164,15 @@ def to_si(value, kind: str, where: str = "value") -> float:
     Raises
     ------
     UnitError
-        If the value cannot be parsed, has the wrong dimension, or is not finite.
+        If the value cannot be parsed, has the wrong dimension (including the power of
+        the radian: ``"8 N*m"`` is not a stiffness), is longer than
+        :data:`MAX_QUANTITY_LENGTH` characters, or is not finite.
 
     Notes
     -----
     For ``kind`` ``"speed"`` or ``"frequency"`` a unit without an angle (``Hz``,
     ``1/s``) counts cycles: ``"50 Hz"`` gives ``2*pi*50 rad/s``, ``"3000 rpm"`` gives
-    ``314.16 rad/s``.  A bare number is rad/s.
+    ``314.16 rad/s``.  A bare number is rad/s (when ``bare`` is true).
 
     Examples
     --------
@@ -108,6 +180,11 @@ def to_si(value, kind: str, where: str = "value") -> float:
     157.07963267948966
     >>> to_si("50 Hz", "frequency")
     314.1592653589793
+    >>> to_si("8 N*m", "stiffness")
+    Traceback (most recent call last):
+    ...
+    torsion.errors.UnitError: value: expected a torsional stiffness (N*m/rad), got '8 N*m' \
+which has no angle in it (write e.g. '8 N*m/rad')
     """
     if kind not in KINDS:
         raise ValueError(f"unknown quantity kind {kind!r}")
@@ -115,44 +192,93 @@ def to_si(value, kind: str, where: str = "value") -> float:
         raise UnitError(f"{where}: expected {_describe(kind)}, got the boolean {value!r}")
     if isinstance(value, int | float):
         x = float(value)
+        unitless = True
     elif isinstance(value, str):
-        x = _parse_string(value, kind, where)
+        x, unitless = _parse_string(value, kind, where)
     else:
         raise UnitError(
             f"{where}: expected {_describe(kind)} as a number or a string with units, "
-            f"got {type(value).__name__} {value!r}"
+            f"got {type(value).__name__} {short(value)}"
         )
     if not math.isfinite(x):
         raise UnitError(f"{where}: expected a finite value for {_describe(kind)}, "
-                        f"got {value!r}")
+                        f"got {short(value)}")
+    if unitless and not bare and x != 0:
+        raise UnitError(f"{where}: {short(value)} has no unit: {_unit_hint(kind, x)}")
     return x
 
 
-def _parse_string(text: str, kind: str, where: str) -> float:
+def _unit_hint(kind: str, x: float) -> str:
+    """The hint for a number given without a unit where one is required."""
+    if kind == "speed":
+        return f"write e.g. '{x:g} rpm' (or '{x:g} rad/s')"
+    if kind == "frequency":
+        return f"write e.g. '{x:g} Hz' (or '{x:g} rad/s', '{x:g} rpm')"
+    unit = KINDS[kind][0]
+    return f"write e.g. '{x:g} {unit}'"
+
+
+@lru_cache(maxsize=4096)
+def _parse_quantity(text: str):
+    """pint's reading of a quantity string (cached: model files repeat their units)."""
+    return registry().Quantity(text)
+
+
+def _parse_string(text: str, kind: str, where: str) -> tuple[float, bool]:
+    """A quantity string in the SI unit of ``kind``, and whether it had no unit."""
     import pint
 
     ureg = registry()
     unit, _ = KINDS[kind]
+    text = text.strip()
+    if len(text) > MAX_QUANTITY_LENGTH:
+        raise UnitError(f"{where}: a quantity string of {len(text)} characters "
+                        f"({short(text, 30)}); at most {MAX_QUANTITY_LENGTH} are read")
     try:
-        q = ureg.Quantity(text.strip())
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
-        raise UnitError(f"{where}: cannot read {text!r} as {_describe(kind)} ({exc})") from None
-    except Exception as exc:  # pint's parser can raise odd things on garbage
-        raise UnitError(f"{where}: cannot read {text!r} as {_describe(kind)} ({exc})") from None
+        q = _parse_quantity(text)
+    except Exception as exc:  # pint's parser raises many types on garbage
+        reason = f" ({str(exc)[:80]})" if str(exc) else ""
+        raise UnitError(f"{where}: cannot read {short(text)} as {_describe(kind)}"
+                        + reason) from None
     if not isinstance(q, pint.Quantity) or q.unitless:  # a bare number inside a string
-        return float(q.magnitude if isinstance(q, pint.Quantity) else q)
-    cycles = kind in _RATE_KINDS and not _has_angle(q.units)
+        try:
+            x = float(q.to("dimensionless").magnitude if isinstance(q, pint.Quantity)
+                      else q)
+        except (TypeError, ValueError, OverflowError):
+            raise UnitError(f"{where}: cannot read {short(text)} as "
+                            f"{_describe(kind)}") from None
+        return x, True
     try:
         target = ureg.Unit(unit) if unit else ureg.dimensionless
         x = float(q.to(target).magnitude)
+        power = _angle_power(q.units)
     except pint.errors.DimensionalityError:
         raise UnitError(
-            f"{where}: expected {_describe(kind)}, got {text!r} "
+            f"{where}: expected {_describe(kind)}, got {short(text)} "
             f"which is {q.dimensionality}"
         ) from None
+    except (TypeError, ValueError, OverflowError, ArithmeticError) as exc:
+        raise UnitError(f"{where}: cannot read {short(text)} as {_describe(kind)} "
+                        f"({short(str(exc), 80)})") from None
+    want = ANGLE_POWER.get(kind, 0)
+    cycles = kind in _RATE_KINDS and power == 0
+    if power != want and not cycles:
+        raise UnitError(f"{where}: expected {_describe(kind)}, got {short(text)} "
+                        + _angle_hint(text, power, want))
     if cycles:
         x *= 2.0 * math.pi
-    return x
+    return x, False
+
+
+def _angle_hint(text: str, power: int, want: int) -> str:
+    """Why the radian's power is wrong, with the spelling that is right."""
+    if want == -1 and power == 0:
+        return f"which has no angle in it (write e.g. '{text}/rad')"
+    if want == 0 and power == -1 and text.endswith("/rad"):
+        return f"which is per radian (write e.g. '{text[:-4]}')"
+    if want == 0:
+        return f"which has an angle (radian^{power}) in it"
+    return f"whose angle is radian^{power}, not radian^{want}"
 
 
 def from_si(value: float, unit: str, kind: str | None = None) -> float:

@@ -31,8 +31,18 @@ CASES = [
                     r"of inertia \(kg\*m\^2\), got '3000 kg' which is \[mass\]"),
     ("unknown_key", r":8: \[\[inertia\]\] #2 'LP', key 'dampng': unknown key \(did you "
                     r"mean 'damping'\?\)"),
-    ("misspelt_required_key", r":22: \[\[shaft\]\] #2 'LP-GEN', key 'stiffness': is "
-                              r"missing \(is 'stifness' a misspelling of it\?\)"),
+    ("misspelt_required_key", r":22: \[\[shaft\]\] #2 'LP-GEN', key 'stifness': unknown "
+                              r"key \(did you mean 'stiffness'\?\)"),
+    ("misspelt_stiffness_with_diameter", r":22: \[\[shaft\]\] #2 'LP-GEN', key "
+                                         r"'stifness': unknown key \(did you mean "
+                                         r"'stiffness'\?\)"),
+    ("misspelt_tkw", r":30: \[\[limit\]\] #1, key 'tkv': unknown key \(did you mean "
+                     r"'tkw'\?\)"),
+    ("bare_sweep", r":30: \[operating\], key 'sweep': \[800, 6500\] has no unit: write "
+                   r"e.g. \['800 rpm', '6500 rpm'\]"),
+    ("stiffness_as_torque", r":22: \[\[shaft\]\] #2 'LP-GEN', key 'stiffness': expected a "
+                            r"torsional stiffness \(N\*m/rad\), got '8 N\*m' which has no "
+                            r"angle in it \(write e.g. '8 N\*m/rad'\)"),
     ("nan_value", r":22: \[\[shaft\]\] #2 'LP-GEN', key 'stiffness': expected a finite "
                   r"value .* got nan"),
     ("inf_value", r":12: \[\[inertia\]\] #3 'GEN', key 'inertia': expected a finite "

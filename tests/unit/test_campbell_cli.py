@@ -90,7 +90,8 @@ def test_hz_in_operating_is_cycles(tmp_path):
     """'50 Hz' as a speed is 50 rev/s = 3000 rpm, never 50 rad/s."""
     a = torsion.loads(TWO + '[operating]\nsweep = ["0 Hz", "50 Hz"]\norders = [1]\n')
     b = torsion.loads(TWO + '[operating]\nsweep = ["0 rpm", "3000 rpm"]\norders = [1]\n')
-    c = torsion.loads(TWO + '[operating]\nsweep = [0, 314.1592653589793]\norders = [1]\n')
+    c = torsion.loads(TWO + '[operating]\nsweep = ["0 rad/s", "314.1592653589793 rad/s"]\n'
+                            'orders = [1]\n')
     assert a.operating.sweep == pytest.approx(b.operating.sweep)
     assert c.operating.sweep == pytest.approx(b.operating.sweep)
     ra = campbell(a)

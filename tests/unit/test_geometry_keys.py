@@ -108,7 +108,7 @@ BAD = [
     ('[[coupling]]\nname = "C"\nfrom = "A"\nto = "B"\nstiffness = 1e5\n'
      'dynamic_magnifier = 8\n', r"needs 'frequency'"),
     ('[[coupling]]\nname = "C"\nfrom = "A"\nto = "B"\nstiffness = 1e5\n'
-     'dynamic_magnifier = 8\nrelative_damping = 0.8\nfrequency = 100\n', r"give one of"),
+     'dynamic_magnifier = 8\nrelative_damping = 0.8\nfrequency = \"100 rad/s\"\n', r"give one of"),
     ('[[coupling]]\nname = "C"\nfrom = "A"\nto = "B"\nstiffness = 1e5\ntolerance = 120\n',
      r"percentages"),
     ('[[damper]]\nname = "D"\nhousing_inertia = 1\nring_inertia = 2\ndamping = "optimum"\n',
@@ -215,7 +215,7 @@ def test_crank_component():
     'core_length = 0.5\nshaft_diameter = 0.1\nmaterial = "steel"\n[[coupling]]\nname = "C"'
     '\nfrom = "B"\nto = "R.1"\nstiffness = 2e5\n',
     BASE + SHAFT + 'stiffness = 1e6\n[[damper]]\nname = "D"\nmodel = "lumped"\nattach = "B"\n'
-    'housing_inertia = 1\nring_inertia = 2\ndamping = 300\nfrequency = 200\n',
+    'housing_inertia = 1\nring_inertia = 2\ndamping = 300\nfrequency = \"200 rad/s\"\n',
     BASE + SHAFT + 'stiffness = 1e6\n[[damper]]\nname = "D"\nattach = "B"\n'
     'housing_inertia = 1\nring_inertia = 2\ndamping = 300\n',
 ])

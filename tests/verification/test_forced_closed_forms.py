@@ -113,7 +113,7 @@ from = "J"
 to = "ground"
 stiffness = {k}
 dynamic_magnifier = {1 / eta}
-damping_frequency = {wref}
+damping_frequency = "{wref} rad/s"
 """)
     sh = m.train.shafts[0]
     assert sh.damping_law == law

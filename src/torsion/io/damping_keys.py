@@ -22,12 +22,20 @@ from ..assembly.damping import (
     cylinder_damping,
 )
 from ..errors import ModelError, ModelFileError, UnitError
+from ..units import MAX_QUANTITY_LENGTH, _angle_power, short, si_text
 from .tables import Table
 
 _RATIO_LAWS = ("relative_damping", "dynamic_magnifier", "loss_factor")
 _TABLE_DAMPING = {"table_damping": "damping", "table_relative_damping": "relative_damping",
                   "table_dynamic_magnifier": "dynamic_magnifier",
                   "table_loss_factor": "loss_factor"}
+
+#: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
+SHAFT_DAMPING_KEYS = frozenset(("damping", "damping_frequency", "maxwell_stiffness",
+                                "maxwell_damping", "table_frequency", "table_stiffness",
+                                *_RATIO_LAWS, *_TABLE_DAMPING))
+#: The damping keys an ``[[inertia]]`` may hold.
+INERTIA_DAMPING_KEYS = frozenset(("damping", "cylinder_damping", "propeller_damping"))
 
 
 @dataclass(frozen=True)
@@ -292,34 +300,50 @@ def write_station_damping(inertia) -> dict:
     law = getattr(inertia, "damping_law", None)
     if law is None:
         return {}
-    return {"propeller_damping": {"torque": law.torque, "speed": law.speed,
+    return {"propeller_damping": {"torque": law.torque, "speed": si_text(law.speed, "speed"),
                                   "exponent": law.exponent}}
 
 
 def _quantity(value, unit: str, where: str, what: str) -> float:
-    """A number (SI) or a quantity string converted to ``unit`` (no 2 pi business)."""
+    """A number (SI) or a quantity string converted to ``unit`` (no 2 pi business).
+
+    The power of the radian is checked as in :func:`torsion.units.to_si`.
+    """
     if isinstance(value, bool) or not isinstance(value, int | float | str):
-        raise ModelFileError(f"{where}: expected {what}, got {value!r}")
+        raise ModelFileError(f"{where}: expected {what}, got {short(value)}")
     if isinstance(value, int | float):
         x = float(value)
     else:
         import pint
 
-        from ..units import registry
+        from ..units import _parse_quantity
 
+        if len(value.strip()) > MAX_QUANTITY_LENGTH:
+            raise UnitError(f"{where}: a quantity string of {len(value.strip())} characters"
+                            f"; at most {MAX_QUANTITY_LENGTH} are read")
         try:
-            q = registry().Quantity(value.strip())
-            x = float(q.to(unit).magnitude) if isinstance(q, pint.Quantity) else float(q)
+            q = _parse_quantity(value.strip())
+            if isinstance(q, pint.Quantity):
+                x = float(q.to(unit).magnitude)
+                ok = q.unitless or _angle_power(q.units) == _angle_power(unit)
+            else:
+                x, ok = float(q), True
         except Exception as exc:  # pint raises several types on garbage / dimension
-            raise UnitError(f"{where}: cannot read {value!r} as {what} ({exc})") from None
+            raise UnitError(f"{where}: cannot read {short(value)} as {what} "
+                            f"({str(exc)[:80]})") from None
+        if not ok:
+            raise UnitError(f"{where}: expected {what}, got {short(value)} whose angle "
+                            f"(radian) does not match {unit}")
     if not math.isfinite(x):
-        raise ModelFileError(f"{where}: expected a finite value, got {value!r}")
+        raise ModelFileError(f"{where}: expected a finite value, got {short(value)}")
     return x
 
 
 # ------------------------------------------------------------------- [damping] table
 _RAYLEIGH_KEYS = ("alpha", "beta", "ratios", "frequencies")
 _MODAL_KEYS = ("ratio", "ratios")
+#: Every key the ``[damping]`` table may hold.
+DAMPING_TABLE_KEYS = frozenset(("type", *_RAYLEIGH_KEYS, *_MODAL_KEYS))
 
 
 def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDamping | None:
@@ -344,7 +368,8 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
     if isinstance(raw, list):
         raise ModelFileError(f"{source}: 'damping' must be a single table: write "
                              "[damping], not [[damping]]")
-    t = Table(raw, "damping", None, source, (lines.get("damping") or [None])[0])
+    t = Table(raw, "damping", None, source, (lines.get("damping") or [None])[0],
+              keys=DAMPING_TABLE_KEYS)
     kind = t.string("type", choices=("rayleigh", "modal"))
     other = _MODAL_KEYS if kind == "rayleigh" else _RAYLEIGH_KEYS
     mine = _RAYLEIGH_KEYS if kind == "rayleigh" else _MODAL_KEYS
@@ -419,14 +444,14 @@ def write_shaft_damping(shaft) -> dict:
     if law is not None:
         out[law.kind] = law.value
         if law.frequency is not None:
-            out["damping_frequency"] = law.frequency
+            out["damping_frequency"] = si_text(law.frequency, "frequency")
     elif shaft.damping:
         out["damping"] = shaft.damping
     if isinstance(tab, MaxwellElement):
         out["maxwell_stiffness"] = tab.stiffness
         out["maxwell_damping"] = tab.damping
     elif tab is not None:
-        out["table_frequency"] = list(tab.frequency)
+        out["table_frequency"] = [si_text(f, "frequency") for f in tab.frequency]
         if tab.stiffness is not None:
             out["table_stiffness"] = list(tab.stiffness)
         if tab.damping_kind is not None:
@@ -453,7 +478,8 @@ def write_damping(damping) -> dict:
     if isinstance(damping, RayleighDamping):
         if damping.ratios:
             return {"damping": {"type": "rayleigh", "ratios": list(damping.ratios),
-                                "frequencies": list(damping.frequencies)}}
+                                "frequencies": [si_text(f, "frequency")
+                                                for f in damping.frequencies]}}
         return {"damping": {"type": "rayleigh", "alpha": damping.alpha,
                             "beta": damping.beta}}
     d: dict = {"type": "modal"}

@@ -23,6 +23,31 @@ from .tables import Table
 _READERS: dict = {}
 REQUIRED_LIST = object()
 
+#: Every key ``[operating]`` may hold.
+OPERATING_KEYS = frozenset(("sweep", "range", "margin", "points", "orders"))
+_CARD = ("card", "card_angle", "card_pressure", "card_units")
+#: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
+#: these is named before any other error of the table).
+EXCITATION_KEYS = frozenset((
+    "type", "name", "at",
+    # harmonic
+    "order", "amplitude", "phase", "speed_exponent", "reference_speed",
+    # engine
+    "bore", "stroke", "rod", "cycle", "bank", "bank_angle", "firing_order",
+    "firing_angles", "crank_angles", "compression_ratio", "crankcase_pressure",
+    "max_order", "misfire", "pin_offset", "pressure_scale", "reciprocating_mass",
+    "synthetic", "tangential_effort", "timing_offset", *_CARD,
+    # propeller, ripple, vfd, cardan, motor start-up, short circuit
+    "blades", "exponent", "fractions", "phases", "rated_power", "rated_speed",
+    "rated_torque", "amplitudes", "orders", "line_frequency", "pole_pairs",
+    "pulse_number", "slip", "angle", "driven_inertia", "torque", "average", "pulsating",
+    "armature_time_constant", "base_torque", "kind", "rated_apparent_power", "start",
+    "voltage", "x_subtransient",
+    # compressor
+    "action", "clearance_crank", "clearance_head", "discharge_pressure", "piston_rod",
+    "pressure", "suction_pressure", "throw", "unloaded", "crank_angle",
+))
+
 
 def reader(type_name: str):
     """Decorator: register the model-file reader of an excitation type.
@@ -65,7 +90,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     raw = data["operating"]
     if not isinstance(raw, dict):
         raise ModelFileError(f"{source}: 'operating' must be a table [operating]")
-    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0])
+    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0],
+              keys=OPERATING_KEYS)
     sweep = t.quantity_list("sweep", "speed", length=2)
     rng = t.quantity_list("range", "speed", None, length=2)
     margin = t.number("margin", DEFAULT_MARGIN, minimum=0.0)
@@ -120,7 +146,8 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
     for i, item in enumerate(v):
-        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None)
+        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
+                  keys=EXCITATION_KEYS)
         kind = t.string("type")
         fn = _READERS.get(kind)
         if fn is None:

@@ -35,6 +35,30 @@ _GEOMETRY_KEYS = ("length", "sections", "end_diameter", "end_inner_diameter", "m
                   "shear_modulus", "density", "elements", "own_inertia", "hub_length_from",
                   "hub_length_to")
 
+#: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
+SHAFT_GEOMETRY_KEYS = frozenset((*_GEOMETRY_KEYS, "diameter", "inner_diameter"))
+#: The geometry keys an ``[[inertia]]`` may hold.
+INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
+_MATERIAL_KEYS = ("material", "shear_modulus", "density")
+#: Every key each component table may hold (for naming unknown keys first).
+COMPONENT_KEYS: dict[str, frozenset] = {
+    "crank": frozenset((
+        "name", "throws", *_MATERIAL_KEYS, "radius", "stroke", "journal_diameter",
+        "journal_length", "pin_diameter", "pin_length", "web_thickness", "web_width",
+        "journal_bore", "pin_bore", "formula", "throw_inertia", "throw_geometry",
+        "rod_mass", "reciprocating_mass", "rod_rotating_fraction", "rod_rotating_mass",
+        "front", "rear", "front_stub", "rear_stub", "throw_damping", "source")),
+    "coupling": frozenset((
+        "name", "from", "to", "stiffness", "tolerance", "use", "relative_damping",
+        "dynamic_magnifier", "damping", "frequency", "scf", "source")),
+    "damper": frozenset((
+        "name", "model", "housing_inertia", "ring_inertia", "damping", "frequency",
+        "stiffness", "attach", "source")),
+    "rotor": frozenset((
+        "name", *_MATERIAL_KEYS, "inertia", "masses", "core_length", "shaft_diameter", "inner_diameter",
+        "stiffening", "equivalent_diameter", "source")),
+}
+
 
 class SubTable(Table):
     """A table nested in another (``sections = [...]``), located through its parent.
@@ -69,6 +93,15 @@ class SubTable(Table):
         """
         inner = self._key + (f".{key}" if key is not None else "")
         return self._parent.where(inner)
+
+    def unknown_key_error(self) -> ModelFileError | None:
+        """The parent table's unknown-key error, if it has one (it is named first).
+
+        Returns
+        -------
+        ModelFileError or None
+        """
+        return self._parent.unknown_key_error()
 
 
 def _bool(t: Table, key: str, default: bool) -> bool:

@@ -19,6 +19,7 @@ from ..criteria.endurance import SURFACE_FINISH, GoodmanLimit
 from ..criteria.gear import GearLimit
 from ..criteria.stress import StressLimit
 from ..model.train import Train
+from ..units import si_text
 from .tables import Table
 
 
@@ -224,7 +225,7 @@ def limits_to_tables(limits) -> list[dict]:
         elif isinstance(lim, IacsM68Limit):
             d.update(element=lim.element, sigma_b=lim.sigma_b,
                      ck=lim.feature if lim.feature else lim.ck,
-                     rated_speed=lim.rated_speed, diameter=lim.diameter)
+                     rated_speed=si_text(lim.rated_speed, "speed"), diameter=lim.diameter)
         elif isinstance(lim, CouplingLimit):
             d.update(element=lim.element, tkw=lim.tkw, pkw=lim.pkw, tkmax=lim.tkmax,
                      frequency_factor=lim.frequency_factor,
@@ -235,6 +236,6 @@ def limits_to_tables(limits) -> list[dict]:
         else:
             raise TypeError(f"cannot write a limit of type {type(lim).__name__}")
         if lim.range is not None:
-            d["range"] = [float(lim.range[0]), float(lim.range[1])]
+            d["range"] = [si_text(lim.range[0], "speed"), si_text(lim.range[1], "speed")]
         out.append({k: v for k, v in d.items() if v is not None})
     return out

@@ -17,6 +17,8 @@ from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
 from .damping_keys import (
+    INERTIA_DAMPING_KEYS,
+    SHAFT_DAMPING_KEYS,
     read_damping,
     shaft_damping,
     station_damping,
@@ -25,7 +27,12 @@ from .damping_keys import (
     write_shaft_damping,
     write_station_damping,
 )
-from .geometry_keys import COMPONENT_TABLES
+from .geometry_keys import (
+    COMPONENT_KEYS,
+    COMPONENT_TABLES,
+    INERTIA_GEOMETRY_KEYS,
+    SHAFT_GEOMETRY_KEYS,
+)
 from .tables import Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -40,6 +47,26 @@ TOP_LEVEL = {
     "limit": "acceptance criteria (docs/model-format-limits.md)",
 }
 TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]]
+
+#: Every key each table may hold, over all its variants: a key outside these is named
+#: before any other error of its table (:class:`~torsion.io.tables.Table`).
+TABLE_KEYS: dict[str, frozenset] = {
+    "model": frozenset(("name", "description", "reference", "format_version")),
+    "inertia": frozenset(("name", "inertia", "source", *INERTIA_DAMPING_KEYS,
+                          *INERTIA_GEOMETRY_KEYS)),
+    "shaft": frozenset(("name", "from", "to", "stiffness", "diameter", "inner_diameter",
+                        "scf", "source", *SHAFT_DAMPING_KEYS, *SHAFT_GEOMETRY_KEYS)),
+    "gear": frozenset(("name", "from", "to", "ratio", "mesh_stiffness",
+                       "mesh_stiffness_linear", "mesh_damping", "base_radius", "source")),
+    **COMPONENT_KEYS,
+    # [[limit]], over all the types of torsion.io.limits_file (keep in step with it)
+    "limit": frozenset((
+        "type", "element", "at", "range", "label", "max", "basis", "per_order",
+        "combined", "nominal", "uts", "finish", "surface_factor", "size_factor",
+        "reliability", "misc_factor", "safety_factor", "mean_stress", "sigma_b", "ck",
+        "rated_speed", "diameter", "tkw", "pkw", "tkmax", "frequency_factor",
+        "temperature_factor", "gear", "rated_torque", "fraction", "transmitted_torque")),
+}
 
 
 def bundled_examples() -> list[str]:
@@ -160,7 +187,8 @@ def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
                              f"[[{key}]], not [{key}]")
     if not isinstance(v, list):
         raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
-    return [Table(item, key, i, source, at[i] if i < len(at) else None)
+    return [Table(item, key, i, source, at[i] if i < len(at) else None,
+                  keys=TABLE_KEYS.get(key))
             for i, item in enumerate(v)]
 
 
@@ -176,7 +204,8 @@ def _build(data: dict, source: str, lines) -> Model:
     mt = data.get("model", {})
     if not isinstance(mt, dict):
         raise ModelFileError(f"{source}: 'model' must be a table [model]")
-    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0])
+    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0],
+                 keys=TABLE_KEYS["model"])
     version = meta.number("format_version", FORMAT_VERSION, integer=True)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "

@@ -5,6 +5,12 @@ together with where it sits in the file.  Each accessor converts and checks one 
 and remembers it was read; :meth:`Table.finish` then refuses any key nobody read, with
 the closest valid key as a suggestion.  Every message names the file, the line of the
 table header, the table, the part's name and the key.
+
+A table made with ``keys`` (every key it may hold, over all its variants) names an
+unknown key *first*: whatever error reading it meets, a key outside ``keys`` is
+reported instead, with a did-you-mean, so that a misspelt ``stifness`` is not
+reported as a missing ``material``.  Values echoed in messages are cut short
+(:func:`torsion.units.short`).
 """
 
 from __future__ import annotations
@@ -14,9 +20,35 @@ import math
 import re
 
 from ..errors import ModelFileError, UnitError
-from ..units import to_si
+from ..units import _RATE_KINDS, short, to_si
 
 REQUIRED = object()
+
+#: Longest list of valid keys spelt out in an unknown-key message (characters).
+_LIST_LIMIT = 110
+
+
+def unknown_key_message(key, valid) -> str:
+    """``unknown key (did you mean 'x'?); valid keys here: ...`` (the list cut short).
+
+    Parameters
+    ----------
+    key : str
+        The unknown key.
+    valid : iterable of str
+        The keys that are valid where it stands.
+
+    Returns
+    -------
+    str
+    """
+    valid = sorted(valid)
+    hint = difflib.get_close_matches(str(key), valid, n=1)
+    more = f" (did you mean {hint[0]!r}?)" if hint else ""
+    listed = ", ".join(valid)
+    if len(listed) > _LIST_LIMIT:
+        listed = listed[:_LIST_LIMIT].rsplit(", ", 1)[0] + ", ..."
+    return f"unknown key{more}; valid keys here: {listed}"
 
 
 def header_lines(text: str) -> dict[str, list[int]]:
@@ -55,10 +87,13 @@ class Table:
         File name for messages.
     line : int or None
         Line of the table header.
+    keys : iterable of str, optional
+        Every key the table may hold (all its variants).  Given, an unknown key is
+        reported before any other error of the table.
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
-                 file: str = "<model>", line: int | None = None):
+                 file: str = "<model>", line: int | None = None, keys=None):
         if not isinstance(data, dict):
             loc = f"{file}: " + (f"[[{section}]] #{index + 1}" if index is not None
                                  else f"[{section}]")
@@ -69,6 +104,7 @@ class Table:
         self.file = file
         self.line = line
         self._used: set[str] = set()
+        self.keys = None if keys is None else frozenset(keys)
 
     # ------------------------------------------------------------- location
     @property
@@ -76,6 +112,22 @@ class Table:
         """The table's ``name`` value, if it has a string one."""
         n = self.data.get("name")
         return n if isinstance(n, str) else None
+
+    def unknown_key_error(self) -> ModelFileError | None:
+        """The error for the first key outside :attr:`keys`, or None.
+
+        Returns
+        -------
+        ModelFileError or None
+            None if the table was made without ``keys`` or holds no unknown key.
+        """
+        if self.keys is None:
+            return None
+        for key in self.data:
+            if key not in self.keys and key not in self._used:
+                return ModelFileError(f"{self.where(key)}: "
+                                      + unknown_key_message(key, self.keys))
+        return None
 
     def where(self, key: str | None = None) -> str:
         """A location string: file, line, table, part name and key.
@@ -91,10 +143,10 @@ class Table:
         else:
             tab = f"[[{self.section}]] #{self.index + 1}"
             if self.name:
-                tab += f" {self.name!r}"
+                tab += f" {short(self.name)}"
         s = f"{loc}: {tab}"
         if key is not None:
-            s += f", key {key!r}"
+            s += f", key {short(key)}"
         return s
 
     def error(self, message: str, key: str | None = None) -> ModelFileError:
@@ -106,7 +158,16 @@ class Table:
             What is wrong.
         key : str, optional
             The offending key.
+
+        Returns
+        -------
+        ModelFileError
+            The error located at the table; if the table holds an unknown key
+            (see :meth:`unknown_key_error`), that error instead.
         """
+        first = self.unknown_key_error()
+        if first is not None:
+            return first
         return ModelFileError(f"{self.where(key)}: {message}")
 
     # ------------------------------------------------------------ accessors
@@ -156,11 +217,11 @@ class Table:
         if v is default and default is not REQUIRED:
             return v
         if not isinstance(v, str) or not v.strip():
-            raise self.error(f"expected a non-empty string, got {v!r}", key)
+            raise self.error(f"expected a non-empty string, got {short(v)}", key)
         if choices is not None and v not in choices:
             hint = difflib.get_close_matches(v, list(choices), n=1)
             more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise self.error(f"expected one of {', '.join(map(repr, choices))}, got {v!r}"
+            raise self.error(f"expected one of {', '.join(map(repr, choices))}, got {short(v)}"
                              + more, key)
         return v
 
@@ -185,7 +246,7 @@ class Table:
         if v is default and default is not REQUIRED:
             return v
         if isinstance(v, bool) or not isinstance(v, int | float):
-            raise self.error(f"expected a number, got {v!r}", key)
+            raise self.error(f"expected a number, got {short(v)}", key)
         if not math.isfinite(v):
             raise self.error(f"expected a finite number, got {v!r}", key)
         if integer and not float(v).is_integer():
@@ -209,14 +270,19 @@ class Table:
             Smallest allowed value, in SI.
         positive : bool, optional
             Require a value > 0.
+
+        Notes
+        -----
+        A speed or a frequency needs its unit (``"800 rpm"``, ``"50 Hz"``): a bare
+        number other than 0 is refused with that hint.
         """
         v = self.raw(key, default)
         if v is default and default is not REQUIRED:
             return v
         try:
-            x = to_si(v, kind, self.where(key))
+            x = to_si(v, kind, self.where(key), bare=kind not in _RATE_KINDS)
         except UnitError as exc:
-            raise ModelFileError(str(exc)) from None
+            raise self._located(exc) from None
         self._check_sign(x, key, minimum, positive)
         return x
 
@@ -239,16 +305,29 @@ class Table:
         if v is default and default is not REQUIRED:
             return v
         if not isinstance(v, list):
-            raise self.error(f"expected a list, got {v!r}", key)
+            raise self.error(f"expected a list, got {short(v)}", key)
         if length is not None and len(v) != length:
             raise self.error(f"expected {length} values, got {len(v)}", key)
+        bare = kind not in _RATE_KINDS
+        if not bare and any(isinstance(x, int | float) and not isinstance(x, bool)
+                            and x != 0 for x in v):
+            unit = "rpm" if kind == "speed" else "Hz"
+            shown = ", ".join(f"'{x:g} {unit}'" if isinstance(x, int | float) else short(x)
+                              for x in v[:3]) + (", ..." if len(v) > 3 else "")
+            raise self.error(f"{short(v)} has no unit: write e.g. [{shown}] (or rad/s)",
+                             key)
         out = []
         for i, item in enumerate(v):
             try:
-                out.append(to_si(item, kind, f"{self.where(key)}[{i}]"))
+                out.append(to_si(item, kind, f"{self.where(key)}[{i}]", bare=bare))
             except UnitError as exc:
-                raise ModelFileError(str(exc)) from None
+                raise self._located(exc) from None
         return out
+
+    def _located(self, exc: Exception) -> ModelFileError:
+        """A ModelFileError from a message that already names the place."""
+        first = self.unknown_key_error()
+        return first if first is not None else ModelFileError(str(exc))
 
     def _check_sign(self, x: float, key: str, minimum, positive) -> None:
         if positive and not x > 0:
@@ -260,9 +339,10 @@ class Table:
 
     def finish(self) -> None:
         """Refuse keys that no accessor read."""
+        first = self.unknown_key_error()
+        if first is not None:
+            raise first
         for key in self.data:
             if key not in self._used:
-                hint = difflib.get_close_matches(key, sorted(self._used), n=1)
-                more = f" (did you mean {hint[0]!r}?)" if hint else ""
-                valid = ", ".join(sorted(self._used))
-                raise self.error(f"unknown key{more}; valid keys here: {valid}", key)
+                raise ModelFileError(f"{self.where(key)}: "
+                                     + unknown_key_message(key, self._used))
