@@ -1,7 +1,10 @@
 """The ``torsion`` command: a thin layer that parses, calls the public API and formats.
 
-Every error caused by input is printed as one line ``torsion: error: ...`` on stderr
-with exit code 2.  Set ``TORSION_DEBUG=1`` to see a traceback instead.
+Every error caused by input is printed as one line ``torsion: error: ...`` (at most
+:data:`MAX_MESSAGE` characters) on stderr with exit code 2; numpy's RuntimeWarnings are
+not printed (results that are not finite are an error instead).  An exception that is
+not an input error is also one line, ``torsion: internal error: ...`` with exit code 2,
+asking for a report.  Set ``TORSION_DEBUG=1`` to see a traceback instead.
 """
 
 from __future__ import annotations
@@ -12,7 +15,10 @@ import os
 import sys
 from pathlib import Path
 
-from .errors import TorsionError
+from .errors import AnalysisError, TorsionError
+
+#: Longest error line printed (characters, with the ``torsion: error: `` prefix).
+MAX_MESSAGE = 300
 
 
 def _load(path):
@@ -22,7 +28,15 @@ def _load(path):
 
 
 def _emit_json(obj) -> None:
-    sys.stdout.write(json.dumps(obj, indent=2, allow_nan=False) + "\n")
+    try:
+        text = json.dumps(obj, indent=2, allow_nan=False)
+    except ValueError:  # nan or inf somewhere in the results
+        raise AnalysisError(_NOT_FINITE) from None
+    sys.stdout.write(text + "\n")
+
+
+_NOT_FINITE = ("the results are not finite (nan or inf): the model's values are too "
+               "extreme for the computation; check its stiffnesses, inertias and ratios")
 
 
 # ---------------------------------------------------------------------- commands
@@ -260,6 +274,9 @@ def cmd_examples(args) -> int:
     if args.copy:
         src = example_path(args.copy)
         dest = Path(args.to or f"{args.copy}.toml")
+        if dest.exists() and not args.force:
+            raise TorsionError(f"{dest}: the file exists; give --force to overwrite it, "
+                               "or --to another file")
         dest.write_text(src.read_text(encoding="utf-8"), encoding="utf-8")
         print(f"copied example {args.copy!r} to {dest}")
         return 0
@@ -350,7 +367,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("examples", help="list the bundled example models")
     e.add_argument("--copy", metavar="NAME", help="copy example NAME to a file")
-    e.add_argument("--to", metavar="FILE", help="destination for --copy")
+    e.add_argument("--to", metavar="FILE", help="destination for --copy (default "
+                                                "NAME.toml)")
+    e.add_argument("--force", action="store_true",
+                   help="let --copy overwrite an existing file")
     e.set_defaults(func=cmd_examples)
     return p
 
@@ -380,24 +400,63 @@ def main(argv: list[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    debug = bool(os.environ.get("TORSION_DEBUG"))
     try:
-        return int(args.func(args) or 0)
-    except TorsionError as exc:
-        if os.environ.get("TORSION_DEBUG"):
-            raise
-        print(f"torsion: error: {exc}", file=sys.stderr)
-        return 2
+        return _run(args)
     except BrokenPipeError:  # e.g. piped into head: stop quietly
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at exit
         except OSError:
             pass
         return 0
-    except OSError as exc:
-        if os.environ.get("TORSION_DEBUG"):
+    except (TorsionError, OSError, ValueError, ArithmeticError, MemoryError,
+            RecursionError) as exc:
+        if debug:
             raise
-        print(f"torsion: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        _error_line("error", _input_message(exc))
         return 2
+    except KeyboardInterrupt:
+        _error_line("error", "interrupted")
+        return 130
+    except Exception as exc:  # a bug, not the input: one line, asking for a report
+        if debug:
+            raise
+        _error_line("internal error", f"{type(exc).__name__}: {exc} (please report it "
+                                      "with the model; TORSION_DEBUG=1 shows where)")
+        return 2
+
+
+def _run(args) -> int:
+    """Run the command with numpy's floating-point warnings off (results are checked)."""
+    import warnings
+
+    import numpy as np
+
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return int(args.func(args) or 0)
+
+
+def _input_message(exc: BaseException) -> str:
+    """The text of an input error (an OSError names its file)."""
+    if isinstance(exc, TorsionError):
+        return str(exc)
+    if isinstance(exc, OSError):
+        return f"{exc.filename}: {exc.strerror or exc}" if exc.filename else str(exc)
+    if isinstance(exc, MemoryError | RecursionError):
+        return ("the model is too large to compute (" + type(exc).__name__
+                + "); reduce 'points', the number of orders or of stations")
+    if isinstance(exc, ArithmeticError):
+        return f"the computation failed for this model ({type(exc).__name__}: {exc})"
+    return f"the computation failed for this model: {exc}"
+
+
+def _error_line(kind: str, message: str) -> None:
+    """Print ``torsion: KIND: MESSAGE`` as one line of at most :data:`MAX_MESSAGE`."""
+    line = f"torsion: {kind}: " + " ".join(str(message).split())
+    if len(line) > MAX_MESSAGE:
+        line = line[:MAX_MESSAGE - 3] + "..."
+    print(line, file=sys.stderr)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -51,6 +51,32 @@ _RATE_KINDS = {"speed", "frequency"}
 ANGLE_POWER: dict[str, int] = {"stiffness": -1, "damping": -1, "speed": 1,
                                "frequency": 1, "angle": 1}
 
+#: The magnitudes torsion accepts for each kind, in SI: ``(smallest, largest)`` of
+#: ``abs(value)`` for a value other than zero (``None``: no lower bound).  Far beyond
+#: any machine (a 10 km shaft, 1e16 N*m/rad) yet far from the floating-point limits,
+#: so that the assembled matrices and the results stay finite: a stiffness of 1e308
+#: or an inertia of 1e-300 is refused here rather than overflowing later.
+LIMITS: dict[str, tuple[float | None, float]] = {
+    "inertia": (1e-12, 1e12),
+    "stiffness": (1e-9, 1e16),
+    "damping": (None, 1e14),
+    "linear_stiffness": (1e-6, 1e16),
+    "linear_damping": (None, 1e14),
+    "speed": (1e-9, 1e7),
+    "frequency": (1e-9, 1e8),
+    "angle": (None, 1e6),
+    "torque": (None, 1e13),
+    "length": (1e-6, 1e4),
+    "area": (1e-12, 1e8),
+    "mass": (1e-9, 1e9),
+    "pressure": (None, 1e13),
+    "density": (1e-3, 1e6),
+    "power": (None, 1e13),
+    "time": (None, 1e9),
+    "temperature_rise": (None, 1e4),
+    "dimensionless": (None, 1e12),
+}
+
 #: Longest quantity string read (characters).  pint's parser takes time quadratic in
 #: the length of an unknown unit name, and no real quantity comes near this.
 MAX_QUANTITY_LENGTH = 200
@@ -166,7 +192,8 @@ def to_si(value, kind: str, where: str = "value", *, bare: bool = True) -> float
     UnitError
         If the value cannot be parsed, has the wrong dimension (including the power of
         the radian: ``"8 N*m"`` is not a stiffness), is longer than
-        :data:`MAX_QUANTITY_LENGTH` characters, or is not finite.
+        :data:`MAX_QUANTITY_LENGTH` characters, is not finite, or is outside the
+        magnitudes of :data:`LIMITS`.
 
     Notes
     -----
@@ -205,7 +232,39 @@ which has no angle in it (write e.g. '8 N*m/rad')
                         f"got {short(value)}")
     if unitless and not bare and x != 0:
         raise UnitError(f"{where}: {short(value)} has no unit: {_unit_hint(kind, x)}")
+    check_magnitude(x, kind, where, value)
     return x
+
+
+def check_magnitude(x: float, kind: str, where: str = "value", given=None) -> None:
+    """Refuse a value outside :data:`LIMITS` for its kind (zero passes).
+
+    Parameters
+    ----------
+    x : float
+        The value in SI.
+    kind : str
+        A key of :data:`KINDS`.
+    where : str, optional
+        Where the value came from, for the message.
+    given : object, optional
+        What the user wrote (shown in the message), default ``x``.
+
+    Raises
+    ------
+    UnitError
+        If ``abs(x)`` is outside the accepted range.
+    """
+    lo, hi = LIMITS[kind]
+    a = abs(x)
+    if a == 0 or ((lo is None or a >= lo) and a <= hi):
+        return
+    unit = KINDS[kind][0]
+    span = f"{lo:g} to {hi:g}" if lo is not None else f"at most {hi:g}"
+    shown = short(x if given is None else given)
+    raise UnitError(f"{where}: {shown} is outside the range accepted for "
+                    f"{_describe(kind).split(' (')[0]} ({span} {unit}".rstrip()
+                    + " in magnitude)")
 
 
 def _unit_hint(kind: str, x: float) -> str:

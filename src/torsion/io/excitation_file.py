@@ -18,10 +18,16 @@ from pathlib import Path
 
 from ..errors import ModelError, ModelFileError
 from ..excitation.operating import DEFAULT_MARGIN, DEFAULT_POINTS, Operating
+from ..units import short
 from .tables import Table
 
 _READERS: dict = {}
 REQUIRED_LIST = object()
+
+#: Most speeds of a sweep (``points``), orders listed, and the highest order.
+MAX_POINTS = 100_000
+MAX_ORDERS = 1000
+MAX_ORDER = 1000.0
 
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = frozenset(("sweep", "range", "margin", "points", "orders"))
@@ -95,21 +101,25 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     sweep = t.quantity_list("sweep", "speed", length=2)
     rng = t.quantity_list("range", "speed", None, length=2)
     margin = t.number("margin", DEFAULT_MARGIN, minimum=0.0)
-    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2)
+    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2,
+                      maximum=MAX_POINTS)
     orders = t.raw("orders", None)
     if orders is not None:
         if not isinstance(orders, list) or not orders or any(
                 isinstance(o, bool) or not isinstance(o, int | float) or not o > 0
-                or not math.isfinite(o) for o in orders):
-            raise t.error(f"expected a list of positive numbers (orders), got {orders!r}",
+                or not o <= MAX_ORDER for o in orders):
+            raise t.error(f"expected a list of positive numbers (orders, at most "
+                          f"{MAX_ORDER:g}), got {short(orders)}", "orders")
+        if len(orders) > MAX_ORDERS:
+            raise t.error(f"{len(orders)} orders: at most {MAX_ORDERS} are analysed",
                           "orders")
         orders = tuple(float(o) for o in orders)
     t.finish()
     if not 0 <= sweep[0] < sweep[1]:
-        raise t.error(f"expected [low, high] with 0 <= low < high, got {raw['sweep']!r}",
+        raise t.error(f"expected [low, high] with 0 <= low < high, got {short(raw['sweep'])}",
                       "sweep")
     if rng is not None and not 0 < rng[0] <= rng[1]:
-        raise t.error(f"expected [low, high] with 0 < low <= high, got {raw['range']!r}",
+        raise t.error(f"expected [low, high] with 0 < low <= high, got {short(raw['range'])}",
                       "range")
     try:
         return Operating(tuple(sweep), None if rng is None else tuple(rng), margin, points,

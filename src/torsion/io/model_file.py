@@ -48,6 +48,9 @@ TOP_LEVEL = {
 }
 TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]]
 
+#: Largest speed ratio of one gear mesh (and 1/MAX_RATIO the smallest).
+MAX_RATIO = 1e4
+
 #: Every key each table may hold, over all its variants: a key outside these is named
 #: before any other error of its table (:class:`~torsion.io.tables.Table`).
 TABLE_KEYS: dict[str, frozenset] = {
@@ -341,7 +344,10 @@ def _gear(t: Table) -> Gear:
     name = t.string("name")
     frm = t.string("from")
     to = t.string("to")
-    ratio = t.number("ratio", positive=True)
+    ratio = t.number("ratio", positive=True, maximum=MAX_RATIO)
+    if ratio < 1 / MAX_RATIO:
+        raise t.error(f"{ratio:g} is too small: at least {1 / MAX_RATIO:g} (a speed ratio "
+                      f"beyond 1:{MAX_RATIO:g} in one mesh)", "ratio")
     ks = t.quantity("mesh_stiffness", "stiffness", None, positive=True)
     kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
     cm = t.quantity("mesh_damping", "damping", 0.0, minimum=0.0)

@@ -24,6 +24,12 @@ from ..units import _RATE_KINDS, short, to_si
 
 REQUIRED = object()
 
+#: Largest plain number read (magnitude) unless a reader says otherwise.
+MAX_NUMBER = 1e6
+#: Largest whole number (a count: throws, elements, orders ...) unless a reader says
+#: otherwise.
+MAX_COUNT = 1000
+
 #: Longest list of valid keys spelt out in an unknown-key message (characters).
 _LIST_LIMIT = 110
 
@@ -226,7 +232,8 @@ class Table:
         return v
 
     def number(self, key: str, default=REQUIRED, *, minimum: float | None = None,
-               positive: bool = False, integer: bool = False):
+               positive: bool = False, integer: bool = False,
+               maximum: float | None = None):
         """Return a plain, finite number (no units).
 
         Parameters
@@ -241,6 +248,10 @@ class Table:
             Require a value > 0.
         integer : bool, optional
             Require a whole number (returned as int).
+        maximum : float, optional
+            Largest allowed value.  Default: :data:`MAX_COUNT` for a whole number,
+            else :data:`MAX_NUMBER` in magnitude (far beyond any real value, so that
+            no result overflows).
         """
         v = self.raw(key, default)
         if v is default and default is not REQUIRED:
@@ -252,6 +263,11 @@ class Table:
         if integer and not float(v).is_integer():
             raise self.error(f"expected a whole number, got {v!r}", key)
         self._check_sign(v, key, minimum, positive)
+        top = maximum if maximum is not None else (MAX_COUNT if integer else MAX_NUMBER)
+        if (v if maximum is not None or integer else abs(v)) > top:
+            raise self.error(f"{v:g} is too large: at most {top:g}"
+                             + ("" if maximum is not None or integer else " in magnitude"),
+                             key)
         return int(v) if integer else float(v)
 
     def quantity(self, key: str, kind: str, default=REQUIRED, *,
