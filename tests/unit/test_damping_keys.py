@@ -119,13 +119,16 @@ BAD = [
     ('damping = 3\ndamping_frequency = "10 Hz"', "", "", "needs no frequency"),
     ('damping_frequency = "10 Hz"', "", "", "only used with"),
     ('loss_factor = 0.1\ndamping_frequency = "0 Hz"', "", "", "positive"),
-    ('loss_factor = 0.1\ntable_frequency = [\"1 rad/s\", \"2 rad/s\"]\ntable_loss_factor = [0.1, 0.2]', "", "",
+    ('loss_factor = 0.1\ntable_frequency = ["1 rad/s", "2 rad/s"]\n'
+     'table_loss_factor = [0.1, 0.2]', "", "",
      "given twice"),
     ('table_stiffness = [1, 2]', "", "", "table_frequency"),
     ('table_frequency = [\"1 rad/s\", \"2 rad/s\"]', "", "", "needs 'table_stiffness'"),
     ('table_frequency = [\"2 rad/s\", \"1 rad/s\"]\ntable_stiffness = [1, 2]', "", "", "rising"),
-    ('table_frequency = [\"1 rad/s\", \"2 rad/s\"]\ntable_stiffness = [1, 2, 3]', "", "", "expected 2 values"),
-    ('table_frequency = [\"1 rad/s\", \"2 rad/s\"]\ntable_damping = [1, 2]\ntable_loss_factor = [1, 2]', "", "",
+    ('table_frequency = ["1 rad/s", "2 rad/s"]\ntable_stiffness = [1, 2, 3]', "", "",
+     "expected 2 values"),
+    ('table_frequency = ["1 rad/s", "2 rad/s"]\ntable_damping = [1, 2]\n'
+     'table_loss_factor = [1, 2]', "", "",
      "one table damping"),
     ('damping = "3 N*m"', "", "", "damping coefficient"),
     ("maxwell_stiffness = 1e4", "", "", "needed with 'maxwell_stiffness'"),
@@ -137,7 +140,8 @@ BAD = [
     ("", 'damping = 1\npropeller_damping = {torque = 1, speed = \"1 rad/s\"}', "", "give one of"),
     ("", 'propeller_damping = {torque = "1 kN*m"}', "", "missing 'speed'"),
     ("", 'propeller_damping = {torque = 1, speed = \"1 rad/s\", exponent = 0.5}', "", ">= 1"),
-    ("", 'propeller_damping = {torque = 1, speed = \"1 rad/s\", pitch = 1}', "", "unknown key 'pitch'"),
+    ("", 'propeller_damping = {torque = 1, speed = "1 rad/s", pitch = 1}', "",
+     "unknown key 'pitch'"),
     ("", 'propeller_damping = {torque = "1 kN*m", speed = "1 m"}', "", "angular speed"),
     ("", 'cylinder_damping = {coefficient = 1, bore = 1}', "", "missing 'stroke'"),
     ("", 'cylinder_damping = {coefficient = 1, bore = 1, stroke = 1, x = 2}', "",
@@ -149,7 +153,8 @@ BAD = [
     ("", "", '[damping]\ntype = "rayleigh"\nratio = 0.1', "another type"),
     ("", "", '[damping]\ntype = "rayleigh"\nalpha = 1\nratios = [0.1, 0.2]', "not both"),
     ("", "", '[damping]\ntype = "rayleigh"\nratios = [0.1, 0.2]', "frequencies"),
-    ("", "", '[damping]\ntype = "rayleigh"\nratios = [0.5, 0.001]\nfrequencies = [\"1 rad/s\", \"100 rad/s\"]',
+    ("", "", '[damping]\ntype = "rayleigh"\nratios = [0.5, 0.001]\n'
+             'frequencies = ["1 rad/s", "100 rad/s"]',
      "negative Rayleigh"),
     ("", "", '[damping]\ntype = "rayleigh"', "needs 'alpha'"),
     ("", "", '[damping]\ntype = "modal"', "needs 'ratio'"),
@@ -172,7 +177,8 @@ def test_round_trip_keeps_laws_tables_and_damping():
         ("relative_damping = 0.4", '[damping]\ntype = "modal"\nratios = [0.01, 0.02]'),
         ('dynamic_magnifier = 8\ndamping_frequency = "25 Hz"\n'
          'table_frequency = ["10 Hz", "40 Hz"]\ntable_stiffness = [1e4, 1.2e4]',
-         '[damping]\ntype = "rayleigh"\nratios = [0.02, 0.05]\nfrequencies = [\"10.0 rad/s\", \"90.0 rad/s\"]'),
+         '[damping]\ntype = "rayleigh"\nratios = [0.02, 0.05]\n'
+         'frequencies = ["10.0 rad/s", "90.0 rad/s"]'),
         ('table_frequency = ["1 Hz", "40 Hz"]\ntable_damping = [3.0, 1.0]',
          '[damping]\ntype = "rayleigh"\nalpha = 0.3\nbeta = 1e-5'),
         ('damping = 4.0', ""),
@@ -233,7 +239,8 @@ def test_geometry_shaft_takes_constant_damping_only():
     m = torsion.loads(GEOMETRY_SHAFT + 'loss_factor = 0.1\ndamping_frequency = "50 Hz"\n')
     sh = m.train.shafts[0]
     assert sh.damping == pytest.approx(0.1 * sh.stiffness / (2 * math.pi * 50))
-    for extra in ("loss_factor = 0.1", "table_frequency = [\"1 rad/s\", \"2 rad/s\"]\ntable_stiffness = [1, 2]",
+    for extra in ("loss_factor = 0.1",
+                  'table_frequency = ["1 rad/s", "2 rad/s"]\ntable_stiffness = [1, 2]',
                   "maxwell_stiffness = 1\nmaxwell_damping = 1"):
         with pytest.raises(torsion.ModelFileError, match="explicit 'stiffness'"):
             torsion.loads(GEOMETRY_SHAFT + extra + "\n", "m.toml")

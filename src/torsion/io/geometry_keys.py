@@ -55,8 +55,8 @@ COMPONENT_KEYS: dict[str, frozenset] = {
         "name", "model", "housing_inertia", "ring_inertia", "damping", "frequency",
         "stiffness", "attach", "source")),
     "rotor": frozenset((
-        "name", *_MATERIAL_KEYS, "inertia", "masses", "core_length", "shaft_diameter", "inner_diameter",
-        "stiffening", "equivalent_diameter", "source")),
+        "name", *_MATERIAL_KEYS, "inertia", "masses", "core_length", "shaft_diameter",
+        "inner_diameter", "stiffening", "equivalent_diameter", "source")),
 }
 
 
