@@ -363,7 +363,7 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
     --------
     >>> from torsion import Train, Inertia, Shaft, assemble, natural_modes
     >>> t = Train("2", [Inertia("A", 1.0), Inertia("B", 1.0)], [Shaft("s", "A", "B", 2.0)])
-    >>> float(natural_modes(assemble(t)).omega[0])
+    >>> round(float(natural_modes(assemble(t)).omega[0]), 12)  # sqrt(k (1/J_A + 1/J_B))
     2.0
     """
     graph, ratio = system.graph

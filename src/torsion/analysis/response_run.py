@@ -53,8 +53,29 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "
                             "periodic order")
-    return harmonic_response(system, load, damping=model.damping, method=method,
-                             model=model.name)
+    result = harmonic_response(system, load, damping=model.damping, method=method,
+                               model=model.name)
+    _check_finite(result, model)
+    return result
+
+
+def _check_finite(result, model) -> None:
+    """Refuse a response that is not finite at any speed above zero.
+
+    NaN marks a speed with no bounded response (0 rpm for a free train, a grid speed
+    exactly on an undamped resonance); a result with no finite value at any speed
+    above zero is not an answer but the sign of values too extreme to compute with.
+    """
+    moving = np.asarray(result.speeds) > 0
+    if not moving.any():
+        return
+    for name in ("angle", "torque"):
+        a = np.asarray(getattr(result, name))[moving]
+        if a.size and not np.isfinite(a).reshape(a.shape[0], -1).all(axis=1).any():
+            raise AnalysisError(f"{model.source or model.name}: the forced response "
+                                f"({name}) is not finite at any speed: the model's "
+                                "values are too extreme to compute with; check its "
+                                "stiffnesses, inertias, damping and excitation")
 
 
 def _select_orders(load, wanted):

@@ -293,7 +293,7 @@ def _sub(t: Table, key: str, default=None) -> Table | None:
         return None
     if not isinstance(v, dict):
         raise t.error(f"expected a table ({key} = {{...}} or [excitation.{key}]), got "
-                      f"{v!r}", key)
+                      f"{short(v)}", key)
     return Table(v, f"{t.section}.{key}", None, t.file, t.line)
 
 
@@ -307,7 +307,7 @@ def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
         v = [v]
     if not isinstance(v, list) or not v or not all(isinstance(x, str) and x.strip()
                                                    for x in v):
-        raise t.error(f"expected a list of names, got {v!r}", key)
+        raise t.error(f"expected a list of names, got {short(v)}", key)
     return v
 
 
@@ -316,15 +316,15 @@ def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False)
     if v is default:
         return default
     if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list of numbers, got {v!r}", key)
+        raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-            raise t.error(f"expected numbers, got {x!r}", key)
+            raise t.error(f"expected numbers, got {short(x)}", key)
         if integer and not float(x).is_integer():
-            raise t.error(f"expected whole numbers, got {x!r}", key)
+            raise t.error(f"expected whole numbers, got {short(x)}", key)
         if positive and not x > 0:
-            raise t.error(f"expected positive numbers, got {x!r}", key)
+            raise t.error(f"expected positive numbers, got {short(x)}", key)
         out.append(int(x) if integer else float(x))
     return out
 
@@ -368,10 +368,10 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
         except ValueError:
             if not seen_data:
                 continue  # header
-            raise ModelFileError(f"{path}:{n}: expected two numbers, got {row!r}") from None
+            raise ModelFileError(f"{path}:{n}: expected two numbers, got {short(row)}") from None
         if len(vals) != 2 or not all(math.isfinite(x) for x in vals):
             raise ModelFileError(f"{path}:{n}: expected two finite numbers (angle, "
-                                 f"pressure), got {row!r}")
+                                 f"pressure), got {short(row)}")
         seen_data = True
         ang.append(vals[0] * fa)
         pre.append(vals[1] * fp)
@@ -471,10 +471,10 @@ def _tangential(s: Table, cycle: int):
     pts = s.quantity_list("imep_points", "pressure", None)
     rel = s.raw("relative", False)
     if not isinstance(rel, bool):
-        raise s.error(f"expected true or false, got {rel!r}", "relative")
+        raise s.error(f"expected true or false, got {short(rel)}", "relative")
     raw = s.raw("coefficients")
     if not isinstance(raw, list) or len(raw) != len(orders):
-        raise s.error(f"expected one entry per order ({len(orders)}), got {raw!r}",
+        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
                       "coefficients")
     ptm = None
     if imep is not None:
@@ -515,7 +515,7 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
     if rel:
         if isinstance(x, bool) or not isinstance(x, int | float):
             raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
-                                 f"got {x!r}")
+                                 f"got {short(x)}")
         return float(x)
     try:
         return to_si(x, "pressure", where)
@@ -617,12 +617,12 @@ def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
 
     v = t.raw(key)
     if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list, got {v!r}", key)
+        raise t.error(f"expected a non-empty list, got {short(v)}", key)
     out = []
     for k, x in enumerate(v):
         where = f"{t.where(key)}[{k}]"
         if isinstance(x, bool):
-            raise t.error(f"expected a torque or a fraction, got {x!r}", key)
+            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
         if isinstance(x, int | float):
             if rated is None:
                 raise t.error("plain numbers are fractions of 'rated_torque', which is "
@@ -802,7 +802,7 @@ def _compressor(t: Table, base: Path):
         unloaded = _strings(s, "unloaded", None) or []
         for u in unloaded:
             if u not in ("head", "crank"):
-                raise s.error(f"expected 'head' or 'crank', got {u!r}", "unloaded")
+                raise s.error(f"expected 'head' or 'crank', got {short(u)}", "unloaded")
         try:
             th = Throw(
                 at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),

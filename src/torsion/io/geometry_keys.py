@@ -21,6 +21,7 @@ from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import Material, Piece, ShaftGeometry, material, shaft_parts
 from ..model.parts import GROUND, Gear, Inertia, Shaft
+from ..units import short
 from .tables import Table
 
 #: Component tables this module reads, with what they are for.
@@ -79,7 +80,7 @@ class SubTable(Table):
         super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
                          parent.index, parent.file, parent.line)
         if not isinstance(data, dict):
-            raise parent.error(f"expected a table {{...}}, got {data!r}", key)
+            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
         self._parent = parent
         self._key = key if index is None else f"{key}[{index}]"
 
@@ -107,7 +108,7 @@ class SubTable(Table):
 def _bool(t: Table, key: str, default: bool) -> bool:
     v = t.raw(key, default)
     if not isinstance(v, bool):
-        raise t.error(f"expected true or false, got {v!r}", key)
+        raise t.error(f"expected true or false, got {short(v)}", key)
     return v
 
 
@@ -524,7 +525,7 @@ def read_coupling(t: Table) -> Expansion:
         minus = plus = tol
     for v in (minus, plus):
         if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v < 100:
-            raise t.error(f"expected percentages within 0..100, got {tol!r}", "tolerance")
+            raise t.error(f"expected percentages within 0..100, got {short(tol)}", "tolerance")
     use = t.string("use", "nominal", choices=("nominal", "min", "max"))
     psi = t.number("relative_damping", None, positive=True)
     M = t.number("dynamic_magnifier", None, positive=True)
@@ -794,7 +795,7 @@ def _check_refs(component_tables: dict, names: dict) -> None:
                 if isinstance(v, str) and v != GROUND and v not in names:
                     hint = difflib.get_close_matches(v, list(names), n=1)
                     more = f" (did you mean {hint[0]!r}?)" if hint else ""
-                    raise t.error(f"no inertia is called {v!r}{more}", key)
+                    raise t.error(f"no inertia is called {short(v)}{more}", key)
 
 
 def _insert(out: list, new: list, after: str | None, before: str | None = None) -> None:
