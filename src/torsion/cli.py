@@ -359,7 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
                                                      "[operating] sweep)")
     rs.add_argument("--orders", metavar="N,N,...", help="orders kept (default: all the "
                                                         "sources make)")
-    rs.add_argument("--points", type=_positive_int, metavar="N",
+    rs.add_argument("--points", type=_points, metavar="N",
                     help="number of speeds (overrides [operating] points)")
     rs.add_argument("--method", choices=["direct", "modal"], default="direct",
                     help="direct solve (default) or modal superposition")
@@ -382,6 +382,15 @@ def _positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
     if v < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
+def _points(text: str) -> int:
+    from .io.excitation_file import MAX_POINTS
+
+    v = _positive_int(text)
+    if v > MAX_POINTS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_POINTS} speeds, got {v}")
     return v
 
 

@@ -261,7 +261,7 @@ def check_magnitude(x: float, kind: str, where: str = "value", given=None) -> No
         return
     unit = KINDS[kind][0]
     span = f"{lo:g} to {hi:g}" if lo is not None else f"at most {hi:g}"
-    shown = short(x if given is None else given)
+    shown = f"{x:.6g}" if given is None else short(given)
     raise UnitError(f"{where}: {shown} is outside the range accepted for "
                     f"{_describe(kind).split(' (')[0]} ({span} {unit}".rstrip()
                     + " in magnitude)")

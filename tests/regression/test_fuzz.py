@@ -17,6 +17,7 @@ misspells or drops a key, and runs one command in process.  The contract checked
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import os
@@ -95,7 +96,7 @@ def mutate(doc: dict, rng: random.Random) -> str:
         parent[key] = new
         return f"{path} = {str(new)[:40]}"
     if r < 0.75:
-        v = rng.choice(VALUES)
+        v = copy.deepcopy(rng.choice(VALUES))
         parent[key] = v
         return f"{path} = {str(v)[:40]}"
     if isinstance(parent, dict) and r < 0.85:
@@ -107,7 +108,7 @@ def mutate(doc: dict, rng: random.Random) -> str:
         typo = k[:i] + k[i + 1:] if len(k) > 2 else k + "x"
         parent[typo] = parent.pop(key)
         return f"rename {path} -> {typo!r}"
-    parent[key] = rng.choice(VALUES)
+    parent[key] = copy.deepcopy(rng.choice(VALUES))
     return f"{path} = ..."
 
 

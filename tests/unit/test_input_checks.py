@@ -309,3 +309,27 @@ def test_response_not_finite_at_any_speed_is_an_error():
     bad = np.full((3, 1, 2), np.nan + 0j)
     with pytest.raises(AnalysisError, match="not finite at any speed"):
         _check_finite(SimpleNamespace(speeds=speeds, angle=good, torque=bad), model)
+
+
+def test_values_derived_from_geometry_are_bounded_too(tmp_path, capsys):
+    """A 10 km shaft 1 micrometre long: its lumped inertia (3.8e12 kg*m^2) is refused
+    like a typed one, naming the station and the shaft it came from."""
+    text = TWO.replace("stiffness = 2e4", 'diameter = "10 km"\nlength = "1 um"\n'
+                                          'material = "steel"')
+    line = _run_bad(tmp_path, capsys, text)
+    assert "inertia 'A', key 'inertia': 3.8" in line and "half of shaft 's'" in line
+
+
+def test_cli_points_are_bounded(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["response", "example:diesel-generator", "--points", "1000000"])
+    assert exc.value.code == 2
+    assert "at most 100000 speeds" in capsys.readouterr().err
+
+
+def test_cli_speeds_are_bounded(capsys):
+    """--sweep 0:1e300 ran to 1e300 rpm and answered."""
+    assert main(["campbell", "example:diesel-generator", "--sweep", "0:1e300"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("torsion: error: option --sweep: '1e+300 rpm' is outside the "
+                          "range")

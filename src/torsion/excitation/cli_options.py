@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 from ..errors import ModelError
-from ..units import RPM
+from ..units import RPM, check_magnitude
 from .operating import DEFAULT_MARGIN, Operating
 
 
@@ -21,7 +21,9 @@ def _rpm_pair(text: str, option: str, allow_single: bool) -> tuple[float, float]
     if len(vals) == 1 and allow_single:
         vals = vals * 2
     if len(vals) != 2 or not all(math.isfinite(v) for v in vals):
-        raise ModelError(f"option {option}: expected LO:HI in rpm, got {text!r}")
+        raise ModelError(f"option {option}: expected LO:HI in rpm, got {text[:60]!r}")
+    for v in vals:
+        check_magnitude(v * RPM, "speed", f"option {option}", f"{v:g} rpm")
     return vals[0], vals[1]
 
 

@@ -16,6 +16,7 @@ from ..errors import ModelError, ModelFileError
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
+from ..units import short
 from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
@@ -226,6 +227,7 @@ def _build(data: dict, source: str, lines) -> Model:
                                                  gears, reference, tabs)
     if not inertias:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")
+    _check_derived(inertias, shafts, gears, source, lines, data)
     try:
         train = Train(name, inertias, shafts, gears, reference=reference,
                       description=description)
@@ -271,6 +273,32 @@ def _expand(data, source, lines, inertias, shafts, gears, reference, tabs):
             if reference is None and out_i[0].name != first:
                 reference = first
     return out_i, out_s, out_g, reference
+
+
+def _check_derived(inertias, shafts, gears, source, lines, data) -> None:
+    """Hold the parts' values (also those derived from geometry) to the magnitudes of
+    :data:`torsion.units.LIMITS`, so that no assembled matrix overflows."""
+    from ..errors import UnitError
+    from ..units import check_magnitude
+
+    checks = [(p, "inertia", "inertia", "inertia") for p in inertias]
+    checks += [(p, "shaft", "stiffness", "stiffness") for p in shafts]
+    checks += [(p, "shaft", "damping", "damping") for p in shafts]
+    checks += [(p, "inertia", "damping", "damping") for p in inertias]
+    checks += [(p, "gear", "mesh_stiffness", "stiffness") for p in gears]
+    for part, kind, attr, unit_kind in checks:
+        value = getattr(part, attr)
+        if value is None:
+            continue
+        try:
+            check_magnitude(float(value), unit_kind, "")
+        except UnitError as exc:
+            exc.part_kind, exc.part = kind, part.name
+            where = _part_location(exc, source, lines, data)
+            src = getattr(part, "source", "given")
+            derived = f" (source: {short(src, 70)})" if src and src != "given" else ""
+            raise ModelFileError(f"{where}: {kind} {short(part.name)}, key {attr!r}"
+                                 f"{exc}{derived}".replace(": :", ":")) from None
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
