@@ -418,8 +418,7 @@ def main(argv: list[str] | None = None) -> int:
         except OSError:
             pass
         return 0
-    except (TorsionError, OSError, ValueError, ArithmeticError, MemoryError,
-            RecursionError) as exc:
+    except (TorsionError, OSError, MemoryError, RecursionError) as exc:
         if debug:
             raise
         _error_line("error", _input_message(exc))
@@ -427,7 +426,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         _error_line("error", "interrupted")
         return 130
-    except Exception as exc:  # a bug, not the input: one line, asking for a report
+    except Exception as exc:  # a bug (torsion should have refused the input): one line
         if debug:
             raise
         _error_line("internal error", f"{type(exc).__name__}: {exc} (please report it "
@@ -452,12 +451,8 @@ def _input_message(exc: BaseException) -> str:
         return str(exc)
     if isinstance(exc, OSError):
         return f"{exc.filename}: {exc.strerror or exc}" if exc.filename else str(exc)
-    if isinstance(exc, MemoryError | RecursionError):
-        return ("the model is too large to compute (" + type(exc).__name__
-                + "); reduce 'points', the number of orders or of stations")
-    if isinstance(exc, ArithmeticError):
-        return f"the computation failed for this model ({type(exc).__name__}: {exc})"
-    return f"the computation failed for this model: {exc}"
+    return ("the model is too large to compute (" + type(exc).__name__
+            + "); reduce 'points', the number of orders or of stations")
 
 
 def _error_line(kind: str, message: str) -> None:

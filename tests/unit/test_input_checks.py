@@ -333,3 +333,16 @@ def test_cli_speeds_are_bounded(capsys):
     err = capsys.readouterr().err
     assert err.startswith("torsion: error: option --sweep: '1e+300 rpm' is outside the "
                           "range")
+
+
+def test_a_plain_value_error_is_not_passed_off_as_an_input_error(monkeypatch, capsys):
+    """Only torsion's own errors (and unreadable files) are input errors: a ValueError
+    from numpy or a bug says 'internal error'."""
+    import torsion.cli as cli
+
+    def broken(args):
+        raise ValueError("too many values to unpack")
+
+    monkeypatch.setattr(cli, "cmd_modes", broken)
+    assert main(["modes", "example:turbine-generator"]) == 2
+    assert capsys.readouterr().err.startswith("torsion: internal error: ValueError: ")
