@@ -18,10 +18,41 @@ from pathlib import Path
 
 from ..errors import ModelError, ModelFileError
 from ..excitation.operating import DEFAULT_MARGIN, DEFAULT_POINTS, Operating
+from ..units import short
 from .tables import Table
 
 _READERS: dict = {}
 REQUIRED_LIST = object()
+
+#: Most speeds of a sweep (``points``), orders listed, and the highest order.
+MAX_POINTS = 100_000
+MAX_ORDERS = 1000
+MAX_ORDER = 1000.0
+
+#: Every key ``[operating]`` may hold.
+OPERATING_KEYS = frozenset(("sweep", "range", "margin", "points", "orders"))
+_CARD = ("card", "card_angle", "card_pressure", "card_units")
+#: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
+#: these is named before any other error of the table).
+EXCITATION_KEYS = frozenset((
+    "type", "name", "at",
+    # harmonic
+    "order", "amplitude", "phase", "speed_exponent", "reference_speed",
+    # engine
+    "bore", "stroke", "rod", "cycle", "bank", "bank_angle", "firing_order",
+    "firing_angles", "crank_angles", "compression_ratio", "crankcase_pressure",
+    "max_order", "misfire", "pin_offset", "pressure_scale", "reciprocating_mass",
+    "synthetic", "tangential_effort", "timing_offset", *_CARD,
+    # propeller, ripple, vfd, cardan, motor start-up, short circuit
+    "blades", "exponent", "fractions", "phases", "rated_power", "rated_speed",
+    "rated_torque", "amplitudes", "orders", "line_frequency", "pole_pairs",
+    "pulse_number", "slip", "angle", "driven_inertia", "torque", "average", "pulsating",
+    "armature_time_constant", "base_torque", "kind", "rated_apparent_power", "start",
+    "voltage", "x_subtransient",
+    # compressor
+    "action", "clearance_crank", "clearance_head", "discharge_pressure", "piston_rod",
+    "pressure", "suction_pressure", "throw", "unloaded", "crank_angle",
+))
 
 
 def reader(type_name: str):
@@ -65,25 +96,30 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     raw = data["operating"]
     if not isinstance(raw, dict):
         raise ModelFileError(f"{source}: 'operating' must be a table [operating]")
-    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0])
+    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0],
+              keys=OPERATING_KEYS)
     sweep = t.quantity_list("sweep", "speed", length=2)
     rng = t.quantity_list("range", "speed", None, length=2)
     margin = t.number("margin", DEFAULT_MARGIN, minimum=0.0)
-    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2)
+    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2,
+                      maximum=MAX_POINTS)
     orders = t.raw("orders", None)
     if orders is not None:
         if not isinstance(orders, list) or not orders or any(
                 isinstance(o, bool) or not isinstance(o, int | float) or not o > 0
-                or not math.isfinite(o) for o in orders):
-            raise t.error(f"expected a list of positive numbers (orders), got {orders!r}",
+                or not o <= MAX_ORDER for o in orders):
+            raise t.error(f"expected a list of positive numbers (orders, at most "
+                          f"{MAX_ORDER:g}), got {short(orders)}", "orders")
+        if len(orders) > MAX_ORDERS:
+            raise t.error(f"{len(orders)} orders: at most {MAX_ORDERS} are analysed",
                           "orders")
         orders = tuple(float(o) for o in orders)
     t.finish()
     if not 0 <= sweep[0] < sweep[1]:
-        raise t.error(f"expected [low, high] with 0 <= low < high, got {raw['sweep']!r}",
+        raise t.error(f"expected [low, high] with 0 <= low < high, got {short(raw['sweep'])}",
                       "sweep")
     if rng is not None and not 0 < rng[0] <= rng[1]:
-        raise t.error(f"expected [low, high] with 0 < low <= high, got {raw['range']!r}",
+        raise t.error(f"expected [low, high] with 0 < low <= high, got {short(raw['range'])}",
                       "range")
     try:
         return Operating(tuple(sweep), None if rng is None else tuple(rng), margin, points,
@@ -120,7 +156,8 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
     for i, item in enumerate(v):
-        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None)
+        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
+                  keys=EXCITATION_KEYS)
         kind = t.string("type")
         fn = _READERS.get(kind)
         if fn is None:
@@ -141,6 +178,10 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
         object.__setattr__(src, "spec", copy.deepcopy(item))
         out.append(src)
     return tuple(out)
+
+
+#: Every key a ``[[load]]`` table may hold.
+LOAD_KEYS = frozenset(("name", "at", "law", "torque", "speed"))
 
 
 def read_loads(data: dict, source: str, lines, train) -> tuple:
@@ -177,7 +218,8 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     out = []
     balance = None
     for i, item in enumerate(v):
-        t = Table(item, "load", i, source, at[i] if i < len(at) else None)
+        t = Table(item, "load", i, source, at[i] if i < len(at) else None,
+                  keys=LOAD_KEYS)
         st = t.string("at")
         if st not in names:
             hint = difflib.get_close_matches(st, sorted(names), n=1)
@@ -349,7 +391,7 @@ def _sub(t: Table, key: str, default=None) -> Table | None:
         return None
     if not isinstance(v, dict):
         raise t.error(f"expected a table ({key} = {{...}} or [excitation.{key}]), got "
-                      f"{v!r}", key)
+                      f"{short(v)}", key)
     return Table(v, f"{t.section}.{key}", None, t.file, t.line)
 
 
@@ -363,7 +405,7 @@ def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
         v = [v]
     if not isinstance(v, list) or not v or not all(isinstance(x, str) and x.strip()
                                                    for x in v):
-        raise t.error(f"expected a list of names, got {v!r}", key)
+        raise t.error(f"expected a list of names, got {short(v)}", key)
     return v
 
 
@@ -372,15 +414,15 @@ def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False)
     if v is default:
         return default
     if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list of numbers, got {v!r}", key)
+        raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-            raise t.error(f"expected numbers, got {x!r}", key)
+            raise t.error(f"expected numbers, got {short(x)}", key)
         if integer and not float(x).is_integer():
-            raise t.error(f"expected whole numbers, got {x!r}", key)
+            raise t.error(f"expected whole numbers, got {short(x)}", key)
         if positive and not x > 0:
-            raise t.error(f"expected positive numbers, got {x!r}", key)
+            raise t.error(f"expected positive numbers, got {short(x)}", key)
         out.append(int(x) if integer else float(x))
     return out
 
@@ -424,10 +466,10 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
         except ValueError:
             if not seen_data:
                 continue  # header
-            raise ModelFileError(f"{path}:{n}: expected two numbers, got {row!r}") from None
+            raise ModelFileError(f"{path}:{n}: expected two numbers, got {short(row)}") from None
         if len(vals) != 2 or not all(math.isfinite(x) for x in vals):
             raise ModelFileError(f"{path}:{n}: expected two finite numbers (angle, "
-                                 f"pressure), got {row!r}")
+                                 f"pressure), got {short(row)}")
         seen_data = True
         ang.append(vals[0] * fa)
         pre.append(vals[1] * fp)
@@ -527,10 +569,10 @@ def _tangential(s: Table, cycle: int):
     pts = s.quantity_list("imep_points", "pressure", None)
     rel = s.raw("relative", False)
     if not isinstance(rel, bool):
-        raise s.error(f"expected true or false, got {rel!r}", "relative")
+        raise s.error(f"expected true or false, got {short(rel)}", "relative")
     raw = s.raw("coefficients")
     if not isinstance(raw, list) or len(raw) != len(orders):
-        raise s.error(f"expected one entry per order ({len(orders)}), got {raw!r}",
+        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
                       "coefficients")
     ptm = None
     if imep is not None:
@@ -571,7 +613,7 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
     if rel:
         if isinstance(x, bool) or not isinstance(x, int | float):
             raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
-                                 f"got {x!r}")
+                                 f"got {short(x)}")
         return float(x)
     try:
         return to_si(x, "pressure", where)
@@ -673,12 +715,12 @@ def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
 
     v = t.raw(key)
     if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list, got {v!r}", key)
+        raise t.error(f"expected a non-empty list, got {short(v)}", key)
     out = []
     for k, x in enumerate(v):
         where = f"{t.where(key)}[{k}]"
         if isinstance(x, bool):
-            raise t.error(f"expected a torque or a fraction, got {x!r}", key)
+            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
         if isinstance(x, int | float):
             if rated is None:
                 raise t.error("plain numbers are fractions of 'rated_torque', which is "
@@ -858,7 +900,7 @@ def _compressor(t: Table, base: Path):
         unloaded = _strings(s, "unloaded", None) or []
         for u in unloaded:
             if u not in ("head", "crank"):
-                raise s.error(f"expected 'head' or 'crank', got {u!r}", "unloaded")
+                raise s.error(f"expected 'head' or 'crank', got {short(u)}", "unloaded")
         try:
             th = Throw(
                 at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),

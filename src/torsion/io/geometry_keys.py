@@ -21,6 +21,7 @@ from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import Material, Piece, ShaftGeometry, material, shaft_parts
 from ..model.parts import GROUND, Gear, Inertia, Shaft
+from ..units import short
 from .tables import Table
 
 #: Component tables this module reads, with what they are for.
@@ -34,6 +35,30 @@ COMPONENT_TABLES = {
 _GEOMETRY_KEYS = ("length", "sections", "end_diameter", "end_inner_diameter", "material",
                   "shear_modulus", "density", "elements", "own_inertia", "hub_length_from",
                   "hub_length_to")
+
+#: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
+SHAFT_GEOMETRY_KEYS = frozenset((*_GEOMETRY_KEYS, "diameter", "inner_diameter"))
+#: The geometry keys an ``[[inertia]]`` may hold.
+INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
+_MATERIAL_KEYS = ("material", "shear_modulus", "density")
+#: Every key each component table may hold (for naming unknown keys first).
+COMPONENT_KEYS: dict[str, frozenset] = {
+    "crank": frozenset((
+        "name", "throws", *_MATERIAL_KEYS, "radius", "stroke", "journal_diameter",
+        "journal_length", "pin_diameter", "pin_length", "web_thickness", "web_width",
+        "journal_bore", "pin_bore", "formula", "throw_inertia", "throw_geometry",
+        "rod_mass", "reciprocating_mass", "rod_rotating_fraction", "rod_rotating_mass",
+        "front", "rear", "front_stub", "rear_stub", "throw_damping", "source")),
+    "coupling": frozenset((
+        "name", "from", "to", "stiffness", "tolerance", "use", "relative_damping",
+        "dynamic_magnifier", "damping", "frequency", "scf", "source")),
+    "damper": frozenset((
+        "name", "model", "housing_inertia", "ring_inertia", "damping", "frequency",
+        "stiffness", "attach", "source")),
+    "rotor": frozenset((
+        "name", *_MATERIAL_KEYS, "inertia", "masses", "core_length", "shaft_diameter",
+        "inner_diameter", "stiffening", "equivalent_diameter", "source")),
+}
 
 
 class SubTable(Table):
@@ -55,7 +80,7 @@ class SubTable(Table):
         super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
                          parent.index, parent.file, parent.line)
         if not isinstance(data, dict):
-            raise parent.error(f"expected a table {{...}}, got {data!r}", key)
+            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
         self._parent = parent
         self._key = key if index is None else f"{key}[{index}]"
 
@@ -70,11 +95,20 @@ class SubTable(Table):
         inner = self._key + (f".{key}" if key is not None else "")
         return self._parent.where(inner)
 
+    def unknown_key_error(self) -> ModelFileError | None:
+        """The parent table's unknown-key error, if it has one (it is named first).
+
+        Returns
+        -------
+        ModelFileError or None
+        """
+        return self._parent.unknown_key_error()
+
 
 def _bool(t: Table, key: str, default: bool) -> bool:
     v = t.raw(key, default)
     if not isinstance(v, bool):
-        raise t.error(f"expected true or false, got {v!r}", key)
+        raise t.error(f"expected true or false, got {short(v)}", key)
     return v
 
 
@@ -491,7 +525,7 @@ def read_coupling(t: Table) -> Expansion:
         minus = plus = tol
     for v in (minus, plus):
         if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v < 100:
-            raise t.error(f"expected percentages within 0..100, got {tol!r}", "tolerance")
+            raise t.error(f"expected percentages within 0..100, got {short(tol)}", "tolerance")
     use = t.string("use", "nominal", choices=("nominal", "min", "max"))
     psi = t.number("relative_damping", None, positive=True)
     M = t.number("dynamic_magnifier", None, positive=True)
@@ -761,7 +795,7 @@ def _check_refs(component_tables: dict, names: dict) -> None:
                 if isinstance(v, str) and v != GROUND and v not in names:
                     hint = difflib.get_close_matches(v, list(names), n=1)
                     more = f" (did you mean {hint[0]!r}?)" if hint else ""
-                    raise t.error(f"no inertia is called {v!r}{more}", key)
+                    raise t.error(f"no inertia is called {short(v)}{more}", key)
 
 
 def _insert(out: list, new: list, after: str | None, before: str | None = None) -> None:

@@ -16,7 +16,10 @@ from ..errors import ModelError, ModelFileError
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
+from ..units import short
 from .damping_keys import (
+    INERTIA_DAMPING_KEYS,
+    SHAFT_DAMPING_KEYS,
     read_damping,
     shaft_damping,
     station_damping,
@@ -25,7 +28,12 @@ from .damping_keys import (
     write_shaft_damping,
     write_station_damping,
 )
-from .geometry_keys import COMPONENT_TABLES
+from .geometry_keys import (
+    COMPONENT_KEYS,
+    COMPONENT_TABLES,
+    INERTIA_GEOMETRY_KEYS,
+    SHAFT_GEOMETRY_KEYS,
+)
 from .tables import Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -41,6 +49,30 @@ TOP_LEVEL = {
     "limit": "acceptance criteria (docs/model-format-limits.md)",
 }
 TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]]
+
+#: Largest speed ratio of one gear mesh (and 1/MAX_RATIO the smallest).
+MAX_RATIO = 1e4
+
+#: Every key each table may hold, over all its variants: a key outside these is named
+#: before any other error of its table (:class:`~torsion.io.tables.Table`).
+TABLE_KEYS: dict[str, frozenset] = {
+    "model": frozenset(("name", "description", "reference", "format_version")),
+    "inertia": frozenset(("name", "inertia", "source", *INERTIA_DAMPING_KEYS,
+                          *INERTIA_GEOMETRY_KEYS)),
+    "shaft": frozenset(("name", "from", "to", "stiffness", "diameter", "inner_diameter",
+                        "scf", "source", *SHAFT_DAMPING_KEYS, *SHAFT_GEOMETRY_KEYS)),
+    "gear": frozenset(("name", "from", "to", "ratio", "mesh_stiffness",
+                       "mesh_stiffness_linear", "mesh_damping", "base_radius", "source")),
+    **COMPONENT_KEYS,
+    # [[limit]], over all the types of torsion.io.limits_file (keep in step with it)
+    "limit": frozenset((
+        "type", "element", "at", "range", "label", "max", "basis", "per_order",
+        "combined", "nominal", "uts", "finish", "surface_factor", "size_factor",
+        "reliability", "misc_factor", "safety_factor", "mean_stress", "sigma_b", "ck",
+        "rated_speed", "diameter", "tkw", "pkw", "tkmax", "frequency_factor",
+        "temperature_factor", "gear", "rated_torque", "fraction", "transmitted_torque",
+        "part", "between", "from", "to", "speeds")),
+}
 
 
 def bundled_examples() -> list[str]:
@@ -161,7 +193,8 @@ def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
                              f"[[{key}]], not [{key}]")
     if not isinstance(v, list):
         raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
-    return [Table(item, key, i, source, at[i] if i < len(at) else None)
+    return [Table(item, key, i, source, at[i] if i < len(at) else None,
+                  keys=TABLE_KEYS.get(key))
             for i, item in enumerate(v)]
 
 
@@ -177,7 +210,8 @@ def _build(data: dict, source: str, lines) -> Model:
     mt = data.get("model", {})
     if not isinstance(mt, dict):
         raise ModelFileError(f"{source}: 'model' must be a table [model]")
-    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0])
+    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0],
+                 keys=TABLE_KEYS["model"])
     version = meta.number("format_version", FORMAT_VERSION, integer=True)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "
@@ -195,6 +229,7 @@ def _build(data: dict, source: str, lines) -> Model:
                                                  gears, reference, tabs)
     if not inertias:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")
+    _check_derived(inertias, shafts, gears, source, lines, data)
     try:
         train = Train(name, inertias, shafts, gears, reference=reference,
                       description=description)
@@ -241,6 +276,32 @@ def _expand(data, source, lines, inertias, shafts, gears, reference, tabs):
             if reference is None and out_i[0].name != first:
                 reference = first
     return out_i, out_s, out_g, reference
+
+
+def _check_derived(inertias, shafts, gears, source, lines, data) -> None:
+    """Hold the parts' values (also those derived from geometry) to the magnitudes of
+    :data:`torsion.units.LIMITS`, so that no assembled matrix overflows."""
+    from ..errors import UnitError
+    from ..units import check_magnitude
+
+    checks = [(p, "inertia", "inertia", "inertia") for p in inertias]
+    checks += [(p, "shaft", "stiffness", "stiffness") for p in shafts]
+    checks += [(p, "shaft", "damping", "damping") for p in shafts]
+    checks += [(p, "inertia", "damping", "damping") for p in inertias]
+    checks += [(p, "gear", "mesh_stiffness", "stiffness") for p in gears]
+    for part, kind, attr, unit_kind in checks:
+        value = getattr(part, attr)
+        if value is None:
+            continue
+        try:
+            check_magnitude(float(value), unit_kind, "")
+        except UnitError as exc:
+            exc.part_kind, exc.part = kind, part.name
+            where = _part_location(exc, source, lines, data)
+            src = getattr(part, "source", "given")
+            derived = f" (source: {short(src, 70)})" if src and src != "given" else ""
+            raise ModelFileError(f"{where}: {kind} {short(part.name)}, key {attr!r}"
+                                 f"{exc}{derived}".replace(": :", ":")) from None
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
@@ -314,7 +375,10 @@ def _gear(t: Table) -> Gear:
     name = t.string("name")
     frm = t.string("from")
     to = t.string("to")
-    ratio = t.number("ratio", positive=True)
+    ratio = t.number("ratio", positive=True, maximum=MAX_RATIO)
+    if ratio < 1 / MAX_RATIO:
+        raise t.error(f"{ratio:g} is too small: at least {1 / MAX_RATIO:g} (a speed ratio "
+                      f"beyond 1:{MAX_RATIO:g} in one mesh)", "ratio")
     ks = t.quantity("mesh_stiffness", "stiffness", None, positive=True)
     kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
     cm = t.quantity("mesh_damping", "damping", 0.0, minimum=0.0)
