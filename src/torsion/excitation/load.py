@@ -73,7 +73,7 @@ class Load:
     Examples
     --------
     >>> from torsion.excitation.load import Load
-    >>> float(Load("PROP", "quadratic", 1000.0, 10.0).torque_at(5.0)[0])
+    >>> float(Load("PROP", "quadratic", 1000.0, 10.0).torque_at(5.0))
     250.0
     """
 
