@@ -226,11 +226,13 @@ def test_round_trip_writes_the_spec(text):
     assert again.train == m.train
     assert [p.source for p in again.train.inertias] == [p.source for p in m.train.inertias]
     assert torsion.dumps(again) == out
-    # what the user wrote, not derived numbers: every table comes back as written
+    # what the user wrote, not derived numbers: every table comes back as the same
+    # table with the same keys (values in SI), no expanded part is written
     import tomllib
     wrote, saved = tomllib.loads(text), tomllib.loads(out)
     for key in ("inertia", "shaft", "gear", "crank", "coupling", "damper", "rotor"):
-        assert saved.get(key) == wrote.get(key), key
+        rows, again_rows = wrote.get(key, []), saved.get(key, [])
+        assert [set(r) for r in again_rows] == [set(r) for r in rows], key
 
 
 def test_changed_train_is_written_as_numbers():

@@ -221,23 +221,25 @@ def _build(data: dict, source: str, lines) -> Model:
     reference = meta.string("reference", None)
     meta.finish()
 
-    tabs = {k: _tables(data, k, source, lines) for k in ("inertia", "shaft", "gear")}
+    tabs = {k: _tables(data, k, source, lines) for k in ("inertia", "shaft", "gear",
+                                                         *COMPONENT_TABLES)}
     inertias = [_inertia(t) for t in tabs["inertia"]]
     shafts = [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
-    inertias, shafts, gears, reference = _expand(data, source, lines, inertias, shafts,
-                                                 gears, reference, tabs)
-    if not inertias:
+    from .geometry_keys import READERS
+
+    components = [READERS[k](t) for k in COMPONENT_TABLES for t in tabs[k]]
+    if not inertias and not components:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")
-    _check_derived(inertias, shafts, gears, source, lines, data)
     try:
         train = Train(name, inertias, shafts, gears, reference=reference,
-                      description=description)
+                      description=description, components=components)
     except ModelError as exc:
-        from .geometry_keys import relocate
-
-        relocate(exc, inertias, shafts, gears)  # generated parts: their table's line
+        key, kind = getattr(exc, "key", None), getattr(exc, "part_kind", None)
+        if key is not None and kind in tabs and exc.part_index is not None:
+            raise tabs[kind][exc.part_index].error(str(exc), key) from None
         raise type(exc)(f"{_part_location(exc, source, lines, data)}: {exc}") from None
+    _check_derived(train.inertias, train.shafts, train.gears, source, lines, data)
     from .excitation_file import check_stations, read_excitations, read_loads, read_operating
     from .limits_file import read_limits
 
@@ -249,33 +251,6 @@ def _build(data: dict, source: str, lines) -> Model:
     limits = read_limits(_tables(data, "limit", source, lines), train)
     return Model(train=train, operating=operating, excitations=excitations, damping=damping,
                  limits=limits, source=source, loads=loads)
-
-
-def _expand(data, source, lines, inertias, shafts, gears, reference, tabs):
-    """Geometry and components (torsion.io.geometry_keys) into plain part lists."""
-    from .geometry_keys import Expansion, assemble_parts, chain_order
-
-    comps = {k: _tables(data, k, source, lines) for k in COMPONENT_TABLES}
-    plain_s = [(i, s) for i, s in enumerate(shafts) if not isinstance(s, Expansion)]
-    exp_s = [(i, s) for i, s in enumerate(shafts) if isinstance(s, Expansion)]
-    try:
-        out_i, out_s, out_g, derived = assemble_parts(
-            list(enumerate(inertias)), plain_s, list(enumerate(gears)), exp_s, comps,
-            {k: [t.data for t in v] for k, v in tabs.items()})
-    except ModelFileError:
-        raise
-    except ModelError as exc:
-        raise ModelFileError(f"{source}: {exc}") from None
-    generated = len(out_i) != len(inertias)
-    if derived and generated:
-        order = chain_order(out_i, out_s, out_g)
-        if order is not None:
-            first = out_i[0].name
-            pos = {p.name: p for p in out_i}
-            out_i = [pos[n] for n in order]
-            if reference is None and out_i[0].name != first:
-                reference = first
-    return out_i, out_s, out_g, reference
 
 
 def _check_derived(inertias, shafts, gears, source, lines, data) -> None:
@@ -324,15 +299,14 @@ def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
 def _inertia(t: Table) -> Inertia:
     name = t.string("name")
     if t.has("geometry"):
+        from ..model.components import BodyInertia
         from .geometry_keys import read_inertia_geometry
 
         if t.has("inertia"):
             raise t.error("give 'inertia' or 'geometry', not both", "geometry")
-        value, src = read_inertia_geometry(t)
-        given = t.string("source", None)
-        part = Inertia(name=name, inertia=value, damping=station_damping(t),
-                       source=(given + "; " if given else "") + src,
-                       damping_law=station_law(t))
+        bodies, mat = read_inertia_geometry(t)
+        part = BodyInertia(name, bodies, mat, damping=station_damping(t),
+                           damping_law=station_law(t), source=t.string("source", None))
         t.finish()
         return part
     part = Inertia(
@@ -422,13 +396,7 @@ def dumps(model: Model | Train) -> str:
     if train.reference is not None:
         meta["reference"] = train.reference
     doc: dict = {"model": meta}
-    from .geometry_keys import spec_tables
-
-    specs = spec_tables(train)  # geometry/components: write what the user wrote
-    if specs is not None and _reloads_equal(meta, specs, train):
-        doc.update(specs)
-    else:
-        doc.update(_plain_tables(train))
+    doc.update(_train_tables(train))
     if isinstance(model, Model):
         from .excitation_file import write_sections
 
@@ -441,32 +409,17 @@ def dumps(model: Model | Train) -> str:
     return tomli_w.dumps(doc)
 
 
-def _reloads_equal(meta: dict, specs: dict, train: Train) -> bool:
-    """True if the user's tables rebuild exactly this train (not changed since loading)."""
-    import tomli_w
+def _train_tables(train: Train) -> dict:
+    """The train's tables: its parts as listed, geometric shafts and components as
+    their own tables (what the user means, not the parts derived from them)."""
+    from .geometry_keys import write_component, write_shaft
 
-    try:
-        again = loads(tomli_w.dumps({"model": meta, **specs})).train
-    except (ModelError, TypeError, ValueError):
-        return False
-    return again == train
-
-
-def _plain_tables(train: Train) -> dict:
-    doc: dict = {}
-    doc["inertia"] = [_drop_defaults({"name": p.name, "inertia": p.inertia,
-                                      "damping": p.damping, "source": p.source,
-                                      **write_station_damping(p)},
-                                     {"damping": 0.0, "source": "given"})
-                      for p in train.inertias]
-    if train.shafts:
-        doc["shaft"] = [_drop_defaults({
-            "name": s.name, "from": s.from_, "to": s.to, "stiffness": s.stiffness,
-            "diameter": s.diameter,
-            "inner_diameter": s.inner_diameter, "scf": s.scf, "source": s.source,
-            **write_shaft_damping(s)},
-            {"diameter": None, "inner_diameter": 0.0, "scf": 1.0,
-             "source": "given"}) for s in train.shafts]
+    inertias, shafts = train.given if train.given is not None else (train.inertias,
+                                                                    train.shafts)
+    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]}
+    if shafts:
+        doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
+                        for s in shafts]
     if train.gears:
         doc["gear"] = [_drop_defaults({
             "name": g.name, "from": g.from_, "to": g.to, "ratio": g.ratio,
@@ -474,7 +427,28 @@ def _plain_tables(train: Train) -> dict:
             "source": g.source},
             {"mesh_stiffness": None, "mesh_damping": 0.0, "source": "given"})
             for g in train.gears]
+    for c in train.components:
+        table, data = write_component(c)
+        doc.setdefault(table, []).append(data)
     return doc
+
+
+def _write_inertia(p) -> dict:
+    if not isinstance(p, Inertia):
+        from .geometry_keys import write_inertia_geometry
+
+        return {**write_inertia_geometry(p), **write_station_damping(p)}
+    return _drop_defaults({"name": p.name, "inertia": p.inertia, "damping": p.damping,
+                           "source": p.source, **write_station_damping(p)},
+                          {"damping": 0.0, "source": "given"})
+
+
+def _write_shaft(s: Shaft) -> dict:
+    return _drop_defaults({
+        "name": s.name, "from": s.from_, "to": s.to, "stiffness": s.stiffness,
+        "diameter": s.diameter, "inner_diameter": s.inner_diameter, "scf": s.scf,
+        "source": s.source, **write_shaft_damping(s)},
+        {"diameter": None, "inner_diameter": 0.0, "scf": 1.0, "source": "given"})
 
 
 def save_model(model: Model | Train, path: str | Path) -> None:

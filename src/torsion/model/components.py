@@ -577,3 +577,644 @@ def rotor_masses(inertia: float, masses: int, core_length: float, shaft_stiffnes
     pitch = core_length / masses
     k = stiffening * shaft_stiffness_per_length / pitch
     return [inertia / masses] * masses, [k] * (masses - 1)
+
+
+# ====================================================== components as model objects
+# Each component below is what one component table of a model file says
+# (docs/model-format.md, "Geometry and components"), in SI.  ``parts()`` yields the
+# stations and springs it stands for (a :class:`torsion.model.topology.Expansion`);
+# a Train given the component in ``components=`` expands it, keeps it, and a saved
+# file writes the component back as its table.
+
+def _bad(message: str, key: str | None = None) -> ModelError:
+    """A ModelError about one field (``key``: the model-file key), for located messages."""
+    exc = ModelError(message)
+    exc.key = key
+    return exc
+
+
+def _name(value, what: str) -> None:
+    if not isinstance(value, str) or not value.strip():
+        raise _bad(f"{what}: 'name' must be a non-empty string, got {value!r}", "name")
+
+
+def _number(value, key: str, *, positive: bool = False, optional: bool = False) -> None:
+    if value is None and optional:
+        return
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
+            value):
+        raise _bad(f"expected a finite number, got {value!r}", key)
+    if positive and not value > 0:
+        raise _bad(f"must be positive, got {value:g} (in SI)", key)
+    if value < 0:
+        raise _bad(f"must not be negative, got {value:g} (in SI)", key)
+
+
+def _per_throw(value, key: str, n: int, optional: bool = False):
+    """A value or one value per throw, as a float or a tuple of floats."""
+    if value is None and optional:
+        return None
+    if isinstance(value, list | tuple):
+        if len(value) != n:
+            raise _bad(f"expected one value per throw ({n}), got {len(value)}", key)
+        for v in value:
+            _number(v, key)
+        return tuple(float(v) for v in value)
+    _number(value, key)
+    return float(value)
+
+
+def _each(value, n: int) -> list:
+    return list(value) if isinstance(value, tuple) else [value] * n
+
+
+def _pre(source: str | None) -> str:
+    return (source + "; ") if source else ""
+
+
+@dataclass(frozen=True)
+class Stub:
+    """A straight (or tapered) stub shaft from a crank's end throw to a station.
+
+    Parameters
+    ----------
+    piece : torsion.model.geometry.Piece
+        Length and diameters, m.
+    hub_length : float, optional
+        Engaged length of a shrink-fitted hub at its far end, m (one third of it is
+        added to the stub, [API684]).
+    """
+
+    piece: object
+    hub_length: float | None = None
+
+    def __post_init__(self):
+        _number(self.hub_length, "hub_length", positive=True, optional=True)
+
+    def stiffness(self, mat) -> tuple[float, str]:
+        """Stiffness of the stub in ``mat``, N*m/rad, with its description.
+
+        Parameters
+        ----------
+        mat : torsion.model.geometry.Material
+            The crank's material.
+        """
+        from .geometry import Piece, ShaftGeometry
+
+        p = self.piece
+        pieces = [p]
+        txt = p.describe()
+        if self.hub_length is not None:
+            pieces.append(Piece(hub_penetration(self.hub_length), p.end_diameter,
+                                p.end_diameter, p.end_inner_diameter, p.end_inner_diameter))
+            txt += f" + 1/3 of {self.hub_length:g} m shrink-fit hub"
+        return ShaftGeometry(tuple(pieces), mat).stiffness(), txt
+
+
+def bodies_inertia(bodies) -> tuple[float, list[str]]:
+    """Summed inertia of rigid bodies, kg*m^2, and one text per body.
+
+    Parameters
+    ----------
+    bodies : sequence of Body
+        The bodies.
+    """
+    total, texts = 0.0, []
+    for b in bodies:
+        v = b.inertia()
+        total += v.value
+        texts.append(f"{v.source}: {v.value:.6g} kg*m^2")
+    return total, texts
+
+
+@dataclass(frozen=True)
+class Crank:
+    """A crankshaft from its dimensions: ``throws`` stations joined by throw springs.
+
+    Stations ``NAME.1 ... NAME.n`` (equivalent throw inertia with the running gear,
+    :func:`throw_inertia`), springs ``NAME[i-j]`` between them (:class:`CrankThrow`),
+    and ``NAME[front]`` / ``NAME[rear]`` to the stations ``front`` / ``rear``: half a
+    throw (``2 k``), or a :class:`Stub` in series with it.  The ``[[crank]]`` table.
+
+    Parameters
+    ----------
+    name : str
+        Prefix of the generated parts.
+    throws : int
+        Number of throws (>= 1).
+    material : torsion.model.geometry.Material
+        G (and the density of ``throw_geometry`` bodies).
+    radius : float
+        Throw radius (half the stroke), m.
+    journal_diameter, journal_length, pin_diameter, pin_length, web_thickness, web_width : float
+        Throw dimensions, journal centre to journal centre, m.
+    throw_inertia : float or tuple of float, optional
+        Rotating inertia of one crank throw (or one per throw), kg*m^2.
+    journal_bore, pin_bore : float, optional
+        Bores, m (default solid).
+    formula : str, optional
+        ``"mean"`` (default), ``"carter"`` or ``"ker_wilson"``.
+    throw_geometry : tuple of Body, optional
+        Instead of ``throw_inertia``: the throw's bodies (summed).
+    rod_mass, reciprocating_mass : float or tuple of float, optional
+        Connecting rod; reciprocating mass besides the rod's small end, kg.
+    rod_rotating_fraction : float, optional
+        Rotating share of the rod (default 2/3).
+    rod_rotating_mass : float or tuple of float, optional
+        Rotating rod mass, kg (instead of the fraction).
+    front, rear : str, optional
+        Stations joined to the first / last throw.
+    front_stub, rear_stub : Stub, optional
+        Stub shafts of those joints.
+    throw_damping : float, optional
+        Relative damping of each throw spring, N*m*s/rad.
+    source : str, optional
+        A note prefixed to the generated parts' sources.
+    """
+
+    name: str
+    throws: int
+    material: object
+    radius: float
+    journal_diameter: float
+    journal_length: float
+    pin_diameter: float
+    pin_length: float
+    web_thickness: float
+    web_width: float
+    throw_inertia: float | tuple | None = None
+    journal_bore: float = 0.0
+    pin_bore: float = 0.0
+    formula: str = "mean"
+    throw_geometry: tuple = ()
+    rod_mass: float | tuple = 0.0
+    reciprocating_mass: float | tuple = 0.0
+    rod_rotating_fraction: float | None = None
+    rod_rotating_mass: float | tuple | None = None
+    front: str | None = None
+    rear: str | None = None
+    front_stub: Stub | None = None
+    rear_stub: Stub | None = None
+    throw_damping: float = 0.0
+    source: str | None = None
+
+    table = "crank"
+
+    def __post_init__(self):
+        _name(self.name, "crank")
+        n = self.throws
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise _bad(f"must be a whole number >= 1, got {n!r}", "throws")
+        if self.formula not in ("mean", "carter", "ker_wilson"):
+            raise _bad(f"expected one of 'mean', 'carter', 'ker_wilson', got "
+                       f"{self.formula!r}", "formula")
+        self.throw()  # checks the dimensions (and Ker Wilson's web arm)
+        object.__setattr__(self, "throw_geometry", tuple(self.throw_geometry))
+        if self.throw_geometry and self.throw_inertia is not None:
+            raise _bad("give 'throw_inertia' or 'throw_geometry', not both",
+                       "throw_geometry")
+        if not self.throw_geometry and self.throw_inertia is None:
+            raise _bad("is missing (rotating inertia of one crank throw, or give "
+                       "'throw_geometry')", "throw_inertia")
+        for key in ("throw_inertia", "rod_mass", "reciprocating_mass", "rod_rotating_mass"):
+            object.__setattr__(self, key, _per_throw(getattr(self, key), key, n,
+                                                     optional=True))
+        _number(self.rod_rotating_fraction, "rod_rotating_fraction", optional=True)
+        _number(self.throw_damping, "throw_damping")
+        for key, station in (("front_stub", self.front), ("rear_stub", self.rear)):
+            if getattr(self, key) is not None and station is None:
+                raise _bad(f"needs '{key.split('_')[0]}' (the station it joins)", key)
+        self._inertias()  # checks the running-gear masses
+
+    def throw(self) -> CrankThrow:
+        """The throw's dimensions as a :class:`CrankThrow`."""
+        return CrankThrow(
+            journal_diameter=self.journal_diameter, journal_length=self.journal_length,
+            pin_diameter=self.pin_diameter, pin_length=self.pin_length,
+            web_thickness=self.web_thickness, web_width=self.web_width, radius=self.radius,
+            shear_modulus=self.material.shear_modulus, journal_bore=self.journal_bore,
+            pin_bore=self.pin_bore)
+
+    def _inertias(self) -> tuple[list, str]:
+        n = self.throws
+        geo_txt = ""
+        if self.throw_geometry:
+            total, texts = bodies_inertia(self.throw_geometry)
+            crank_j = [total] * n
+            geo_txt = " [crank throw from geometry: " + "; ".join(texts) + "]"
+        else:
+            crank_j = _each(self.throw_inertia, n)
+        rod, recip = _each(self.rod_mass, n), _each(self.reciprocating_mass, n)
+        rod_rot = _each(self.rod_rotating_mass, n)
+        return [throw_inertia(crank_j[i], self.radius, rod[i], recip[i],
+                              rod_rotating_fraction=self.rod_rotating_fraction,
+                              rod_rotating_mass=rod_rot[i]) for i in range(n)], geo_txt
+
+    def parts(self):
+        """The throw stations and springs.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia, Shaft
+        from .topology import Expansion
+
+        name, n, pre = self.name, self.throws, _pre(self.source)
+        kv = self.throw().stiffness(self.formula)
+        values, geo_txt = self._inertias()
+        inertias = [Inertia(f"{name}.{i + 1}", v.value,
+                            source=pre + f"throw {i + 1}: " + v.source + geo_txt)
+                    for i, v in enumerate(values)]
+        shafts = [Shaft(f"{name}[{i + 1}-{i + 2}]", f"{name}.{i + 1}", f"{name}.{i + 2}",
+                        kv.value, self.throw_damping, source=pre + kv.source)
+                  for i in range(n - 1)]
+        for end, st, stub, throw_st in (("front", self.front, self.front_stub, f"{name}.1"),
+                                        ("rear", self.rear, self.rear_stub, f"{name}.{n}")):
+            if st is None:
+                continue
+            if stub is None:
+                k = 2.0 * kv.value
+                src = (f"half a throw (2 x {kv.value:.6g} N*m/rad, journal centre to "
+                       "throw centre)")
+            else:
+                ks, txt = stub.stiffness(self.material)
+                k = stub_to_first_throw(ks, kv.value)
+                src = (f"stub {txt} ({ks:.6g} N*m/rad) in series with 2 x throw "
+                       f"{kv.value:.6g} N*m/rad (seed 002 2.1)")
+            a, b = (st, throw_st) if end == "front" else (throw_st, st)
+            shafts.append(Shaft(f"{name}[{end}]", a, b, k, 0.0, source=pre + src))
+        return Expansion(tuple(inertias), tuple(shafts), after=self.front,
+                         refs=(("front", self.front), ("rear", self.rear)))
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """A flexible coupling from catalogue data: one spring (the ``[[coupling]]`` table).
+
+    Parameters
+    ----------
+    name : str
+        The spring's name.
+    from_, to : str
+        The stations it joins (``"ground"`` allowed).
+    stiffness : float
+        Catalogue dynamic stiffness, N*m/rad (> 0).
+    tolerance : float or (float, float), optional
+        Tolerance band, percent (below, above).
+    use : str, optional
+        ``"nominal"`` (default), ``"min"`` or ``"max"``: the end of the band used.
+    relative_damping, dynamic_magnifier : float, optional
+        Catalogue damping psi or M, made viscous at ``frequency`` (:func:`coupling_damping`).
+    damping : float, optional
+        Or a viscous coefficient, N*m*s/rad.
+    frequency : float, optional
+        Where psi or M applies, rad/s.
+    scf : float, optional
+        Stress-concentration factor (>= 1).
+    source : str, optional
+        A note prefixed to the spring's source.
+    """
+
+    name: str
+    from_: str
+    to: str
+    stiffness: float
+    tolerance: tuple = (0.0, 0.0)
+    use: str = "nominal"
+    relative_damping: float | None = None
+    dynamic_magnifier: float | None = None
+    damping: float | None = None
+    frequency: float | None = None
+    scf: float = 1.0
+    source: str | None = None
+
+    table = "coupling"
+
+    def __post_init__(self):
+        _name(self.name, "coupling")
+        tol = self.tolerance
+        if not isinstance(tol, list | tuple):
+            tol = (tol, tol)
+        if len(tol) != 2:
+            raise _bad("expected a percentage or [minus, plus] percentages", "tolerance")
+        for v in tol:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v < 100:
+                raise _bad(f"expected percentages within 0..100, got {list(tol)}",
+                           "tolerance")
+        object.__setattr__(self, "tolerance", (float(tol[0]), float(tol[1])))
+        if self.use not in ("nominal", "min", "max"):
+            raise _bad(f"expected one of 'nominal', 'min', 'max', got {self.use!r}", "use")
+        _number(self.stiffness, "stiffness", positive=True)
+        for key in ("relative_damping", "dynamic_magnifier", "frequency"):
+            _number(getattr(self, key), key, positive=True, optional=True)
+        _number(self.damping, "damping", optional=True)
+        _number(self.scf, "scf")
+        if self.scf < 1:
+            raise _bad(f"must be at least 1, got {self.scf:g}", "scf")
+        given = sum(x is not None for x in (self.relative_damping, self.dynamic_magnifier,
+                                            self.damping))
+        if given > 1:
+            raise _bad("give one of 'damping', 'relative_damping' and 'dynamic_magnifier'",
+                       "damping" if self.damping is not None else "relative_damping")
+        if self.damping is not None or given == 0:
+            if self.frequency is not None:
+                raise _bad("is only used with 'relative_damping' or 'dynamic_magnifier'",
+                           "frequency")
+        elif self.frequency is None:
+            raise _bad("needs 'frequency' (where psi or M applies: c = k/(M w))",
+                       "relative_damping" if self.relative_damping is not None
+                       else "dynamic_magnifier")
+
+    def parts(self):
+        """The coupling's spring.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Shaft
+        from .topology import Expansion
+
+        kv = tolerance_band(self.stiffness, self.tolerance[0], self.tolerance[1], self.use)
+        if self.relative_damping is None and self.dynamic_magnifier is None:
+            c = self.damping or 0.0
+            ctxt = "" if self.damping is None else f"; damping {c:.6g} N*m*s/rad given"
+        else:
+            cv = coupling_damping(kv.value, relative_damping=self.relative_damping,
+                                  dynamic_magnifier=self.dynamic_magnifier,
+                                  omega=self.frequency)
+            c, ctxt = cv.value, "; " + cv.source
+        shaft = Shaft(self.name, self.from_, self.to, kv.value, c, scf=self.scf,
+                      source=_pre(self.source) + kv.source + ctxt)
+        return Expansion(shafts=(shaft,), refs=(("from", self.from_), ("to", self.to)))
+
+
+@dataclass(frozen=True)
+class ViscousDamper:
+    """An untuned viscous (Houdaille) damper: housing and ring joined by the fluid.
+
+    ``model="two_mass"`` (default): stations ``NAME`` (housing; or the housing lumped
+    onto ``attach``) and ``NAME.ring``, joined by ``NAME[fluid]`` (stiffness
+    ``stiffness``, damping ``damping``).  ``model="lumped"``: one inertia
+    ``I_d / (1 + (I_d w / c)^2) + I_h`` at ``frequency`` (:func:`damper_equivalent_inertia`),
+    as station ``NAME`` or added to ``attach``.  The ``[[damper]]`` table.
+
+    Parameters
+    ----------
+    name : str
+        Its name.
+    housing_inertia : float
+        I_h, kg*m^2 (>= 0).
+    ring_inertia : float
+        I_d, kg*m^2 (> 0).
+    damping : float or "optimum"
+        Fluid damping, N*m*s/rad, or Den Hartog's optimum ``I_d w`` at ``frequency``.
+    frequency : float, optional
+        The tuning frequency, rad/s.
+    stiffness : float, optional
+        Fluid stiffness, N*m/rad (two-mass model only).
+    model : str, optional
+        ``"two_mass"`` or ``"lumped"``.
+    attach : str, optional
+        The station the housing sits on.
+    source : str, optional
+        A note prefixed to the parts' sources.
+    """
+
+    name: str
+    housing_inertia: float
+    ring_inertia: float
+    damping: float | str
+    frequency: float | None = None
+    stiffness: float = 0.0
+    model: str = "two_mass"
+    attach: str | None = None
+    source: str | None = None
+
+    table = "damper"
+
+    def __post_init__(self):
+        _name(self.name, "damper")
+        if self.model not in ("two_mass", "lumped"):
+            raise _bad(f"expected one of 'two_mass', 'lumped', got {self.model!r}", "model")
+        _number(self.housing_inertia, "housing_inertia")
+        _number(self.ring_inertia, "ring_inertia", positive=True)
+        _number(self.frequency, "frequency", positive=True, optional=True)
+        _number(self.stiffness, "stiffness")
+        if self.damping == "optimum":
+            if self.frequency is None:
+                raise _bad("'optimum' needs 'frequency' (c_opt = I_d w, Den Hartog)",
+                           "damping")
+        else:
+            _number(self.damping, "damping", positive=True)
+        if self.model == "lumped":
+            if self.frequency is None:
+                raise _bad("a lumped damper needs 'frequency' (I_eqv depends on it)",
+                           "frequency")
+            if self.stiffness:
+                raise _bad("a lumped damper has no fluid stiffness", "stiffness")
+
+    def coefficient(self) -> tuple[float, str]:
+        """The fluid damping, N*m*s/rad, with its source text."""
+        if self.damping == "optimum":
+            ir, w = self.ring_inertia, self.frequency
+            c = damper_optimum_damping(ir, w)
+            return c, f"Den Hartog optimum c = I_d w = {ir:.6g} x {w:.6g} = {c:.6g} N*m*s/rad"
+        c = float(self.damping)
+        return c, f"fluid damping {c:.6g} N*m*s/rad given"
+
+    def parts(self):
+        """The damper's stations and fluid spring (or its lumped inertia).
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia, Shaft
+        from .topology import Expansion
+
+        name, pre = self.name, _pre(self.source)
+        ih, ir, w, attach = self.housing_inertia, self.ring_inertia, self.frequency, self.attach
+        c, ctxt = self.coefficient()
+        refs = (("attach", attach),)
+        if self.model == "lumped":
+            j = damper_equivalent_inertia(ih, ir, c, w)
+            txt = (f"viscous damper lumped: I_eqv = I_d/(1+(I_d w/c)^2) + I_h = {ir:.6g}/(1+("
+                   f"{ir:.6g} x {w:.6g}/{c:.6g})^2) + {ih:.6g} (seed 002 eq. 6, ERRATA); "
+                   f"{ctxt}")
+            if attach is not None:
+                return Expansion(lumps=((attach, j, f"damper {name!r}: {txt}"),), refs=refs)
+            return Expansion(inertias=(Inertia(name, j, source=pre + txt),), refs=refs)
+        housing = attach if attach is not None else name
+        ring = Inertia(f"{name}.ring", ir, source=pre + "viscous damper ring (seismic mass)")
+        if attach is None:
+            inertias = (Inertia(name, ih, source=pre + "viscous damper housing"), ring)
+            lumps = ()
+        else:
+            inertias = (ring,)
+            lumps = ((attach, ih, f"housing of damper {name!r}"),)
+        fluid = Shaft(f"{name}[fluid]", housing, ring.name, self.stiffness, c,
+                      source=pre + ctxt)
+        return Expansion(inertias, (fluid,), lumps, after=attach, refs=refs)
+
+
+@dataclass(frozen=True)
+class MotorRotor:
+    """A motor or generator rotor core as ``masses`` stations (the ``[[rotor]]`` table).
+
+    Stations ``NAME.1 ... NAME.n`` share the core inertia; springs ``NAME[i-j]`` join
+    neighbouring slice centres (:func:`rotor_masses`).
+
+    Parameters
+    ----------
+    name : str
+        Prefix of the generated parts.
+    inertia : float
+        Core inertia, kg*m^2 (> 0).
+    masses : int
+        Number of stations (>= 1).
+    core_length : float
+        m.
+    shaft_diameter : float
+        Base shaft diameter, m.
+    material : torsion.model.geometry.Material
+        Its shear modulus.
+    inner_diameter : float, optional
+        Base shaft bore, m.
+    stiffening : float, optional
+        Factor on the base-shaft stiffness within the core (default 1).
+    equivalent_diameter : float, optional
+        Instead of ``stiffening``: ``(De^4 - d^4) / (D^4 - d^4)``, m.
+    source : str, optional
+        A note prefixed to the parts' sources.
+    """
+
+    name: str
+    inertia: float
+    masses: int
+    core_length: float
+    shaft_diameter: float
+    material: object
+    inner_diameter: float = 0.0
+    stiffening: float | None = None
+    equivalent_diameter: float | None = None
+    source: str | None = None
+
+    table = "rotor"
+
+    def __post_init__(self):
+        _name(self.name, "rotor")
+        if isinstance(self.masses, bool) or not isinstance(self.masses, int) or self.masses < 1:
+            raise _bad(f"must be a whole number >= 1, got {self.masses!r}", "masses")
+        for key in ("inertia", "core_length", "shaft_diameter"):
+            _number(getattr(self, key), key, positive=True)
+        _number(self.inner_diameter, "inner_diameter")
+        _number(self.stiffening, "stiffening", positive=True, optional=True)
+        _number(self.equivalent_diameter, "equivalent_diameter", positive=True,
+                optional=True)
+        if self.inner_diameter >= self.shaft_diameter:
+            raise _bad("must be smaller than 'shaft_diameter'", "inner_diameter")
+        if self.stiffening is not None and self.equivalent_diameter is not None:
+            raise _bad("give 'stiffening' or 'equivalent_diameter', not both",
+                       "equivalent_diameter")
+
+    def parts(self):
+        """The core's stations and springs.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia, Shaft
+        from .topology import Expansion
+
+        name, J, n, Lc = self.name, self.inertia, self.masses, self.core_length
+        D, d, De, mat = self.shaft_diameter, self.inner_diameter, self.equivalent_diameter, \
+            self.material
+        if De is not None:
+            f = (De**4 - d**4) / (D**4 - d**4)
+            ftxt = f"equivalent diameter {De:g} m: factor (De^4-d^4)/(D^4-d^4) = {f:.4g}"
+        else:
+            f = 1.0 if self.stiffening is None else self.stiffening
+            ftxt = f"stiffening factor {f:g}"
+        GJ = mat.shear_modulus * math.pi * (D**4 - d**4) / 32.0
+        js, ks = rotor_masses(J, n, Lc, GJ, f)
+        pre = _pre(self.source)
+        inertias = tuple(Inertia(f"{name}.{i + 1}", j, source=pre + f"rotor core slice "
+                                 f"{i + 1} of {n} ({J:.6g} kg*m^2 / {n})")
+                         for i, j in enumerate(js))
+        shafts = tuple(Shaft(f"{name}[{i + 1}-{i + 2}]", f"{name}.{i + 1}", f"{name}.{i + 2}",
+                             k, source=pre + f"rotor core between slice centres, L={Lc / n:g} m"
+                             f", base shaft D={D:g} m, {mat.describe()}, {ftxt} "
+                             "(seed 002 section 5)") for i, k in enumerate(ks))
+        return Expansion(inertias, shafts)
+
+
+#: The component classes by their model-file table.
+COMPONENTS = {"crank": Crank, "coupling": Coupling, "damper": ViscousDamper,
+              "rotor": MotorRotor}
+
+
+@dataclass(frozen=True)
+class BodyInertia:
+    """A station whose inertia is the sum of rigid bodies (``[[inertia]] geometry``).
+
+    Put it among a Train's ``inertias``: the Train replaces it by the
+    :class:`~torsion.model.parts.Inertia` it yields and keeps it for saving.
+
+    Parameters
+    ----------
+    name : str
+        The station's name.
+    bodies : tuple of Body
+        The bodies, summed (each with its density or mass).
+    material : torsion.model.geometry.Material, optional
+        The material named on the station (shown in the source text; its density is
+        the bodies' default).
+    damping : float, optional
+        Absolute damping, N*m*s/rad.
+    damping_law : torsion.assembly.damping.PropellerDamping, optional
+        Speed-dependent absolute damping.
+    source : str, optional
+        A note put before the bodies' description.
+
+    Examples
+    --------
+    >>> BodyInertia("F", (Body("disc", density=7800.0, diameter=0.5, length=0.1),)
+    ...             ).parts().inertias[0].inertia  # doctest: +ELLIPSIS
+    4.786...
+    """
+
+    name: str
+    bodies: tuple
+    material: object = None
+    damping: float = 0.0
+    damping_law: object = None
+    source: str | None = None
+
+    table = "inertia"
+
+    def __post_init__(self):
+        _name(self.name, "inertia")
+        object.__setattr__(self, "bodies", tuple(self.bodies))
+        if not self.bodies:
+            raise _bad("expected a table or a non-empty list of tables", "geometry")
+        _number(self.damping, "damping")
+
+    def parts(self):
+        """The station.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia
+        from .topology import Expansion
+
+        total, texts = bodies_inertia(self.bodies)
+        mat = self.material
+        dens = f" ({mat.label}, rho={mat.density:g} kg/m^3)" if mat is not None else ""
+        src = _pre(self.source) + "geometry" + dens + ": " + "; ".join(texts)
+        return Expansion(inertias=(Inertia(self.name, total, self.damping, source=src,
+                                           damping_law=self.damping_law),))

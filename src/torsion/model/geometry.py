@@ -580,3 +580,132 @@ def add_shaft(inertias, shafts, name: str, from_: str, to: str, geometry: ShaftG
                 inertias[k] = replace(p, inertia=p.inertia + j,
                                       source=f"{p.source}; + {j:.6g} kg*m^2 {text}")
     return inertias, list(shafts) + list(parts.shafts)
+
+
+@dataclass(frozen=True)
+class GeometricShaft:
+    """A shaft given by its geometry and material (a ``[[shaft]]`` without ``stiffness``).
+
+    Put it among a Train's ``shafts``: the Train replaces it by the springs and
+    stations :meth:`parts` yields (the same as :func:`shaft_parts`), keeps it, and a
+    saved file writes it back as its geometry keys.
+
+    Parameters
+    ----------
+    name : str
+        The shaft's name (prefix of generated names when split).
+    from_, to : str
+        End stations (``"ground"`` for a fixed end).
+    sections : tuple of Piece
+        From ``from_`` to ``to``.
+    material : Material
+        Shear modulus and density.
+    elements : int, optional
+        Lumped-mass finite elements (default 1).
+    own_inertia : bool, optional
+        Lump the shaft's own inertia to its nodes (default True; needs a density).
+    diameter, inner_diameter : float, optional
+        Stress section, m.
+    scf : float, optional
+        Stress-concentration factor (>= 1).
+    hub_length_from, hub_length_to : float, optional
+        Engaged length of a shrink-fitted hub at that end, m: one third of it is added
+        at the end diameter (API RP 684).
+    damping : float, optional
+        Relative damping of the whole shaft, N*m*s/rad.
+    damping_law : torsion.assembly.damping.DampingLaw, optional
+        Or a ratio law with a fixed reference frequency (instead of ``damping``).
+    source : str, optional
+        A note prefixed to the geometry's description.
+
+    Examples
+    --------
+    >>> from torsion import Inertia, Train
+    >>> s = GeometricShaft("S", "A", "B", (Piece(1.0, 0.05, 0.05),), material("steel"),
+    ...                    elements=2)
+    >>> Train("t", [Inertia("A", 1.0), Inertia("B", 1.0)], [s]).station_names
+    ('A', 'S.1', 'B')
+    """
+
+    name: str
+    from_: str
+    to: str
+    sections: tuple
+    material: Material
+    elements: int = 1
+    own_inertia: bool = True
+    diameter: float | None = None
+    inner_diameter: float = 0.0
+    scf: float = 1.0
+    hub_length_from: float | None = None
+    hub_length_to: float | None = None
+    damping: float = 0.0
+    damping_law: object = None
+    source: str | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "sections", tuple(self.sections))
+
+        def bad(message, key):
+            exc = ModelError(message)
+            exc.key = key
+            return exc
+
+        if not self.sections:
+            raise bad("expected a non-empty list of sections", "sections")
+        if self.own_inertia and self.material.density is None:
+            raise bad("the shaft's own inertia needs 'density' (or use 'material', or set "
+                      "'own_inertia = false')", "shear_modulus")
+        if (isinstance(self.elements, bool) or not isinstance(self.elements, int)
+                or self.elements < 1):
+            raise bad(f"must be at least 1, got {self.elements!r}", "elements")
+        if self.diameter is not None and self.inner_diameter >= self.diameter:
+            raise bad("must be smaller than 'diameter'", "inner_diameter")
+        if self.scf < 1:
+            raise bad(f"must be at least 1, got {self.scf:g}", "scf")
+        law = self.damping_law
+        if law is not None:
+            if law.frequency is None:
+                raise bad("frequency-dependent damping (a law at the excitation frequency, "
+                          "a table or a Maxwell element) is only read for a [[shaft]] with "
+                          "an explicit 'stiffness'; here give 'damping' or the law with a "
+                          "'damping_frequency'", law.kind)
+            if self.damping:
+                raise bad(f"give one damping law, not 'damping' and {law.kind!r}", law.kind)
+
+    def geometry(self) -> ShaftGeometry:
+        """The sections with the hub penetrations, as a :class:`ShaftGeometry`."""
+        pieces = list(self.sections)
+        for h, at in ((self.hub_length_from, 0), (self.hub_length_to, -1)):
+            if h is not None:
+                p = pieces[at]
+                dd, bb = p.at(0.0 if at == 0 else 1.0)
+                extra = Piece(h / 3.0, dd, dd, bb, bb)
+                pieces = [extra] + pieces if at == 0 else pieces + [extra]
+        return ShaftGeometry(tuple(pieces), self.material)
+
+    def parts(self):
+        """The element springs, intermediate stations and end lumps.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .topology import Expansion
+
+        geo = self.geometry()
+        k_total = geo.stiffness()
+        c = self.damping if self.damping_law is None else self.damping_law.coefficient(
+            k_total)
+        desc = geo.describe()
+        if self.hub_length_from is not None or self.hub_length_to is not None:
+            desc += "; includes 1/3 penetration into shrink-fit hub(s) (API 684)"
+        base = (self.source + "; " if self.source else "") + desc
+        frm, to = self.from_, self.to
+        p = shaft_parts(self.name, frm, to, geo, elements=self.elements,
+                        own_inertia=self.own_inertia, damping=c, diameter=self.diameter,
+                        inner_diameter=self.inner_diameter, scf=self.scf, source=base,
+                        description=desc)
+        return Expansion(p.inertias, p.shafts, p.lumps,
+                         after=frm if frm != GROUND else None,
+                         before=to if frm == GROUND and to != GROUND else None)

@@ -12,7 +12,7 @@ and its torque is ``stiffness * twist`` (positive when the ``from`` end leads).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 GROUND = "ground"
@@ -34,9 +34,6 @@ class Inertia:
         Absolute (to-ground) viscous damping, N*m*s/rad (>= 0).
     source : str, optional
         Where the number came from (shown by ``torsion mass-elastic``).
-    spec : dict, optional
-        The geometry or catalogue specification the value was computed from, if any
-        (kept for reports; not part of equality).
     damping_law : torsion.assembly.damping.PropellerDamping, optional
         Speed-dependent absolute damping (used by the forced response only).
     """
@@ -45,7 +42,6 @@ class Inertia:
     inertia: float
     damping: float = 0.0
     source: str = "given"
-    spec: dict | None = field(default=None, compare=False, repr=False)
     damping_law: Any = None
 
 
@@ -73,14 +69,12 @@ class Shaft:
         Stress-concentration factor applied to the nominal shear stress (>= 1).
     source : str, optional
         Where the stiffness came from.
-    spec : dict, optional
-        The geometry or catalogue specification the value was computed from, if any
-        (kept for reports; not part of equality).
     damping_law : torsion.assembly.damping.DampingLaw, optional
         Relative damping given as psi, dynamic magnifier or loss factor (see
         :mod:`torsion.assembly.damping`).  With a fixed reference frequency its constant
-        coefficient is already in ``damping``; at the excitation frequency ``damping``
-        is 0 and the forced response evaluates the law at each frequency.
+        coefficient ``eta k / w_ref`` is put in ``damping`` (whatever ``damping`` was
+        given, so that an edited stiffness keeps the law); at the excitation frequency
+        ``damping`` is 0 and the forced response evaluates the law at each frequency.
     dynamic_table : torsion.assembly.damping.DynamicTable or MaxwellElement, optional
         Frequency-dependent stiffness and/or damping (used by the forced response;
         ``stiffness`` stays the nominal value used by the modal analysis): a table
@@ -97,9 +91,20 @@ class Shaft:
     inner_diameter: float = 0.0
     scf: float = 1.0
     source: str = "given"
-    spec: dict | None = field(default=None, compare=False, repr=False)
     damping_law: Any = None
     dynamic_table: Any = None
+
+    def __post_init__(self):
+        law = self.damping_law
+        if law is not None and getattr(law, "frequency", None) is not None:
+            # A ratio law at a fixed reference frequency is a constant coefficient:
+            # eta * k(w_ref) / w_ref, with k from the dynamic table if it has one.
+            k = self.stiffness
+            tab = self.dynamic_table
+            if getattr(tab, "frequency", None) is not None and getattr(
+                    tab, "stiffness", None) is not None:
+                k = float(tab.dynamic([law.frequency], k, self.name)[0][0])
+            object.__setattr__(self, "damping", law.coefficient(k))
 
     @property
     def polar_modulus(self) -> float | None:
@@ -133,9 +138,6 @@ class Gear:
         Mesh damping referred to the ``from`` shaft, N*m*s/rad.
     source : str, optional
         Where the data came from.
-    spec : dict, optional
-        The geometry or catalogue specification the value was computed from, if any
-        (kept for reports; not part of equality).
     """
 
     name: str
@@ -145,7 +147,6 @@ class Gear:
     mesh_stiffness: float | None = None
     mesh_damping: float = 0.0
     source: str = "given"
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     @property
     def rigid(self) -> bool:

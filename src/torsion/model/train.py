@@ -44,6 +44,15 @@ class Train:
         first inertia.
     description : str, optional
         Free text (not part of equality).
+    components : iterable, optional
+        Components that yield parts (:class:`~torsion.model.components.Crank`,
+        :class:`~torsion.model.components.Coupling`,
+        :class:`~torsion.model.components.ViscousDamper`,
+        :class:`~torsion.model.components.MotorRotor`).  ``shafts`` may also hold a
+        :class:`~torsion.model.geometry.GeometricShaft`.  Both are expanded
+        (:func:`torsion.model.topology.expand`): ``inertias`` and ``shafts`` of the
+        Train are the expanded parts, the components are kept (and saved), and
+        ``given`` holds the inertias and shafts as listed.
 
     Raises
     ------
@@ -66,17 +75,93 @@ class Train:
     gears: tuple[Gear, ...] = ()
     reference: str | None = None
     description: str = field(default="", compare=False)
+    components: tuple = ()
+    given: tuple | None = field(default=None, compare=False, repr=False)
 
-    def __init__(self, name: str, inertias: Iterable[Inertia], shafts: Iterable[Shaft] = (),
+    def __init__(self, name: str, inertias: Iterable[Inertia], shafts: Iterable = (),
                  gears: Iterable[Gear] = (), reference: str | None = None,
-                 description: str = ""):
+                 description: str = "", components: Iterable = ()):
+        inertias, shafts, components = tuple(inertias), tuple(shafts), tuple(components)
         object.__setattr__(self, "name", str(name))
-        object.__setattr__(self, "inertias", tuple(inertias))
-        object.__setattr__(self, "shafts", tuple(shafts))
         object.__setattr__(self, "gears", tuple(gears))
-        object.__setattr__(self, "reference", reference)
         object.__setattr__(self, "description", description)
-        self._validate()
+        object.__setattr__(self, "components", components)
+        origins = None
+        if components or not (all(isinstance(s, Shaft) for s in shafts)
+                              and all(isinstance(p, Inertia) for p in inertias)):
+            from .topology import expand
+
+            out_i, out_s, first, origins = expand(inertias, shafts, components, self.gears)
+            if reference is None and first is not None:
+                reference = first
+            object.__setattr__(self, "given", (inertias, shafts))
+            inertias, shafts = tuple(out_i), tuple(out_s)
+        else:
+            object.__setattr__(self, "given", None)
+        object.__setattr__(self, "inertias", inertias)
+        object.__setattr__(self, "shafts", shafts)
+        object.__setattr__(self, "reference", reference)
+        try:
+            self._validate()
+        except ModelError as exc:
+            where = None if origins is None else origins.get(getattr(exc, "part", None))
+            if where is not None and getattr(exc, "part_kind", None) is not None:
+                exc.part_kind, exc.part_index = where
+            raise
+
+    @classmethod
+    def from_arrays(cls, name: str, names, inertia, stiffness, *, damping=None,
+                    shaft_damping=None, reference: str | None = None,
+                    description: str = "") -> Train:
+        """A chain of stations joined in order by shafts, from arrays.
+
+        Parameters
+        ----------
+        name : str
+            The model's name.
+        names : sequence of str
+            Station names (n).
+        inertia : array_like
+            Inertias, kg*m^2 (n).
+        stiffness : array_like
+            Stiffness of the shaft from station i to station i + 1, N*m/rad (n - 1);
+            the shafts are named ``"A-B"`` after their ends.
+        damping : array_like, optional
+            Absolute damping of each station, N*m*s/rad (n).
+        shaft_damping : array_like, optional
+            Relative damping of each shaft, N*m*s/rad (n - 1).
+        reference : str, optional
+            The reference station.
+        description : str, optional
+            Free text.
+
+        Returns
+        -------
+        Train
+
+        Examples
+        --------
+        >>> Train.from_arrays("c", ["A", "B", "C"], [1.0, 2.0, 3.0], [1e4, 2e4]).shafts[1]
+        Shaft(name='B-C', from_='B', to='C', stiffness=20000.0, damping=0.0, ...)
+        """
+        import numpy as np
+
+        names = [str(n) for n in names]
+        n = len(names)
+        J = np.asarray(inertia, dtype=float).reshape(-1)
+        k = np.asarray(stiffness, dtype=float).reshape(-1)
+        c = np.zeros(n) if damping is None else np.asarray(damping, float).reshape(-1)
+        cs = np.zeros(max(n - 1, 0)) if shaft_damping is None else np.asarray(
+            shaft_damping, float).reshape(-1)
+        for what, a, m in (("inertia", J, n), ("damping", c, n), ("stiffness", k, n - 1),
+                           ("shaft_damping", cs, n - 1)):
+            if a.size != m:
+                raise ModelError(f"{what}: expected {m} values, got {a.size}")
+        inertias = [Inertia(a, j, d) for a, j, d in zip(names, J.tolist(), c.tolist(),
+                                                        strict=True)]
+        shafts = [Shaft(f"{a}-{b}", a, b, kk, dd) for a, b, kk, dd in zip(
+            names[:-1], names[1:], k.tolist(), cs.tolist(), strict=True)]
+        return cls(name, inertias, shafts, reference=reference, description=description)
 
     # ------------------------------------------------------------------ access
     @property
@@ -127,10 +212,17 @@ class Train:
         ----------
         **changes
             New values of ``name``, ``inertias``, ``shafts``, ``gears``,
-            ``reference`` or ``description``.
+            ``reference``, ``description`` or ``components``.  New ``inertias``,
+            ``shafts`` or ``gears`` without ``components`` are taken as the train's
+            parts: the copy then holds no components (the parts are what it is).
         """
-        kw = dict(name=self.name, inertias=self.inertias, shafts=self.shafts,
-                  gears=self.gears, reference=self.reference, description=self.description)
+        inertias, shafts = self.given if self.given is not None else (self.inertias,
+                                                                       self.shafts)
+        kw = dict(name=self.name, inertias=inertias, shafts=shafts, gears=self.gears,
+                  reference=self.reference, description=self.description,
+                  components=self.components)
+        if "components" not in changes and {"inertias", "shafts", "gears"} & set(changes):
+            kw.update(inertias=self.inertias, shafts=self.shafts, components=())
         kw.update(changes)
         return Train(**kw)
 
@@ -277,39 +369,16 @@ class Train:
             ), loose[0], None, "inertia")
 
     def _loop_through(self, closing) -> list[str]:
-        adj: dict[str, list[tuple[str, str]]] = {}
-        for c in self.connections:
-            if c is closing or GROUND in (c.from_, c.to):
-                continue
-            adj.setdefault(c.from_, []).append((c.to, c.name))
-            adj.setdefault(c.to, []).append((c.from_, c.name))
-        # BFS from closing.to to closing.from_
-        prev: dict[str, tuple[str, str] | None] = {closing.to: None}
-        queue = [closing.to]
-        while queue:
-            a = queue.pop(0)
-            for b, cname in adj.get(a, []):
-                if b not in prev:
-                    prev[b] = (a, cname)
-                    queue.append(b)
-        path = [closing.name]
-        node = closing.from_
-        while prev.get(node) is not None:
-            a, cname = prev[node]
-            path.append(cname)
-            node = a
-        return path
+        from .topology import loop_through
+
+        return loop_through(self.connections, closing)
 
 
 def _finder(parent: dict[str, str]):
-    """The ``find`` of a union-find over ``parent`` (with path halving)."""
-    def find(a: str) -> str:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
+    """The ``find`` of a union-find over ``parent`` (see :func:`.topology.finder`)."""
+    from .topology import finder
 
-    return find
+    return finder(parent)
 
 
 def _located(exc: ModelError, part: str, index: int | None, kind: str) -> ModelError:

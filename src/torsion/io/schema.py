@@ -1,0 +1,451 @@
+"""The declarative schema of the model file's train tables.
+
+Each key of a table is declared once, as a :class:`Field`: its key, its unit
+dimension (a kind of :data:`torsion.units.KINDS`, or ``string`` / ``integer`` /
+``number`` / ``bool``), its bounds, its choices and its doc string.  The default is
+the model class's own (the dataclass field's default), so it is written nowhere else.
+One schema drives
+
+* reading (:func:`read_fields`: every plain key of a table into the class's keyword
+  arguments, with the file:line / table / key messages of :class:`~.tables.Table`),
+* writing (:func:`write_fields`: the object's fields as model-file values, defaults
+  left out), so anything built in Python is saved as what it means,
+* the set of keys each table may hold (:data:`TABLE_KEYS`: unknown keys first), and
+* the key tables of ``docs/model-format.md`` (:func:`docs_table`; regenerate with
+  ``python -m torsion.io.schema --docs``, a test checks they are current).
+
+Keys whose reading is not one value (``material`` / ``shear_modulus`` / ``density``,
+``radius`` or ``stroke``, nested stubs and bodies, ``damping = "optimum"``) are
+declared here too, with ``kind = "special"``; the table's reader in
+:mod:`torsion.io.geometry_keys` handles them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from ..units import _RATE_KINDS, KINDS, si_text
+
+
+@dataclass(frozen=True)
+class Field:
+    """One key of a model-file table.
+
+    Parameters
+    ----------
+    key : str
+        The key as written in the file.
+    kind : str
+        A unit kind of :data:`torsion.units.KINDS` (its dimension is checked: ``"8 N*m"``
+        as a stiffness is refused), or ``"string"``, ``"integer"``, ``"number"``,
+        ``"bool"``, ``"special"`` (read by the table's own code).
+    doc : str
+        What it means (the docs' "meaning" column).
+    attr : str, optional
+        The model attribute (default: ``key``; ``from`` is ``from_``).
+    positive : bool, optional
+        Require > 0.
+    minimum : float, optional
+        Smallest value (SI).
+    choices : tuple of str, optional
+        Allowed strings.
+    per_throw : bool, optional
+        A value or a list of one value per throw.
+    required : bool, optional
+        For the docs of a special key the reader requires.
+    """
+
+    key: str
+    kind: str
+    doc: str
+    attr: str | None = None
+    positive: bool = False
+    minimum: float | None = None
+    choices: tuple = ()
+    per_throw: bool = False
+    required: bool = False
+
+    @property
+    def name(self) -> str:
+        """The model attribute."""
+        return self.attr or ("from_" if self.key == "from" else self.key)
+
+
+def _mat(required: bool = True) -> tuple[Field, ...]:
+    return (Field("material", "special", "a name from the materials table (G and density)",
+                  attr="material", required=required),
+            Field("shear_modulus", "special", "G (a pressure), instead of `material`",
+                  attr="material"),
+            Field("density", "special", "with `shear_modulus` (not with `material`)",
+                  attr="material"))
+
+
+#: The fields of each component table (and of a ``[[shaft]]`` given by geometry).
+SCHEMA: dict[str, tuple[Field, ...]] = {
+    "crank": (
+        Field("name", "string", "prefix of the generated stations and springs"),
+        Field("throws", "integer", "number of throws", minimum=1),
+        *_mat(),
+        Field("radius", "length", "throw radius (or give `stroke`, exactly one)",
+              positive=True),
+        Field("stroke", "special", "instead of `radius`: twice the throw radius",
+              attr="radius"),
+        Field("journal_diameter", "length", "journal diameter D_j", positive=True),
+        Field("journal_length", "length", "journal length L_j between the webs",
+              positive=True),
+        Field("pin_diameter", "length", "crankpin diameter D_c", positive=True),
+        Field("pin_length", "length", "crankpin length L_c", positive=True),
+        Field("web_thickness", "length", "axial thickness of one web L_w", positive=True),
+        Field("web_width", "length", "width of the web W", positive=True),
+        Field("journal_bore", "length", "journal bore d_j", minimum=0.0),
+        Field("pin_bore", "length", "crankpin bore d_c", minimum=0.0),
+        Field("formula", "string", "`mean` (Ker Wilson's advice), `carter` or "
+              "`ker_wilson`", choices=("mean", "carter", "ker_wilson")),
+        Field("throw_inertia", "inertia", "rotating inertia of one crank throw (value or "
+              "one per throw)", minimum=0.0, per_throw=True),
+        Field("throw_geometry", "special", "instead of `throw_inertia`: bodies as in "
+              "`[[inertia]] geometry` (the crank's `material` gives the density)"),
+        Field("rod_mass", "mass", "connecting-rod mass (value or one per throw)",
+              minimum=0.0, per_throw=True),
+        Field("reciprocating_mass", "mass", "reciprocating mass besides the rod's small "
+              "end (value or one per throw)", minimum=0.0, per_throw=True),
+        Field("rod_rotating_fraction", "number", "the rod's rotating share (default 2/3)",
+              minimum=0.0),
+        Field("rod_rotating_mass", "mass", "instead of the fraction: the rod's rotating "
+              "mass (value or one per throw)", minimum=0.0, per_throw=True),
+        Field("front", "string", "station joined to the first throw"),
+        Field("rear", "string", "station joined to the last throw"),
+        Field("front_stub", "special", "`{length, diameter, inner_diameter, end_diameter, "
+              "end_inner_diameter, hub_length}`: a stub in series with twice the throw "
+              "stiffness; without it the joint is half a throw (`2 k`)"),
+        Field("rear_stub", "special", "as `front_stub`, at the rear"),
+        Field("throw_damping", "damping", "relative damping of each throw spring",
+              minimum=0.0),
+        Field("source", "string", "your note, put before the derived sources"),
+    ),
+    "coupling": (
+        Field("name", "string", "the spring's name"),
+        Field("from", "string", "a station, or `\"ground\"`"),
+        Field("to", "string", "a station, or `\"ground\"`"),
+        Field("stiffness", "stiffness", "catalogue (nominal) dynamic stiffness",
+              positive=True),
+        Field("tolerance", "special", "percent, symmetric (`15`) or `[minus, plus]`"),
+        Field("use", "string", "which end of the tolerance band the model uses",
+              choices=("nominal", "min", "max")),
+        Field("relative_damping", "number", "psi, with `frequency`: `c = psi k/(2 pi w)`",
+              positive=True),
+        Field("dynamic_magnifier", "number", "M, with `frequency`: `c = k/(M w)`",
+              positive=True),
+        Field("damping", "damping", "a damping coefficient instead", minimum=0.0),
+        Field("frequency", "frequency", "where psi or M applies", positive=True),
+        Field("scf", "number", "stress-concentration factor", minimum=1.0),
+        Field("source", "string", "your note"),
+    ),
+    "damper": (
+        Field("name", "string", "housing station `NAME`, ring `NAME.ring`, fluid "
+              "`NAME[fluid]`"),
+        Field("housing_inertia", "inertia", "I_h", minimum=0.0),
+        Field("ring_inertia", "inertia", "I_d (the seismic ring)", positive=True),
+        Field("damping", "special", "fluid damping c (N*m*s/rad), or `\"optimum\"` (Den "
+              "Hartog, `c = I_d w`, needs `frequency`)", required=True),
+        Field("frequency", "frequency", "w for the optimum and for the lumped model",
+              positive=True),
+        Field("stiffness", "stiffness", "fluid stiffness (two-mass model only)",
+              minimum=0.0),
+        Field("model", "string", "`two_mass`: housing and ring stations; `lumped`: one "
+              "inertia `I_d/(1 + (I_d w/c)^2) + I_h`", choices=("two_mass", "lumped")),
+        Field("attach", "string", "an existing station the housing is bolted to (its "
+              "inertia is added there)"),
+        Field("source", "string", "your note"),
+    ),
+    "rotor": (
+        Field("name", "string", "stations `NAME.1 ... NAME.<masses>`, springs `NAME[1-2]` "
+              "..."),
+        *_mat(),
+        Field("inertia", "inertia", "total core inertia", positive=True),
+        Field("masses", "integer", "number of masses", minimum=1),
+        Field("core_length", "length", "core length", positive=True),
+        Field("shaft_diameter", "length", "base shaft diameter", positive=True),
+        Field("inner_diameter", "length", "base shaft bore", minimum=0.0),
+        Field("stiffening", "number", "factor on the base-shaft stiffness (webbed or "
+              "spider cores 1.1-1.4)", positive=True),
+        Field("equivalent_diameter", "length", "instead of `stiffening`: an equivalent "
+              "diameter", positive=True),
+        Field("source", "string", "your note"),
+    ),
+    "shaft_geometry": (
+        Field("name", "string", "unique among all parts"),
+        Field("from", "string", "an inertia name, or `\"ground\"`"),
+        Field("to", "string", "an inertia name, or `\"ground\"`"),
+        *_mat(),
+        Field("length", "special", "a uniform (or tapered) shaft: its length"),
+        Field("diameter", "length", "outer diameter (with `length`: also the stress "
+              "section; with `sections`: only the stress section)", positive=True),
+        Field("inner_diameter", "length", "bore", minimum=0.0),
+        Field("end_diameter", "special", "outer diameter at the `to` end (a linear taper)"),
+        Field("end_inner_diameter", "special", "bore at the `to` end"),
+        Field("sections", "special", "instead of `length`: a list of `{length, diameter, "
+              "inner_diameter, end_diameter, end_inner_diameter}` from `from` to `to`"),
+        Field("hub_length_from", "length", "engaged length of a shrink-fitted hub at the "
+              "`from` end: one third of it is added at the end diameter", positive=True),
+        Field("hub_length_to", "length", "the same at the `to` end", positive=True),
+        Field("own_inertia", "bool", "lump the shaft's own inertia to its ends (half each)"),
+        Field("elements", "integer", "split into `n` lumped-mass finite elements: "
+              "stations `NAME.1 ...`, springs `NAME[1] ... NAME[n]`", minimum=1),
+        Field("scf", "number", "stress-concentration factor", minimum=1.0),
+        Field("damping", "special", "relative damping (or a ratio law with "
+              "`damping_frequency`, docs/model-format-damping.md), shared among the "
+              "elements in proportion to their stiffness"),
+        Field("source", "string", "your note, put before the geometry's description"),
+    ),
+}
+
+
+def _default(cls, attr: str):
+    for f in dataclasses.fields(cls):
+        if f.name == attr:
+            if f.default is not dataclasses.MISSING:
+                return f.default
+            return dataclasses.MISSING
+    raise KeyError(attr)
+
+
+def read_fields(t, fields, cls, skip=()) -> dict:
+    """The plain keys of a table as keyword arguments of ``cls`` (absent keys left out).
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table being read.
+    fields : sequence of Field
+        Its schema.
+    cls : type
+        The model class (for the required keys: a dataclass field without default).
+    skip : iterable of str, optional
+        Keys the caller reads itself.
+
+    Returns
+    -------
+    dict
+        ``attr -> SI value``.
+    """
+    out: dict = {}
+    for f in fields:
+        if f.kind == "special" or f.key in skip:
+            continue
+        required = _default(cls, f.name) is dataclasses.MISSING
+        if not required and f.key not in t.data:
+            t.has(f.key)
+            continue
+        if f.kind == "string":
+            out[f.name] = t.string(f.key, choices=f.choices or None)
+        elif f.kind == "bool":
+            v = t.raw(f.key)
+            if not isinstance(v, bool):
+                raise t.error(f"expected true or false, got {v!r}", f.key)
+            out[f.name] = v
+        elif f.kind in ("integer", "number"):
+            out[f.name] = t.number(f.key, integer=f.kind == "integer", minimum=f.minimum,
+                                   positive=f.positive)
+        elif f.per_throw and isinstance(t.data.get(f.key), list):
+            v = t.raw(f.key)
+            n_throws = out.get("throws")
+            if n_throws is not None and len(v) != n_throws:
+                raise t.error(f"expected one value per throw ({n_throws}), got {len(v)}",
+                              f.key)
+            out[f.name] = tuple(t.quantity_list(f.key, f.kind, length=len(v)))
+        else:
+            out[f.name] = t.quantity(f.key, f.kind, minimum=f.minimum, positive=f.positive)
+    return out
+
+
+def _value(kind: str, v):
+    if isinstance(v, tuple):
+        return [_value(kind, x) for x in v]
+    if kind in _RATE_KINDS:
+        return si_text(v, kind)
+    if kind == "integer":
+        return int(v)
+    if kind in ("string", "bool"):
+        return v
+    return float(v)
+
+
+def write_fields(obj, fields) -> dict:
+    """The plain fields of a model object as model-file values (defaults left out).
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        The component.
+    fields : sequence of Field
+        Its schema.
+
+    Returns
+    -------
+    dict
+        ``key -> value`` (SI numbers; speeds and frequencies as ``"... rad/s"``).
+    """
+    out: dict = {}
+    for f in fields:
+        if f.kind == "special":
+            continue
+        v = getattr(obj, f.name)
+        d = _default(type(obj), f.name)
+        if v is None or (d is not dataclasses.MISSING and v == d):
+            continue
+        out[f.key] = _value(f.kind, v)
+    return out
+
+
+def write_material(mat) -> dict:
+    """``material = NAME`` for a tabulated material, else ``shear_modulus`` (+ density).
+
+    Parameters
+    ----------
+    mat : torsion.model.geometry.Material
+        The material.
+
+    Returns
+    -------
+    dict
+    """
+    from ..model.geometry import MATERIALS, Material
+
+    entry = MATERIALS.get(mat.label)
+    if entry is not None and Material(entry[0], entry[1], mat.label) == mat:
+        return {"material": mat.label}
+    out: dict = {"shear_modulus": float(mat.shear_modulus)}
+    if mat.density is not None:
+        out["density"] = float(mat.density)
+    return out
+
+
+def keys(table: str) -> frozenset:
+    """Every key a table may hold (its schema's keys).
+
+    Parameters
+    ----------
+    table : str
+        A key of :data:`SCHEMA`.
+    """
+    return frozenset(f.key for f in SCHEMA[table])
+
+
+# --------------------------------------------------------------------------- docs
+def _type(f: Field, cls) -> str:
+    if f.kind == "special":
+        text = "see meaning"
+    elif f.kind in KINDS:
+        unit = KINDS[f.kind][0].replace("*", "\\*")
+        text = unit or "number"
+    else:
+        text = f.kind
+    bound = (" > 0" if f.positive else "" if f.minimum is None else
+             f" >= {f.minimum:g}")
+    if f.kind not in ("special", "string", "bool"):
+        text += "," + bound if bound else ""
+    if f.per_throw:
+        text += ", or a list (one per throw)"
+    required = f.required or (f.kind != "special" and cls is not None
+                              and _default(cls, f.name) is dataclasses.MISSING)
+    return text + (", required" if required else "")
+
+
+def _shown_default(f: Field, cls) -> str:
+    if cls is None or f.kind == "special":
+        return ""
+    d = _default(cls, f.name)
+    if d is dataclasses.MISSING or d is None:
+        return ""
+    if isinstance(d, bool):
+        return f"`{str(d).lower()}`"
+    if isinstance(d, str):
+        return f'`"{d}"`'
+    if isinstance(d, float) and math.isfinite(d):
+        return f"`{d:g}`"
+    return f"`{d}`"
+
+
+def _classes() -> dict:
+    from ..model.components import COMPONENTS
+    from ..model.geometry import GeometricShaft
+
+    return {**COMPONENTS, "shaft_geometry": GeometricShaft}
+
+
+def docs_table(table: str) -> str:
+    """The markdown key table of one schema table (as in ``docs/model-format.md``).
+
+    Parameters
+    ----------
+    table : str
+        A key of :data:`SCHEMA`.
+
+    Returns
+    -------
+    str
+    """
+    cls = _classes()[table]
+    rows = ["| key | type / unit | default | meaning |", "| --- | --- | --- | --- |"]
+    for f in SCHEMA[table]:
+        rows.append(f"| `{f.key}` | {_type(f, cls)} | {_shown_default(f, cls)} | {f.doc} |")
+    return "\n".join(rows)
+
+
+BEGIN = "<!-- schema:{} (generated by `python -m torsion.io.schema --docs`) -->"
+END = "<!-- /schema:{} -->"
+
+
+def render_docs(text: str) -> str:
+    """``text`` with every generated key table replaced by the current one.
+
+    Parameters
+    ----------
+    text : str
+        A docs page holding ``BEGIN``/``END`` markers.
+
+    Returns
+    -------
+    str
+    """
+    for table in SCHEMA:
+        b, e = BEGIN.format(table), END.format(table)
+        if b not in text:
+            continue
+        i = text.index(b) + len(b)
+        j = text.index(e, i)
+        text = text[:i] + "\n" + docs_table(table) + "\n" + text[j:]
+    return text
+
+
+def main(argv=None) -> int:
+    """``python -m torsion.io.schema --docs [FILE]``: rewrite the generated tables.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status.
+    """
+    import sys
+    from pathlib import Path
+
+    args = sys.argv[1:] if argv is None else argv
+    if not args or args[0] != "--docs":
+        print("usage: python -m torsion.io.schema --docs [docs/model-format.md]")
+        return 2
+    path = Path(args[1] if len(args) > 1 else "docs/model-format.md")
+    text = path.read_text(encoding="utf-8")
+    path.write_text(render_docs(text), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
