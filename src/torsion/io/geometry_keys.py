@@ -154,7 +154,7 @@ def _make(t: Table, cls, kw: dict):
     except ModelError as exc:
         if isinstance(exc, ModelFileError):
             raise
-        raise t.error(str(exc), getattr(exc, "key", None)) from None
+        raise t.error(getattr(exc, "bare", str(exc)), getattr(exc, "key", None)) from None
 
 
 def _need_material(t: Table, need_density: bool = False) -> Material:

@@ -237,7 +237,8 @@ def _build(data: dict, source: str, lines) -> Model:
     except ModelError as exc:
         key, kind = getattr(exc, "key", None), getattr(exc, "part_kind", None)
         if key is not None and kind in tabs and exc.part_index is not None:
-            raise tabs[kind][exc.part_index].error(str(exc), key) from None
+            raise tabs[kind][exc.part_index].error(getattr(exc, "bare", str(exc)),
+                                                   key) from None
         raise type(exc)(f"{_part_location(exc, source, lines, data)}: {exc}") from None
     _check_derived(train.inertias, train.shafts, train.gears, source, lines, data)
     from .excitation_file import check_stations, read_excitations, read_loads, read_operating

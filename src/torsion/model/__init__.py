@@ -1,7 +1,19 @@
-"""Model layer: parts and the Train."""
+"""Model layer: parts, components and the Train."""
 
+from .components import (
+    Body,
+    BodyInertia,
+    Coupling,
+    Crank,
+    MotorRotor,
+    Stub,
+    ViscousDamper,
+)
+from .geometry import GeometricShaft, Material, Piece, ShaftGeometry, material
 from .model import FORMAT_VERSION, Model
 from .parts import GROUND, Gear, Inertia, Shaft
 from .train import Train
 
-__all__ = ["FORMAT_VERSION", "GROUND", "Gear", "Inertia", "Model", "Shaft", "Train"]
+__all__ = ["FORMAT_VERSION", "GROUND", "Body", "BodyInertia", "Coupling", "Crank", "Gear",
+           "GeometricShaft", "Inertia", "Material", "Model", "MotorRotor", "Piece", "Shaft",
+           "ShaftGeometry", "Stub", "Train", "ViscousDamper", "material"]

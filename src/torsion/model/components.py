@@ -593,6 +593,44 @@ def _bad(message: str, key: str | None = None) -> ModelError:
     return exc
 
 
+def located(table: str):
+    """Decorate a component's ``__post_init__``: its errors name the component and key.
+
+    A :class:`~torsion.errors.ModelError` raised inside gets the text
+    ``"<table> 'NAME', key 'KEY': what"``; ``bare`` (the what) and ``key`` stay on it so
+    a file reader can put its own location (file:line, table) in front instead.
+
+    Parameters
+    ----------
+    table : str
+        The component's model-file table (``"crank"`` ...).
+
+    Returns
+    -------
+    callable
+    """
+    import functools
+
+    def wrap(fn):
+        @functools.wraps(fn)
+        def post_init(self):
+            try:
+                fn(self)
+            except ModelError as exc:
+                if getattr(exc, "bare", None) is not None:
+                    raise
+                key = getattr(exc, "key", None)
+                where = f"{table} {getattr(self, 'name', '?')!r}" + (
+                    f", key {key!r}" if key else "")
+                new = ModelError(f"{where}: {exc}")
+                new.key, new.bare = key, str(exc)
+                raise new from None
+
+        return post_init
+
+    return wrap
+
+
 def _name(value, what: str) -> None:
     if not isinstance(value, str) or not value.strip():
         raise _bad(f"{what}: 'name' must be a non-empty string, got {value!r}", "name")
@@ -760,6 +798,7 @@ class Crank:
 
     table = "crank"
 
+    @located("crank")
     def __post_init__(self):
         _name(self.name, "crank")
         n = self.throws
@@ -891,6 +930,7 @@ class Coupling:
 
     table = "coupling"
 
+    @located("coupling")
     def __post_init__(self):
         _name(self.name, "coupling")
         tol = self.tolerance
@@ -994,6 +1034,7 @@ class ViscousDamper:
 
     table = "damper"
 
+    @located("damper")
     def __post_init__(self):
         _name(self.name, "damper")
         if self.model not in ("two_mass", "lumped"):
@@ -1103,6 +1144,7 @@ class MotorRotor:
 
     table = "rotor"
 
+    @located("rotor")
     def __post_init__(self):
         _name(self.name, "rotor")
         if isinstance(self.masses, bool) or not isinstance(self.masses, int) or self.masses < 1:
@@ -1195,6 +1237,7 @@ class BodyInertia:
 
     table = "inertia"
 
+    @located("inertia")
     def __post_init__(self):
         _name(self.name, "inertia")
         object.__setattr__(self, "bodies", tuple(self.bodies))

@@ -582,6 +582,12 @@ def add_shaft(inertias, shafts, name: str, from_: str, to: str, geometry: ShaftG
     return inertias, list(shafts) + list(parts.shafts)
 
 
+def _located_shaft(fn):
+    from .components import located
+
+    return located("shaft")(fn)
+
+
 @dataclass(frozen=True)
 class GeometricShaft:
     """A shaft given by its geometry and material (a ``[[shaft]]`` without ``stiffness``).
@@ -643,6 +649,7 @@ class GeometricShaft:
     damping_law: object = None
     source: str | None = None
 
+    @_located_shaft
     def __post_init__(self):
         object.__setattr__(self, "sections", tuple(self.sections))
 

@@ -264,10 +264,10 @@ def expand(inertias, shafts, components, gears=()):
     for c, index, ex in made:
         for key, station in ex.refs:
             if isinstance(station, str) and station != GROUND and station not in names:
-                exc = ModelError(f"no inertia is called {station!r}"
-                                 + _suggest(station, names))
-                exc.key, exc.part, exc.part_kind, exc.part_index = (
-                    key, c.name, c.table, index)
+                bare = f"no inertia is called {station!r}" + _suggest(station, names)
+                exc = ModelError(f"{c.table} {c.name!r}, key {key!r}: {bare}")
+                exc.key, exc.bare, exc.part, exc.part_kind, exc.part_index = (
+                    key, bare, c.name, c.table, index)
                 raise exc
     for station, j, text in lumps:
         if station not in names:
