@@ -12,7 +12,7 @@ One schema drives
   left out), so anything built in Python is saved as what it means,
 * the set of keys each table may hold (:data:`TABLE_KEYS`: unknown keys first), and
 * the key tables of ``docs/model-format.md`` (:func:`docs_table`; regenerate with
-  ``python -m torsion.io.schema --docs``, a test checks they are current).
+  ``python -m torsion.io.docs_tables``, a test checks they are current).
 
 Keys whose reading is not one value (``material`` / ``shear_modulus`` / ``density``,
 ``radius`` or ``stroke``, nested stubs and bodies, ``damping = "optimum"``) are
@@ -55,6 +55,10 @@ class Field:
         A value or a list of one value per throw.
     required : bool, optional
         For the docs of a special key the reader requires.
+    type_doc : str, optional
+        The docs' "type / unit" of a special key.
+    default_doc : str, optional
+        The docs' default of a special key.
     """
 
     key: str
@@ -66,6 +70,8 @@ class Field:
     choices: tuple = ()
     per_throw: bool = False
     required: bool = False
+    type_doc: str = ""
+    default_doc: str = ""
 
     @property
     def name(self) -> str:
@@ -73,13 +79,19 @@ class Field:
         return self.attr or ("from_" if self.key == "from" else self.key)
 
 
+_MATERIAL_NAMES = ("`steel`, `stainless_steel`, `cast_iron`, `nodular_iron`, `malleable_iron`, "
+                   "`aluminium` (`aluminum`), `titanium`, `bronze`")
+
+
 def _mat(required: bool = True) -> tuple[Field, ...]:
-    return (Field("material", "special", "a name from the materials table (G and density)",
-                  attr="material", required=required),
-            Field("shear_modulus", "special", "G (a pressure), instead of `material`",
-                  attr="material"),
-            Field("density", "special", "with `shear_modulus` (not with `material`)",
-                  attr="material"))
+    return (Field("material", "special", "a name from the materials table (G and density): "
+                  + _MATERIAL_NAMES, attr="material",
+                  type_doc="string; this or `shear_modulus` is required"
+                  if required else "string"),
+            Field("shear_modulus", "special", "G, instead of `material`",
+                  attr="material", type_doc="Pa, > 0"),
+            Field("density", "special", "with `shear_modulus` (not with `material`: it sets "
+                  "the density)", attr="material", type_doc="kg/m^3, > 0"))
 
 
 #: The fields of each component table (and of a ``[[shaft]]`` given by geometry).
@@ -91,7 +103,7 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("radius", "length", "throw radius (or give `stroke`, exactly one)",
               positive=True),
         Field("stroke", "special", "instead of `radius`: twice the throw radius",
-              attr="radius"),
+              attr="radius", type_doc="m, > 0"),
         Field("journal_diameter", "length", "journal diameter D_j", positive=True),
         Field("journal_length", "length", "journal length L_j between the webs",
               positive=True),
@@ -106,7 +118,8 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("throw_inertia", "inertia", "rotating inertia of one crank throw (value or "
               "one per throw)", minimum=0.0, per_throw=True),
         Field("throw_geometry", "special", "instead of `throw_inertia`: bodies as in "
-              "`[[inertia]] geometry` (the crank's `material` gives the density)"),
+              "`[[inertia]] geometry` (the crank's `material` gives the density)",
+              type_doc="table or list of tables"),
         Field("rod_mass", "mass", "connecting-rod mass (value or one per throw)",
               minimum=0.0, per_throw=True),
         Field("reciprocating_mass", "mass", "reciprocating mass besides the rod's small "
@@ -119,8 +132,9 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("rear", "string", "station joined to the last throw"),
         Field("front_stub", "special", "`{length, diameter, inner_diameter, end_diameter, "
               "end_inner_diameter, hub_length}`: a stub in series with twice the throw "
-              "stiffness; without it the joint is half a throw (`2 k`)"),
-        Field("rear_stub", "special", "as `front_stub`, at the rear"),
+              "stiffness; without it the joint is half a throw (`2 k`)",
+              type_doc="table"),
+        Field("rear_stub", "special", "as `front_stub`, at the rear", type_doc="table"),
         Field("throw_damping", "damping", "relative damping of each throw spring",
               minimum=0.0),
         Field("source", "string", "your note, put before the derived sources"),
@@ -131,7 +145,8 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("to", "string", "a station, or `\"ground\"`"),
         Field("stiffness", "stiffness", "catalogue (nominal) dynamic stiffness",
               positive=True),
-        Field("tolerance", "special", "percent, symmetric (`15`) or `[minus, plus]`"),
+        Field("tolerance", "special", "tolerance band, symmetric (`15`) or `[minus, plus]`",
+              type_doc="percent 0..100, or a list of two", default_doc="`0`"),
         Field("use", "string", "which end of the tolerance band the model uses",
               choices=("nominal", "min", "max")),
         Field("relative_damping", "number", "psi, with `frequency`: `c = psi k/(2 pi w)`",
@@ -148,8 +163,9 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "`NAME[fluid]`"),
         Field("housing_inertia", "inertia", "I_h", minimum=0.0),
         Field("ring_inertia", "inertia", "I_d (the seismic ring)", positive=True),
-        Field("damping", "special", "fluid damping c (N*m*s/rad), or `\"optimum\"` (Den "
-              "Hartog, `c = I_d w`, needs `frequency`)", required=True),
+        Field("damping", "special", "fluid damping c, or `\"optimum\"` (Den "
+              "Hartog, `c = I_d w`, needs `frequency`)", required=True,
+              type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`"),
         Field("frequency", "frequency", "w for the optimum and for the lumped model",
               positive=True),
         Field("stiffness", "stiffness", "fluid stiffness (two-mass model only)",
@@ -180,14 +196,18 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("from", "string", "an inertia name, or `\"ground\"`"),
         Field("to", "string", "an inertia name, or `\"ground\"`"),
         *_mat(),
-        Field("length", "special", "a uniform (or tapered) shaft: its length"),
+        Field("length", "special", "a uniform (or tapered) shaft: its length",
+              type_doc="m, > 0"),
         Field("diameter", "length", "outer diameter (with `length`: also the stress "
               "section; with `sections`: only the stress section)", positive=True),
         Field("inner_diameter", "length", "bore", minimum=0.0),
-        Field("end_diameter", "special", "outer diameter at the `to` end (a linear taper)"),
-        Field("end_inner_diameter", "special", "bore at the `to` end"),
+        Field("end_diameter", "special", "outer diameter at the `to` end (a linear taper)",
+              type_doc="m, > 0", default_doc="`diameter`"),
+        Field("end_inner_diameter", "special", "bore at the `to` end", type_doc="m, >= 0",
+              default_doc="`inner_diameter`"),
         Field("sections", "special", "instead of `length`: a list of `{length, diameter, "
-              "inner_diameter, end_diameter, end_inner_diameter}` from `from` to `to`"),
+              "inner_diameter, end_diameter, end_inner_diameter}` from `from` to `to`",
+              type_doc="list of tables"),
         Field("hub_length_from", "length", "engaged length of a shrink-fitted hub at the "
               "`from` end: one third of it is added at the end diameter", positive=True),
         Field("hub_length_to", "length", "the same at the `to` end", positive=True),
@@ -197,7 +217,8 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("scf", "number", "stress-concentration factor", minimum=1.0),
         Field("damping", "special", "relative damping (or a ratio law with "
               "`damping_frequency`, docs/model-format-damping.md), shared among the "
-              "elements in proportion to their stiffness"),
+              "elements in proportion to their stiffness", type_doc="N\\*m\\*s/rad, >= 0",
+              default_doc="`0`"),
         Field("source", "string", "your note, put before the geometry's description"),
     ),
 }
@@ -337,7 +358,7 @@ def keys(table: str) -> frozenset:
 # --------------------------------------------------------------------------- docs
 def _type(f: Field, cls) -> str:
     if f.kind == "special":
-        text = "see meaning"
+        text = f.type_doc or "see meaning"
     elif f.kind in KINDS:
         unit = KINDS[f.kind][0].replace("*", "\\*")
         text = unit or "number"
@@ -356,7 +377,7 @@ def _type(f: Field, cls) -> str:
 
 def _shown_default(f: Field, cls) -> str:
     if cls is None or f.kind == "special":
-        return ""
+        return f.default_doc
     d = _default(cls, f.name)
     if d is dataclasses.MISSING or d is None:
         return ""
@@ -395,7 +416,7 @@ def docs_table(table: str) -> str:
     return "\n".join(rows)
 
 
-BEGIN = "<!-- schema:{} (generated by `python -m torsion.io.schema --docs`) -->"
+BEGIN = "<!-- schema:{} (generated by `python -m torsion.io.docs_tables`) -->"
 END = "<!-- /schema:{} -->"
 
 
@@ -419,33 +440,3 @@ def render_docs(text: str) -> str:
         j = text.index(e, i)
         text = text[:i] + "\n" + docs_table(table) + "\n" + text[j:]
     return text
-
-
-def main(argv=None) -> int:
-    """``python -m torsion.io.schema --docs [FILE]``: rewrite the generated tables.
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        Arguments (default ``sys.argv[1:]``).
-
-    Returns
-    -------
-    int
-        Exit status.
-    """
-    import sys
-    from pathlib import Path
-
-    args = sys.argv[1:] if argv is None else argv
-    if not args or args[0] != "--docs":
-        print("usage: python -m torsion.io.schema --docs [docs/model-format.md]")
-        return 2
-    path = Path(args[1] if len(args) > 1 else "docs/model-format.md")
-    text = path.read_text(encoding="utf-8")
-    path.write_text(render_docs(text), encoding="utf-8")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())
