@@ -164,6 +164,12 @@ def _describe(kind: str) -> str:
     return f"{text} ({unit})" if unit else text
 
 
+#: Quantity strings already parsed: ``(text, kind) -> (SI value, unitless)``.  A large
+#: model file repeats the same few strings ("4.5e6 N*m/rad"); pint parses each once.
+_PARSED: dict[tuple[str, str], tuple[float, bool]] = {}
+_PARSED_MAX = 10_000
+
+
 def to_si(value, kind: str, where: str = "value", *, bare: bool = True) -> float:
     """Convert a number or a quantity string to a float in SI.
 
@@ -221,7 +227,12 @@ which has no angle in it (write e.g. '8 N*m/rad')
         x = float(value)
         unitless = True
     elif isinstance(value, str):
-        x, unitless = _parse_string(value, kind, where)
+        hit = _PARSED.get((value, kind))
+        if hit is None:
+            hit = _parse_string(value, kind, where)
+            if len(_PARSED) < _PARSED_MAX:
+                _PARSED[(value, kind)] = hit
+        x, unitless = hit
     else:
         raise UnitError(
             f"{where}: expected {_describe(kind)} as a number or a string with units, "

@@ -16,7 +16,7 @@ from ..errors import ModelError, ModelFileError
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
-from ..units import short
+from ..units import LIMITS, short
 from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
@@ -34,7 +34,7 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
-from .tables import Table, header_lines
+from .tables import MAX_NUMBER, Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -177,6 +177,12 @@ def loads(text: str, source: str = "<model>") -> Model:
     -------
     Model
     """
+    from .fast_toml import parse
+
+    fast = parse(text)  # the plain subset large files are written in, else None
+    if fast is not None:
+        data, lines = fast
+        return _build(data, source, lines)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -196,6 +202,23 @@ def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
     return [Table(item, key, i, source, at[i] if i < len(at) else None,
                   keys=TABLE_KEYS.get(key))
             for i, item in enumerate(v)]
+
+
+_TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
+
+
+class _LazyTables(dict):
+    """Table name -> its :class:`Table` list, made on first use (a large file read by
+    the quick path never needs them)."""
+
+    def __init__(self, data, source, lines):
+        super().__init__()
+        self._args = (data, source, lines)
+
+    def __missing__(self, key):
+        data, source, lines = self._args
+        value = self[key] = _tables(data, key, source, lines)
+        return value
 
 
 def _build(data: dict, source: str, lines) -> Model:
@@ -221,10 +244,9 @@ def _build(data: dict, source: str, lines) -> Model:
     reference = meta.string("reference", None)
     meta.finish()
 
-    tabs = {k: _tables(data, k, source, lines) for k in ("inertia", "shaft", "gear",
-                                                         *COMPONENT_TABLES)}
-    inertias = [_inertia(t) for t in tabs["inertia"]]
-    shafts = [_shaft(t) for t in tabs["shaft"]]
+    tabs = _LazyTables(data, source, lines)
+    inertias = _quick(data, "inertia", _quick_inertia) or [_inertia(t) for t in tabs["inertia"]]
+    shafts = _quick(data, "shaft", _quick_shaft) or [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
     from .geometry_keys import READERS
 
@@ -236,7 +258,7 @@ def _build(data: dict, source: str, lines) -> Model:
                       description=description, components=components)
     except ModelError as exc:
         key, kind = getattr(exc, "key", None), getattr(exc, "part_kind", None)
-        if key is not None and kind in tabs and exc.part_index is not None:
+        if key is not None and kind in _TRAIN_TABLES and exc.part_index is not None:
             raise tabs[kind][exc.part_index].error(getattr(exc, "bare", str(exc)),
                                                    key) from None
         raise type(exc)(f"{_part_location(exc, source, lines, data)}: {exc}") from None
@@ -254,16 +276,93 @@ def _build(data: dict, source: str, lines) -> Model:
                  limits=limits, source=source, loads=loads)
 
 
+# ------------------------------------------------------------- large plain files
+_QUICK_KEYS = {"inertia": frozenset(("name", "inertia", "damping", "source")),
+               "shaft": frozenset(("name", "from", "to", "stiffness", "damping", "diameter",
+                                   "inner_diameter", "scf", "source"))}
+
+
+def _quick(data: dict, kind: str, make) -> list | None:
+    """All the ``[[kind]]`` tables as parts, if every one is plain and within bounds.
+
+    The quick path of large files: no Table per part, no messages.  It only accepts;
+    any table it is not sure of (another key, a string quantity, a value out of
+    bounds, a bad name) sends the whole list back to the table readers, which give the
+    message.
+    """
+    items = data.get(kind)
+    if not isinstance(items, list) or len(items) < 64:
+        return None
+    plain = _QUICK_KEYS[kind]
+    out = []
+    for d in items:
+        if not isinstance(d, dict) or not d.keys() <= plain:
+            return None
+        part = make(d)
+        if part is None:
+            return None
+        out.append(part)
+    return out
+
+
+def _num(v, kind: str, minimum: float = 0.0, positive: bool = False) -> bool:
+    """True if ``v`` is a bare number that :meth:`Table.quantity` accepts as is."""
+    if type(v) is not float and type(v) is not int:
+        return False
+    lo, hi = LIMITS[kind]
+    a = abs(v)
+    return (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
+        v > 0 if positive else v >= minimum)
+
+
+def _text(v) -> bool:
+    return type(v) is str and bool(v.strip())
+
+
+def _quick_inertia(d: dict) -> Inertia | None:
+    j, c, src = d.get("inertia"), d.get("damping", 0.0), d.get("source", "given")
+    if not (_text(d.get("name")) and _num(j, "inertia") and _num(c, "damping")
+            and _text(src)):
+        return None
+    return Inertia(d["name"], float(j), float(c), src)
+
+
+def _quick_shaft(d: dict) -> Shaft | None:
+    k, c, src = d.get("stiffness"), d.get("damping", 0.0), d.get("source", "given")
+    dia, inner, scf = d.get("diameter"), d.get("inner_diameter", 0.0), d.get("scf", 1.0)
+    if not (_text(d.get("name")) and _text(d.get("from")) and _text(d.get("to"))
+            and _num(k, "stiffness") and _num(c, "damping") and _text(src)
+            and (k or c) and _num(inner, "length")
+            and (dia is None or (_num(dia, "length", positive=True) and inner < dia))
+            and type(scf) in (float, int) and 1.0 <= scf <= MAX_NUMBER):
+        return None
+    return Shaft(d["name"], d["from"], d["to"], float(k), float(c),
+                 diameter=None if dia is None else float(dia), inner_diameter=float(inner),
+                 scf=float(scf), source=src)
+
+
 def _check_derived(inertias, shafts, gears, source, lines, data) -> None:
     """Hold the parts' values (also those derived from geometry) to the magnitudes of
     :data:`torsion.units.LIMITS`, so that no assembled matrix overflows."""
-    from ..errors import UnitError
-    from ..units import check_magnitude
+    import numpy as np
 
-    checks = [(p, "inertia", "inertia", "inertia") for p in inertias]
-    checks += [(p, "shaft", "stiffness", "stiffness") for p in shafts]
-    checks += [(p, "shaft", "damping", "damping") for p in shafts]
-    checks += [(p, "inertia", "damping", "damping") for p in inertias]
+    from ..errors import UnitError
+    from ..units import LIMITS, check_magnitude
+
+    def outside(parts, attr, unit_kind):
+        a = np.abs(np.array([getattr(p, attr) for p in parts], dtype=float))
+        lo, hi = LIMITS[unit_kind]
+        ok = (a == 0) | ((a >= (lo or 0.0)) & (a <= hi))
+        return [parts[i] for i in np.flatnonzero(~ok)]
+
+    checks = [(p, "inertia", "inertia", "inertia")
+              for p in outside(inertias, "inertia", "inertia")]
+    checks += [(p, "shaft", "stiffness", "stiffness")
+               for p in outside(shafts, "stiffness", "stiffness")]
+    checks += [(p, "shaft", "damping", "damping") for p in outside(shafts, "damping",
+                                                                     "damping")]
+    checks += [(p, "inertia", "damping", "damping") for p in outside(inertias, "damping",
+                                                                       "damping")]
     checks += [(p, "gear", "mesh_stiffness", "stiffness") for p in gears]
     for part, kind, attr, unit_kind in checks:
         value = getattr(part, attr)
@@ -388,7 +487,6 @@ def dumps(model: Model | Train) -> str:
     str
         TOML that :func:`loads` reads back to an equal model.
     """
-    import tomli_w
 
     train = model.train if isinstance(model, Model) else model
     meta: dict = {"format_version": FORMAT_VERSION, "name": train.name}
@@ -407,7 +505,61 @@ def dumps(model: Model | Train) -> str:
         from .limits_file import limits_to_tables
 
         doc["limit"] = limits_to_tables(model.limits)
-    return tomli_w.dumps(doc)
+    return _toml_text(doc)
+
+
+def _toml_text(doc: dict) -> str:
+    """TOML text of a document: every array of tables as ``[[name]]`` blocks of
+    ``key = value`` lines (the layout of the format's docs, and the plain subset that
+    :mod:`torsion.io.fast_toml` reads quickly), other tables by tomli-w."""
+    import tomli_w
+
+    out = []
+    for key, value in doc.items():
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            for item in value:
+                out.append(f"[[{key}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
+                                                    for k, v in item.items()))
+        else:
+            out.append(tomli_w.dumps({key: value}))
+    return "\n".join(out)
+
+
+_BARE = None
+
+
+def _toml_key(k: str) -> str:
+    global _BARE
+    if _BARE is None:
+        import re
+
+        _BARE = re.compile(r"[A-Za-z0-9_\-]+")
+    if _BARE.fullmatch(k):
+        return k
+    import json
+
+    return json.dumps(k)
+
+
+def _literal(v) -> str:
+    """One TOML value (inline form)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int | float):
+        return str(v)
+    if isinstance(v, str):
+        if v.isprintable() and '"' not in v and "\\" not in v:
+            return f'"{v}"'
+        import tomli_w
+
+        return tomli_w.dumps({"v": v})[4:].rstrip("\n")
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_literal(x) for x in v) + "]"
+    if isinstance(v, dict):
+        if not v:
+            return "{}"
+        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
 def _train_tables(train: Train) -> dict:

@@ -20,7 +20,7 @@ import math
 import re
 
 from ..errors import ModelFileError, UnitError
-from ..units import _RATE_KINDS, short, to_si
+from ..units import _RATE_KINDS, LIMITS, short, to_si
 
 REQUIRED = object()
 
@@ -295,6 +295,14 @@ class Table:
         v = self.raw(key, default)
         if v is default and default is not REQUIRED:
             return v
+        if type(v) is float or type(v) is int:  # a bare SI number: the quick checks
+            x = float(v)
+            lo, hi = LIMITS[kind]
+            a = abs(x)
+            if (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
+                    kind not in _RATE_KINDS or x == 0):
+                self._check_sign(x, key, minimum, positive)
+                return x
         try:
             x = to_si(v, kind, self.where(key), bare=kind not in _RATE_KINDS)
         except UnitError as exc:

@@ -243,8 +243,9 @@ class Train:
                 raise _located(ModelError(f"{where}, key 'name': the name is used twice"),
                                part.name, k, "inertia")
             names[part.name] = "inertia"
-            _check_number(part.inertia, f"{where}, key 'inertia'")
-            _check_number(part.damping, f"{where}, key 'damping'")
+            if not (_fine(part.inertia) and _fine(part.damping)):
+                _check_number(part.inertia, f"{where}, key 'inertia'")
+                _check_number(part.damping, f"{where}, key 'damping'")
         conn_names: set[str] = set()
         for kind, parts, cls in (("shaft", self.shafts, Shaft), ("gear", self.gears, Gear)):
             for k, part in enumerate(parts):
@@ -274,16 +275,20 @@ class Train:
                     raise _located(ModelError(f"{where}, key 'to': 'from' and 'to' are the "
                                               f"same ({part.to!r})"), part.name, k, kind)
                 if isinstance(part, Shaft):
-                    _check_number(part.stiffness, f"{where}, key 'stiffness'")
-                    _check_number(part.damping, f"{where}, key 'damping'")
+                    if not (_fine(part.stiffness) and _fine(part.damping)):
+                        _check_number(part.stiffness, f"{where}, key 'stiffness'")
+                        _check_number(part.damping, f"{where}, key 'damping'")
                     if (part.stiffness == 0 and part.damping == 0
                             and getattr(part, "dynamic_table", None) is None):
                         raise ModelError(f"{where}: stiffness and damping are both zero, "
                                          "so it connects nothing; remove it or give a value")
-                    _check_number(part.diameter, f"{where}, key 'diameter'", strict=True,
-                                  optional=True)
-                    _check_number(part.inner_diameter, f"{where}, key 'inner_diameter'")
-                    _check_number(part.scf, f"{where}, key 'scf'", minimum=1.0)
+                    if not (part.diameter is None and _fine(part.inner_diameter)
+                            and part.inner_diameter == 0 and _fine(part.scf)
+                            and part.scf == 1):
+                        _check_number(part.diameter, f"{where}, key 'diameter'", strict=True,
+                                      optional=True)
+                        _check_number(part.inner_diameter, f"{where}, key 'inner_diameter'")
+                        _check_number(part.scf, f"{where}, key 'scf'", minimum=1.0)
                     if part.diameter is not None and part.inner_diameter >= part.diameter:
                         raise ModelError(f"{where}: 'inner_diameter' must be smaller than "
                                          "'diameter'")
@@ -372,6 +377,11 @@ class Train:
         from .topology import loop_through
 
         return loop_through(self.connections, closing)
+
+
+def _fine(v) -> bool:
+    """True for a finite, non-negative float or int (the quick check of _check_number)."""
+    return (type(v) is float or type(v) is int) and 0 <= v < math.inf
 
 
 def _finder(parent: dict[str, str]):

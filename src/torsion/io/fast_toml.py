@@ -1,0 +1,84 @@
+"""A fast reader for the plain subset of TOML that large model files are written in.
+
+A 100,000-station model file is 700,000 lines of ``[[inertia]]`` / ``[[shaft]]``
+headers and ``key = number`` or ``key = "string"`` pairs.  :func:`parse` reads exactly
+that subset line by line (one regular expression per line) and gives up -- returns
+``None`` -- at the first line outside it: arrays, inline tables, dotted or quoted
+keys, escapes, literal or multi-line strings, dates, ``inf``/``nan``, hex or
+underscored numbers, a redefined table or a duplicate key.  The caller then parses the
+whole text with :mod:`tomllib`, which also gives the standard message for any error.
+On the subset the result is the one :func:`tomllib.loads` gives (numbers go through
+``int`` / ``float`` as tomllib does); ``tests/unit/test_fast_toml.py`` checks this on
+every model file shipped and on generated ones.
+"""
+
+from __future__ import annotations
+
+import re
+
+_KEY = r"[A-Za-z0-9_\-]+"
+_LINE = re.compile(
+    r"[ \t]*(?:"
+    r"\[\[[ \t]*(?P<array>" + _KEY + r")[ \t]*\]\]"
+    r"|\[[ \t]*(?P<table>" + _KEY + r")[ \t]*\]"
+    r"|(?P<key>" + _KEY + r")[ \t]*=[ \t]*(?:"
+    r"\"(?P<str>[^\"\\\x00-\x08\x0a-\x1f\x7f]*)\""
+    r"|(?P<num>-?(?:0|[1-9][0-9]*)(?P<frac>(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?))"
+    r"|(?P<bool>true|false))"
+    r")?[ \t]*(?:#[^\x00-\x08\x0a-\x1f\x7f]*)?\r?")
+_BAD_CHARS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
+
+
+def parse(text: str) -> tuple[dict, dict[str, list[int]]] | None:
+    """Parse ``text`` if it is in the plain subset, else None.
+
+    Parameters
+    ----------
+    text : str
+        TOML text.
+
+    Returns
+    -------
+    (dict, dict) or None
+        The parsed document (as :func:`tomllib.loads` gives it) and, for each table
+        name, the line numbers of its headers (as
+        :func:`torsion.io.tables.header_lines` gives them); None if any line is
+        outside the subset.
+    """
+    if _BAD_CHARS.search(text):
+        return None
+    doc: dict = {}
+    lines: dict[str, list[int]] = {}
+    current = doc
+    arrays: set[str] = set()
+    match = _LINE.fullmatch
+    for n, line in enumerate(text.split("\n"), start=1):
+        m = match(line)
+        if m is None:
+            return None
+        key, text, num, frac, flag, array, table = m.group(
+            "key", "str", "num", "frac", "bool", "array", "table")
+        if key is not None:
+            if key in current:
+                return None
+            if text is not None:
+                current[key] = text
+            elif flag is not None:
+                current[key] = flag == "true"
+            elif frac:
+                current[key] = float(num)
+            else:
+                current[key] = int(num)
+        elif array is not None:
+            if array in doc and array not in arrays:
+                return None
+            arrays.add(array)
+            current = {}
+            doc.setdefault(array, []).append(current)
+            lines.setdefault(array, []).append(n)
+        elif table is not None:
+            if table in doc:
+                return None
+            current = doc[table] = {}
+            lines.setdefault(table, []).append(n)
+    return doc, lines
