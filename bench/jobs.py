@@ -122,13 +122,11 @@ def _t_build_setup(n):
 
 
 def _t_build_run(st):
-    from torsion import Inertia, Shaft, Train, assemble
+    from torsion import Train, assemble
 
     n = st["n"]
     J, k, c = st["arrays"]
-    train = Train(f"chain-{n}",
-                  [Inertia(f"D{i}", float(J[i]), damping=float(c[i])) for i in range(n)],
-                  [Shaft(f"S{i}", f"D{i}", f"D{i + 1}", float(k[i])) for i in range(n - 1)])
+    train = Train.from_arrays(f"chain-{n}", [f"D{i}" for i in range(n)], J, k, damping=c)
     s = assemble(train)
     return _bands(s.M, s.K, s.C)
 
@@ -149,6 +147,30 @@ def _t_build_file_run(st):
 
     s = assemble(load_model(st["path"]).train)
     return _bands(s.M, s.K, s.C)
+
+
+def _t_load_run(st):
+    import torsion
+
+    t = torsion.load_model(st["path"]).train
+    return {"J": np.array([p.inertia for p in t.inertias]),
+            "c": np.array([p.damping for p in t.inertias]),
+            "k": np.array([s.stiffness for s in t.shafts])}
+
+
+def _k_load_run(st):
+    import tomllib
+
+    d = tomllib.loads(st["path"].read_text())
+    return {"J": np.array([x["inertia"] for x in d["inertia"]], dtype=float),
+            "c": np.array([x.get("damping", 0.0) for x in d["inertia"]], dtype=float),
+            "k": np.array([x["stiffness"] for x in d["shaft"]], dtype=float)}
+
+
+def _ot_load_run(st):
+    a = _ot_assembly(st["n"])
+    return {"J": np.asarray(a.M).diagonal().copy(), "c": np.asarray(a.C).diagonal().copy(),
+            "k": -np.asarray(a.K).diagonal(1)}
 
 
 def _bands(M, K, C) -> dict:
@@ -490,6 +512,17 @@ JOBS: dict[str, dict] = {
         "impl": {"torsion": (_t_build_file_setup, _t_build_file_run),
                  "kernel": (_t_build_setup, _k_build_run)},
     },
+    "load": {
+        "title": "Model loading: TOML file parsed and validated into a Train (no assembly)",
+        "sizes": (10, 100, 1000, 100_000), "quick": (10, 100),
+        "kernel_name": "tomllib.loads of the same file, values picked out (no checks, no "
+                       "model objects)",
+        "peer_name": "openTorsion's model build from the arrays (Disk, Shaft, Assembly): it "
+                     "reads no TOML",
+        "impl": {"torsion": (_t_build_file_setup, _t_load_run),
+                 "opentorsion": (_t_build_setup, _ot_load_run),
+                 "kernel": (_t_build_file_setup, _k_load_run)},
+    },
     "time_stepping": {
         "title": "Time stepping, 1 s of a harmonic torque",
         "sizes": (), "quick": (),
@@ -507,6 +540,7 @@ TOLERANCES = {
     "omega": 1e-8,       # relative, per frequency
     "shapes_low": 1e-8,  # 1 - MAC, per mode (lowest 10)
     "M": 1e-12, "K0": 1e-12, "K1": 1e-12, "C": 1e-12,  # relative, per entry
+    "J": 0.0, "c": 0.0, "k": 0.0,  # loading: the file's numbers exactly
     "angle": 1e-7,       # normwise relative, per frequency
     "torque": 1e-7,      # normwise relative, per (speed, order)
 }

@@ -12,9 +12,11 @@ from torsion.io.model_file import TABLE_KEYS
 from torsion.io.schema import SCHEMA, docs_table, render_docs
 from torsion.model.components import COMPONENTS
 from torsion.model.geometry import GeometricShaft
+from torsion.model.parts import Gear, Inertia, Shaft
 
 ROOT = Path(__file__).resolve().parents[2]
-CLASSES = {**COMPONENTS, "shaft_geometry": GeometricShaft}
+CLASSES = {**COMPONENTS, "shaft_geometry": GeometricShaft, "inertia": Inertia,
+           "shaft": Shaft, "gear": Gear}
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -30,24 +32,31 @@ def test_docs_hold_every_schema_table(table):
     assert docs_table(table) in text
 
 
-@pytest.mark.parametrize("table", sorted(SCHEMA))
+@pytest.mark.parametrize("table", sorted(CLASSES))
 def test_schema_covers_the_class_fields(table):
     """Every field of the model class is read from (and written to) some key, and every
     plain key names a field of the class: nothing is declared twice or left out."""
     cls = CLASSES[table]
     names = {f.name for f in dataclasses.fields(cls)}
     attrs = {f.name for f in SCHEMA[table]}
+    # read by their own keys: geometry lists and the damping keys
+    # (docs/model-format-damping.md)
     assert names - attrs <= {"sections", "throw_geometry", "damping_law", "tolerance",
-                             "bodies"}, names - attrs
+                             "bodies", "dynamic_table"}, names - attrs
     plain = {f.name for f in SCHEMA[table] if f.kind != "special"}
     assert plain <= names
     keys = [f.key for f in SCHEMA[table]]
     assert len(keys) == len(set(keys))
 
 
-@pytest.mark.parametrize("table", sorted(COMPONENTS))
+@pytest.mark.parametrize("table", sorted(COMPONENTS) + ["model", "gear"])
 def test_table_keys_come_from_the_schema(table):
     assert TABLE_KEYS[table] == {f.key for f in SCHEMA[table]}
+
+
+@pytest.mark.parametrize("table", ["inertia", "shaft"])
+def test_core_table_keys_hold_the_schema(table):
+    assert {f.key for f in SCHEMA[table]} <= TABLE_KEYS[table]
 
 
 def test_unknown_component_key_is_named_first_with_did_you_mean():

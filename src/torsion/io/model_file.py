@@ -34,6 +34,7 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
+from .schema import SCHEMA, keys, read_fields
 from .tables import MAX_NUMBER, Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -56,13 +57,10 @@ MAX_RATIO = 1e4
 #: Every key each table may hold, over all its variants: a key outside these is named
 #: before any other error of its table (:class:`~torsion.io.tables.Table`).
 TABLE_KEYS: dict[str, frozenset] = {
-    "model": frozenset(("name", "description", "reference", "format_version")),
-    "inertia": frozenset(("name", "inertia", "source", *INERTIA_DAMPING_KEYS,
-                          *INERTIA_GEOMETRY_KEYS)),
-    "shaft": frozenset(("name", "from", "to", "stiffness", "diameter", "inner_diameter",
-                        "scf", "source", *SHAFT_DAMPING_KEYS, *SHAFT_GEOMETRY_KEYS)),
-    "gear": frozenset(("name", "from", "to", "ratio", "mesh_stiffness",
-                       "mesh_stiffness_linear", "mesh_damping", "base_radius", "source")),
+    "model": keys("model"),
+    "inertia": keys("inertia") | INERTIA_DAMPING_KEYS | INERTIA_GEOMETRY_KEYS,
+    "shaft": keys("shaft") | SHAFT_DAMPING_KEYS | SHAFT_GEOMETRY_KEYS,
+    "gear": keys("gear"),
     **COMPONENT_KEYS,
     # [[limit]], over all the types of torsion.io.limits_file (keep in step with it)
     "limit": frozenset((
@@ -409,13 +407,8 @@ def _inertia(t: Table) -> Inertia:
                            damping_law=station_law(t), source=t.string("source", None))
         t.finish()
         return part
-    part = Inertia(
-        name=name,
-        inertia=t.quantity("inertia", "inertia", minimum=0.0),
-        damping=station_damping(t),
-        source=t.string("source", "given"),
-        damping_law=station_law(t),
-    )
+    part = Inertia(**read_fields(t, SCHEMA["inertia"], Inertia),
+                   damping=station_damping(t), damping_law=station_law(t))
     t.finish()
     return part
 
@@ -425,52 +418,40 @@ def _shaft(t: Table) -> Shaft:
 
     if shaft_has_geometry(t):
         return read_shaft(t)
-    name = t.string("name")
-    frm = t.string("from")
-    to = t.string("to")
-    stiffness = t.quantity("stiffness", "stiffness", minimum=0.0)
-    damping = shaft_damping(t, stiffness)
-    diameter = t.quantity("diameter", "length", None, positive=True)
-    inner = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    scf = t.number("scf", 1.0, minimum=1.0)
-    source = t.string("source", "given")
+    kw = read_fields(t, SCHEMA["shaft"], Shaft)
+    damping = shaft_damping(t, kw["stiffness"])
     t.finish()
-    if stiffness == 0 and damping.is_zero:
+    if kw["stiffness"] == 0 and damping.is_zero:
         raise t.error("stiffness and damping are both zero, so it connects nothing",
                       "stiffness")
-    if diameter is not None and inner >= diameter:
+    if kw.get("diameter") is not None and kw.get("inner_diameter", 0.0) >= kw["diameter"]:
         raise t.error("must be smaller than 'diameter'", "inner_diameter")
-    return Shaft(name, frm, to, stiffness, damping.coefficient, diameter=diameter,
-                 inner_diameter=inner, scf=scf, source=source, damping_law=damping.law,
+    return Shaft(**kw, damping=damping.coefficient, damping_law=damping.law,
                  dynamic_table=damping.table)
 
 
 def _gear(t: Table) -> Gear:
-    name = t.string("name")
-    frm = t.string("from")
-    to = t.string("to")
-    ratio = t.number("ratio", positive=True, maximum=MAX_RATIO)
+    kw = read_fields(t, SCHEMA["gear"], Gear)
+    ratio = kw["ratio"]
     if ratio < 1 / MAX_RATIO:
         raise t.error(f"{ratio:g} is too small: at least {1 / MAX_RATIO:g} (a speed ratio "
                       f"beyond 1:{MAX_RATIO:g} in one mesh)", "ratio")
-    ks = t.quantity("mesh_stiffness", "stiffness", None, positive=True)
     kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
-    cm = t.quantity("mesh_damping", "damping", 0.0, minimum=0.0)
     rb = t.quantity("base_radius", "length", None, positive=True)
-    source = t.string("source", "given")
     t.finish()
     if kl is not None:
-        if ks is not None:
+        if "mesh_stiffness" in kw:
             raise t.error("give 'mesh_stiffness' or 'mesh_stiffness_linear', not both",
                           "mesh_stiffness_linear")
         if rb is None:
             raise t.error("needs 'base_radius' (of the 'from' gear) to refer it to the "
                           "shaft", "mesh_stiffness_linear")
-        ks = kl * rb**2
-        source = f"{source}; mesh {kl:g} N/m x base radius {rb:g} m squared"
+        kw["mesh_stiffness"] = kl * rb**2
+        kw["source"] = (f"{kw.get('source', 'given')}; mesh {kl:g} N/m x base radius "
+                        f"{rb:g} m squared")
     elif rb is not None:
         raise t.error("is only used with 'mesh_stiffness_linear'", "base_radius")
-    return Gear(name, frm, to, ratio, mesh_stiffness=ks, mesh_damping=cm, source=source)
+    return Gear(**kw)
 
 
 # ============================================================================ saving

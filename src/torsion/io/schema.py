@@ -49,6 +49,8 @@ class Field:
         Require > 0.
     minimum : float, optional
         Smallest value (SI).
+    maximum : float, optional
+        Largest value of a plain number (default :data:`~.tables.MAX_NUMBER`).
     choices : tuple of str, optional
         Allowed strings.
     per_throw : bool, optional
@@ -67,6 +69,7 @@ class Field:
     attr: str | None = None
     positive: bool = False
     minimum: float | None = None
+    maximum: float | None = None
     choices: tuple = ()
     per_throw: bool = False
     required: bool = False
@@ -94,8 +97,61 @@ def _mat(required: bool = True) -> tuple[Field, ...]:
                   "the density)", attr="material", type_doc="kg/m^3, > 0"))
 
 
-#: The fields of each component table (and of a ``[[shaft]]`` given by geometry).
+#: The fields of each train table: the core tables, the component tables and a
+#: ``[[shaft]]`` given by geometry.
 SCHEMA: dict[str, tuple[Field, ...]] = {
+    "model": (
+        Field("name", "string", "the model's name, shown in every result",
+              default_doc="the file name without `.toml`"),
+        Field("description", "string", "free text", default_doc='`""`'),
+        Field("reference", "string", "the station whose shaft speed is \"the speed\" of "
+              "the train: speed ratios, referred values and excitation orders are relative "
+              "to it", default_doc="the first `[[inertia]]`"),
+        Field("format_version", "integer", "the format this file is written in; torsion "
+              "refuses a version it does not know", default_doc="`1`"),
+    ),
+    "inertia": (
+        Field("name", "string", "unique among all parts; `\"ground\"` is reserved"),
+        Field("inertia", "inertia", "mass moment of inertia about the shaft axis",
+              minimum=0.0),
+        Field("damping", "special", "absolute (to-ground) viscous damping: bearings, "
+              "windage, a propeller", type_doc="N\\*m\\*s/rad, >= 0", default_doc="`0`"),
+        Field("source", "string", "where the number came from (shown by `torsion "
+              "mass-elastic`)"),
+    ),
+    "shaft": (
+        Field("name", "string", "unique among all parts"),
+        Field("from", "string", "an inertia name, or `\"ground\"` for a fixed end"),
+        Field("to", "string", "an inertia name, or `\"ground\"`"),
+        Field("stiffness", "stiffness", "torsional stiffness (0 only for a pure damper)",
+              minimum=0.0),
+        Field("damping", "special", "relative viscous damping (acts on the twist)",
+              type_doc="N\\*m\\*s/rad, >= 0", default_doc="`0`"),
+        Field("diameter", "length", "outer diameter of the critical section, for shear "
+              "stress", positive=True, default_doc="none"),
+        Field("inner_diameter", "length", "bore of the critical section", minimum=0.0,
+              type_doc="m, >= 0, < `diameter`"),
+        Field("scf", "number", "stress-concentration factor on the nominal shear stress",
+              minimum=1.0),
+        Field("source", "string", "where the stiffness came from"),
+    ),
+    "gear": (
+        Field("name", "string", "unique among all parts"),
+        Field("from", "string", "the gear on one side (by convention the faster)"),
+        Field("to", "string", "the gear on the other side; never `\"ground\"`"),
+        Field("ratio", "number", "speed ratio `speed(from) / speed(to)`; a step-up is < 1 "
+              "(1e-4 to 1e4)", positive=True, maximum=1e4),
+        Field("mesh_stiffness", "stiffness", "mesh stiffness referred to the `from` shaft; "
+              "absent: a **rigid** mesh", positive=True, default_doc="none (rigid)"),
+        Field("mesh_stiffness_linear", "special", "mesh stiffness on the line of action; "
+              "needs `base_radius`; exclusive with `mesh_stiffness`", type_doc="N/m, > 0",
+              default_doc="none"),
+        Field("base_radius", "special", "base radius of the `from` gear: `mesh_stiffness = "
+              "k_linear * base_radius^2`", type_doc="m, > 0", default_doc="none"),
+        Field("mesh_damping", "damping", "mesh damping referred to the `from` shaft",
+              minimum=0.0),
+        Field("source", "string", "where the data came from"),
+    ),
     "crank": (
         Field("name", "string", "prefix of the generated stations and springs"),
         Field("throws", "integer", "number of throws", minimum=1),
@@ -269,7 +325,7 @@ def read_fields(t, fields, cls, skip=()) -> dict:
             out[f.name] = v
         elif f.kind in ("integer", "number"):
             out[f.name] = t.number(f.key, integer=f.kind == "integer", minimum=f.minimum,
-                                   positive=f.positive)
+                                   positive=f.positive, maximum=f.maximum)
         elif f.per_throw and isinstance(t.data.get(f.key), list):
             v = t.raw(f.key)
             n_throws = out.get("throws")
@@ -357,8 +413,10 @@ def keys(table: str) -> frozenset:
 
 # --------------------------------------------------------------------------- docs
 def _type(f: Field, cls) -> str:
-    if f.kind == "special":
-        text = f.type_doc or "see meaning"
+    if f.type_doc:
+        text = f.type_doc
+    elif f.kind == "special":
+        text = "see meaning"
     elif f.kind in KINDS:
         unit = KINDS[f.kind][0].replace("*", "\\*")
         text = unit or "number"
@@ -366,7 +424,7 @@ def _type(f: Field, cls) -> str:
         text = f.kind
     bound = (" > 0" if f.positive else "" if f.minimum is None else
              f" >= {f.minimum:g}")
-    if f.kind not in ("special", "string", "bool"):
+    if f.kind not in ("special", "string", "bool") and not f.type_doc:
         text += "," + bound if bound else ""
     if f.per_throw:
         text += ", or a list (one per throw)"
@@ -376,7 +434,7 @@ def _type(f: Field, cls) -> str:
 
 
 def _shown_default(f: Field, cls) -> str:
-    if cls is None or f.kind == "special":
+    if f.default_doc or cls is None or f.kind == "special":
         return f.default_doc
     d = _default(cls, f.name)
     if d is dataclasses.MISSING or d is None:
@@ -393,8 +451,10 @@ def _shown_default(f: Field, cls) -> str:
 def _classes() -> dict:
     from ..model.components import COMPONENTS
     from ..model.geometry import GeometricShaft
+    from ..model.parts import Gear, Inertia, Shaft
 
-    return {**COMPONENTS, "shaft_geometry": GeometricShaft}
+    return {**COMPONENTS, "shaft_geometry": GeometricShaft, "model": None,
+            "inertia": Inertia, "shaft": Shaft, "gear": Gear}
 
 
 def docs_table(table: str) -> str:
