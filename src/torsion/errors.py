@@ -30,3 +30,33 @@ class TopologyError(ModelError):
 
 class AnalysisError(TorsionError, RuntimeError):
     """An analysis cannot be carried out on this model (e.g. no elastic mode)."""
+
+
+def did_you_mean(word, choices, cutoff: float = 0.6) -> str:
+    """``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``.
+
+    The one suggestion snippet of every "unknown name" message.
+
+    Parameters
+    ----------
+    word : object
+        What was given (compared as a string).
+    choices : iterable of str
+        The valid names.
+    cutoff : float, optional
+        Similarity needed (:func:`difflib.get_close_matches`).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> did_you_mean("stifness", ["stiffness", "damping"])
+    " (did you mean 'stiffness'?)"
+    """
+    import difflib
+
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1,
+                                      cutoff=cutoff)
+    return f" (did you mean {close[0]!r}?)" if close else ""

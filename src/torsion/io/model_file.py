@@ -12,7 +12,7 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
-from ..errors import ModelError, ModelFileError
+from ..errors import ModelError, ModelFileError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
@@ -94,12 +94,8 @@ def example_path(name: str) -> Path:
     root = resources.files("torsion") / "data"
     p = root / f"{name}.toml"
     if not p.is_file():
-        import difflib
-
         names = bundled_examples()
-        hint = difflib.get_close_matches(name, names, n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
-        raise ModelFileError(f"no bundled example called {name!r}{more}; "
+        raise ModelFileError(f"no bundled example called {name!r}{did_you_mean(name, names)}; "
                              f"bundled: {', '.join(names)}")
     return Path(str(p))
 
@@ -220,13 +216,11 @@ class _LazyTables(dict):
 
 
 def _build(data: dict, source: str, lines) -> Model:
-    import difflib
 
     for key in data:
         if key not in TOP_LEVEL:
-            hint = difflib.get_close_matches(key, list(TOP_LEVEL), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise ModelFileError(f"{source}: unknown table [{key}]{more}; valid tables: "
+            raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
+                                 "; valid tables: "
                                  + ", ".join(TOP_LEVEL))
     mt = data.get("model", {})
     if not isinstance(mt, dict):

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from .parts import GROUND, Inertia, Shaft
 
 # --------------------------------------------------------------------- materials
@@ -107,11 +107,7 @@ def material(name: str) -> Material:
     """
     key = name.strip().lower().replace(" ", "_").replace("-", "_")
     if key not in MATERIALS:
-        import difflib
-
-        hint = difflib.get_close_matches(key, list(MATERIALS), n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
-        raise ModelError(f"unknown material {name!r}{more}; known: "
+        raise ModelError(f"unknown material {name!r}{did_you_mean(key, MATERIALS)}; known: "
                          + ", ".join(sorted(MATERIALS)))
     g, rho, _ = MATERIALS[key]
     return Material(g, rho, key)

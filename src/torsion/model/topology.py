@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from .parts import GROUND, Inertia, Shaft
 
 
@@ -186,11 +186,7 @@ def _insert(out: list, new, after: str | None, before: str | None = None) -> Non
     out[at:at] = new
 
 
-def _suggest(word: str, choices) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(str(word), list(choices), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+_suggest = did_you_mean
 
 
 def expand(inertias, shafts, components, gears=()):

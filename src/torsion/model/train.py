@@ -6,7 +6,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from ..errors import ModelError, TopologyError
+from ..errors import ModelError, TopologyError, did_you_mean
 from .parts import GROUND, Gear, Inertia, Shaft
 
 
@@ -403,8 +403,4 @@ def _kind(c) -> str:
     return "gear" if isinstance(c, Gear) else "shaft"
 
 
-def _suggest(word: str, choices) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(str(word), list(choices), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+_suggest = did_you_mean
