@@ -240,3 +240,16 @@ def test_unit_dimension_checked_against_the_schema():
     with pytest.raises(torsion.ModelFileError, match=r"m.toml:7: \[\[coupling\]\] #1 'C', "
                        r"key 'stiffness': expected a torsional stiffness \(N\*m/rad\)"):
         torsion.loads(text, source="m.toml")
+
+
+def test_bounds_hold_for_a_train_built_in_python():
+    """The magnitudes of units.LIMITS are the Train's own check, not only the file
+    reader's: a derived inertia of 3.8e12 kg*m^2 (a 10 km shaft 1 um long) is refused
+    whichever way the train is built."""
+    s = GeometricShaft("s", "A", "B", (Piece(1e-6, 1e4, 1e4),), material("steel"))
+    with pytest.raises(torsion.ModelError, match=r"inertia 'A', key 'inertia': 3\.8\d*e\+12 "
+                       r"is outside the range .* \(source: .*half of shaft 's'"):
+        torsion.Train("t", [torsion.Inertia("A", 1.0), torsion.Inertia("B", 1.0)], [s])
+    with pytest.raises(torsion.ModelError, match="shaft 'k', key 'stiffness': 1e\\+300"):
+        torsion.Train("t", [torsion.Inertia("A", 1.0), torsion.Inertia("B", 1.0)],
+                      [torsion.Shaft("k", "A", "B", 1e300)])

@@ -138,39 +138,6 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
     return ShaftDamping(law.coefficient(k_ref), law, table)
 
 
-def relative_damping(t: Table, stiffness: float) -> float:
-    """Constant relative damping coefficient of a connection, N*m*s/rad.
-
-    Parameters
-    ----------
-    t : Table
-        The ``[[shaft]]`` table being read.
-    stiffness : float
-        Its stiffness, N*m/rad.
-
-    Returns
-    -------
-    float
-        :attr:`ShaftDamping.coefficient` of :func:`shaft_damping`.
-
-    Raises
-    ------
-    ModelFileError
-        If the keys give frequency-dependent damping (a law at the excitation
-        frequency, a table, a Maxwell element), which one coefficient cannot carry:
-        callers that need it use :func:`shaft_damping`.
-    """
-    d = shaft_damping(t, stiffness)
-    if d.table is not None or (d.law is not None and d.law.frequency is None):
-        key = d.law.kind if d.law is not None else next(
-            k for k in ("table_frequency", "maxwell_stiffness") if k in t.data)
-        raise t.error("frequency-dependent damping (a law at the excitation frequency, a "
-                      "table or a Maxwell element) is only read for a [[shaft]] with an "
-                      "explicit 'stiffness'; here give 'damping' or the law with a "
-                      "'damping_frequency'", key)
-    return d.coefficient
-
-
 def _table(t: Table, damp_key: str | None) -> DynamicTable | None:
     has_f = t.has("table_frequency")
     has_k = t.has("table_stiffness")

@@ -12,11 +12,11 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
-from ..errors import ModelError, ModelFileError, did_you_mean
+from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
-from ..units import LIMITS, short
+from ..units import LIMITS
 from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
@@ -34,7 +34,7 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
-from .schema import SCHEMA, keys, read_fields
+from .schema import SCHEMA, keys, read_fields, write_fields
 from .tables import MAX_NUMBER, Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -253,8 +253,8 @@ def _build(data: dict, source: str, lines) -> Model:
         if key is not None and kind in _TRAIN_TABLES and exc.part_index is not None:
             raise tabs[kind][exc.part_index].error(getattr(exc, "bare", str(exc)),
                                                    key) from None
-        raise type(exc)(f"{_part_location(exc, source, lines, data)}: {exc}") from None
-    _check_derived(train.inertias, train.shafts, train.gears, source, lines, data)
+        cls = ModelFileError if isinstance(exc, UnitError) else type(exc)
+        raise cls(f"{_part_location(exc, source, lines, data)}: {exc}") from None
     from .excitation_file import check_stations, read_excitations, read_loads, read_operating
     from .limits_file import read_limits
 
@@ -331,44 +331,6 @@ def _quick_shaft(d: dict) -> Shaft | None:
     return Shaft(d["name"], d["from"], d["to"], float(k), float(c),
                  diameter=None if dia is None else float(dia), inner_diameter=float(inner),
                  scf=float(scf), source=src)
-
-
-def _check_derived(inertias, shafts, gears, source, lines, data) -> None:
-    """Hold the parts' values (also those derived from geometry) to the magnitudes of
-    :data:`torsion.units.LIMITS`, so that no assembled matrix overflows."""
-    import numpy as np
-
-    from ..errors import UnitError
-    from ..units import LIMITS, check_magnitude
-
-    def outside(parts, attr, unit_kind):
-        a = np.abs(np.array([getattr(p, attr) for p in parts], dtype=float))
-        lo, hi = LIMITS[unit_kind]
-        ok = (a == 0) | ((a >= (lo or 0.0)) & (a <= hi))
-        return [parts[i] for i in np.flatnonzero(~ok)]
-
-    checks = [(p, "inertia", "inertia", "inertia")
-              for p in outside(inertias, "inertia", "inertia")]
-    checks += [(p, "shaft", "stiffness", "stiffness")
-               for p in outside(shafts, "stiffness", "stiffness")]
-    checks += [(p, "shaft", "damping", "damping") for p in outside(shafts, "damping",
-                                                                     "damping")]
-    checks += [(p, "inertia", "damping", "damping") for p in outside(inertias, "damping",
-                                                                       "damping")]
-    checks += [(p, "gear", "mesh_stiffness", "stiffness") for p in gears]
-    for part, kind, attr, unit_kind in checks:
-        value = getattr(part, attr)
-        if value is None:
-            continue
-        try:
-            check_magnitude(float(value), unit_kind, "")
-        except UnitError as exc:
-            exc.part_kind, exc.part = kind, part.name
-            where = _part_location(exc, source, lines, data)
-            src = getattr(part, "source", "given")
-            derived = f" (source: {short(src, 70)})" if src and src != "given" else ""
-            raise ModelFileError(f"{where}: {kind} {short(part.name)}, key {attr!r}"
-                                 f"{exc}{derived}".replace(": :", ":")) from None
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
@@ -549,12 +511,7 @@ def _train_tables(train: Train) -> dict:
         doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
                         for s in shafts]
     if train.gears:
-        doc["gear"] = [_drop_defaults({
-            "name": g.name, "from": g.from_, "to": g.to, "ratio": g.ratio,
-            "mesh_stiffness": g.mesh_stiffness, "mesh_damping": g.mesh_damping,
-            "source": g.source},
-            {"mesh_stiffness": None, "mesh_damping": 0.0, "source": "given"})
-            for g in train.gears]
+        doc["gear"] = [write_fields(g, SCHEMA["gear"]) for g in train.gears]
     for c in train.components:
         table, data = write_component(c)
         doc.setdefault(table, []).append(data)
@@ -566,17 +523,14 @@ def _write_inertia(p) -> dict:
         from .geometry_keys import write_inertia_geometry
 
         return {**write_inertia_geometry(p), **write_station_damping(p)}
-    return _drop_defaults({"name": p.name, "inertia": p.inertia, "damping": p.damping,
-                           "source": p.source, **write_station_damping(p)},
-                          {"damping": 0.0, "source": "given"})
+    out = write_fields(p, SCHEMA["inertia"])
+    if p.damping:
+        out["damping"] = p.damping
+    return {**out, **write_station_damping(p)}
 
 
 def _write_shaft(s: Shaft) -> dict:
-    return _drop_defaults({
-        "name": s.name, "from": s.from_, "to": s.to, "stiffness": s.stiffness,
-        "diameter": s.diameter, "inner_diameter": s.inner_diameter, "scf": s.scf,
-        "source": s.source, **write_shaft_damping(s)},
-        {"diameter": None, "inner_diameter": 0.0, "scf": 1.0, "source": "given"})
+    return {**write_fields(s, SCHEMA["shaft"]), **write_shaft_damping(s)}
 
 
 def save_model(model: Model | Train, path: str | Path) -> None:
@@ -590,8 +544,3 @@ def save_model(model: Model | Train, path: str | Path) -> None:
         Destination file.
     """
     Path(path).write_text(dumps(model), encoding="utf-8")
-
-
-def _drop_defaults(d: dict, defaults: dict) -> dict:
-    return {k: v for k, v in d.items() if not (k in defaults and v == defaults[k])
-            and v is not None}

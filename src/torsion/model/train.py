@@ -297,11 +297,42 @@ class Train:
                     _check_number(part.mesh_stiffness, f"{where}, key 'mesh_stiffness'",
                                   strict=True, optional=True)
                     _check_number(part.mesh_damping, f"{where}, key 'mesh_damping'")
+        self._check_bounds()
         if self.reference is not None and self.reference not in names:
             raise _located(ModelError(f"[model], key 'reference': no inertia is called "
                                       f"{self.reference!r}" + _suggest(self.reference, names)),
                            self.reference, 0, "model")
         self._check_tree()
+
+    def _check_bounds(self) -> None:
+        """Hold the values (also those derived from geometry and components) to the
+        magnitudes of :data:`torsion.units.LIMITS`, so that no assembled matrix
+        overflows (one vectorised test per quantity; the message names the part, the
+        key and where a derived value came from)."""
+        import numpy as np
+
+        from ..errors import UnitError
+        from ..units import LIMITS, check_magnitude, short
+
+        for kind, parts, attr, unit in (("inertia", self.inertias, "inertia", "inertia"),
+                                        ("shaft", self.shafts, "stiffness", "stiffness"),
+                                        ("shaft", self.shafts, "damping", "damping"),
+                                        ("inertia", self.inertias, "damping", "damping"),
+                                        ("gear", self.gears, "mesh_stiffness", "stiffness")):
+            a = np.abs(np.array([getattr(p, attr) or 0.0 for p in parts], dtype=float))
+            lo, hi = LIMITS[unit]
+            bad = np.flatnonzero(~((a == 0) | ((a >= (lo or 0.0)) & (a <= hi))))
+            if not bad.size:
+                continue
+            part = parts[int(bad[0])]
+            try:
+                check_magnitude(float(getattr(part, attr)), unit, "")
+            except UnitError as exc:
+                src = getattr(part, "source", "given")
+                derived = f" (source: {short(src, 70)})" if src and src != "given" else ""
+                raise _located(UnitError(f"{kind} {short(part.name)}, key {attr!r}{exc}"
+                                         f"{derived}".replace(": :", ":")),
+                               part.name, None, kind) from None
 
     def _check_tree(self) -> None:
         # A graph with n nodes, m edges and c components is a forest iff m = n - c.
