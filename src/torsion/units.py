@@ -38,6 +38,8 @@ KINDS: dict[str, tuple[str, str]] = {
     "power": ("W", "a power"),
     "time": ("s", "a time"),
     "temperature_rise": ("K", "a temperature difference"),
+    "damping_per_volume": ("N*m*s/rad/m^3", "a damping per volume"),
+    "rate": ("1/s", "a rate"),
     "dimensionless": ("", "a plain number"),
 }
 
@@ -49,7 +51,7 @@ _RATE_KINDS = {"speed", "frequency"}
 #: power of ``radian`` in the base units is checked against this instead.  A rate
 #: kind also takes a cycle unit (power 0: ``Hz``, ``1/s``).
 ANGLE_POWER: dict[str, int] = {"stiffness": -1, "damping": -1, "speed": 1,
-                               "frequency": 1, "angle": 1}
+                               "frequency": 1, "angle": 1, "damping_per_volume": -1}
 
 #: The magnitudes torsion accepts for each kind, in SI: ``(smallest, largest)`` of
 #: ``abs(value)`` for a value other than zero (``None``: no lower bound).  Far beyond
@@ -74,6 +76,8 @@ LIMITS: dict[str, tuple[float | None, float]] = {
     "power": (None, 1e13),
     "time": (None, 1e9),
     "temperature_rise": (None, 1e4),
+    "damping_per_volume": (None, 1e20),
+    "rate": (None, 1e9),
     "dimensionless": (None, 1e12),
 }
 

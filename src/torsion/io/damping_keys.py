@@ -9,7 +9,6 @@ reference frequency for a plain coefficient) are errors: nothing is guessed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from ..assembly.damping import (
@@ -21,8 +20,8 @@ from ..assembly.damping import (
     RayleighDamping,
     cylinder_damping,
 )
-from ..errors import ModelError, ModelFileError, UnitError
-from ..units import MAX_QUANTITY_LENGTH, _angle_power, short, si_text
+from ..errors import ModelError, ModelFileError
+from ..units import si_text
 from .tables import Table
 
 _RATIO_LAWS = ("relative_damping", "dynamic_magnifier", "loss_factor")
@@ -190,7 +189,6 @@ def station_damping(t: Table) -> float:
     if not t.has("cylinder_damping"):
         return t.quantity("damping", "damping", 0.0, minimum=0.0)
     spec = t.raw("cylinder_damping")
-    where = t.where("cylinder_damping")
     if not isinstance(spec, dict):
         raise t.error("expected an inline table {coefficient = ..., bore = ..., "
                       "stroke = ...}", "cylinder_damping")
@@ -201,10 +199,10 @@ def station_damping(t: Table) -> float:
     for key in ("coefficient", "bore", "stroke"):
         if key not in spec:
             raise t.error(f"is missing {key!r}", "cylinder_damping")
-    a = _quantity(spec["coefficient"], "N*m*s/rad/m^3",
-                  f"{where}.coefficient", "a damping per volume (N*m*s/rad/m^3)")
-    sub = Table({"bore": spec["bore"], "stroke": spec["stroke"]}, t.section, t.index,
-                t.file, t.line)
+    from .geometry_keys import SubTable
+
+    sub = SubTable(spec, t, "cylinder_damping")
+    a = sub.quantity("coefficient", "damping_per_volume")
     bore = sub.quantity("bore", "length", positive=True)
     stroke = sub.quantity("stroke", "length", positive=True)
     if a < 0:
@@ -269,41 +267,6 @@ def write_station_damping(inertia) -> dict:
         return {}
     return {"propeller_damping": {"torque": law.torque, "speed": si_text(law.speed, "speed"),
                                   "exponent": law.exponent}}
-
-
-def _quantity(value, unit: str, where: str, what: str) -> float:
-    """A number (SI) or a quantity string converted to ``unit`` (no 2 pi business).
-
-    The power of the radian is checked as in :func:`torsion.units.to_si`.
-    """
-    if isinstance(value, bool) or not isinstance(value, int | float | str):
-        raise ModelFileError(f"{where}: expected {what}, got {short(value)}")
-    if isinstance(value, int | float):
-        x = float(value)
-    else:
-        import pint
-
-        from ..units import _parse_quantity
-
-        if len(value.strip()) > MAX_QUANTITY_LENGTH:
-            raise UnitError(f"{where}: a quantity string of {len(value.strip())} characters"
-                            f"; at most {MAX_QUANTITY_LENGTH} are read")
-        try:
-            q = _parse_quantity(value.strip())
-            if isinstance(q, pint.Quantity):
-                x = float(q.to(unit).magnitude)
-                ok = q.unitless or _angle_power(q.units) == _angle_power(unit)
-            else:
-                x, ok = float(q), True
-        except Exception as exc:  # pint raises several types on garbage / dimension
-            raise UnitError(f"{where}: cannot read {short(value)} as {what} "
-                            f"({str(exc)[:80]})") from None
-        if not ok:
-            raise UnitError(f"{where}: expected {what}, got {short(value)} whose angle "
-                            f"(radian) does not match {unit}")
-    if not math.isfinite(x):
-        raise ModelFileError(f"{where}: expected a finite value, got {short(value)}")
-    return x
 
 
 # ------------------------------------------------------------------- [damping] table
@@ -383,7 +346,7 @@ def _rayleigh(t: Table) -> RayleighDamping:
                       "'frequencies'", "type")
     alpha = 0.0
     if t.has("alpha"):
-        alpha = _quantity(t.raw("alpha"), "1/s", t.where("alpha"), "a rate (1/s)")
+        alpha = t.quantity("alpha", "rate")
     beta = t.quantity("beta", "time", 0.0)
     for key, v in (("alpha", alpha), ("beta", beta)):
         if v < 0:
