@@ -253,3 +253,13 @@ def test_bounds_hold_for_a_train_built_in_python():
     with pytest.raises(torsion.ModelError, match="shaft 'k', key 'stiffness': 1e\\+300"):
         torsion.Train("t", [torsion.Inertia("A", 1.0), torsion.Inertia("B", 1.0)],
                       [torsion.Shaft("k", "A", "B", 1e300)])
+
+
+def test_dataclasses_replace_of_a_train_with_components():
+    """dataclasses.replace passes the expanded parts: a plain, equal-parts copy."""
+    import dataclasses
+    train = compressor_in_python()
+    copy = dataclasses.replace(train, name="copy")
+    assert copy.components == () and copy.name == "copy"
+    assert copy.inertias == train.inertias and copy.shafts == train.shafts
+    assert train.replace(name="copy").components == train.components

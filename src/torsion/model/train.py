@@ -75,8 +75,10 @@ class Train:
     gears: tuple[Gear, ...] = ()
     reference: str | None = None
     description: str = field(default="", compare=False)
-    components: tuple = ()
-    given: tuple | None = field(default=None, compare=False, repr=False)
+    # not init fields: dataclasses.replace(train, ...) rebuilds from the parts (the
+    # copy then holds no components), Train.replace re-expands them
+    components: tuple = field(default=(), init=False)
+    given: tuple | None = field(default=None, compare=False, repr=False, init=False)
 
     def __init__(self, name: str, inertias: Iterable[Inertia], shafts: Iterable = (),
                  gears: Iterable[Gear] = (), reference: str | None = None,
