@@ -263,3 +263,59 @@ def test_dataclasses_replace_of_a_train_with_components():
     assert copy.components == () and copy.name == "copy"
     assert copy.inertias == train.inertias and copy.shafts == train.shafts
     assert train.replace(name="copy").components == train.components
+
+
+
+def _variants():
+    from test_geometry_keys import BASE, CRANK, SHAFT
+
+    bodies = """throw_geometry = [
+    {shape = "disc", diameter = "12 in", length = "7 in", offset = "10.5 in"},
+    {shape = "web", width = 0.635, height = 0.56, thickness = 0.13, offset = 0.127, count = 2},
+    {shape = "disc", diameter = "13 in", length = "6.625 in", material = "cast_iron"},
+    {shape = "point", mass = 3, offset = 0.1},
+]
+"""
+    two = SHAFT + "stiffness = 1e6\n"
+    return {
+        "throw_geometry": CRANK.replace('throw_inertia = "1150 lb*in^2"\n', bodies),
+        "stub_and_stroke": CRANK.replace(
+            'front = "DAMPER"', 'front = "DAMPER"\nfront_stub = {length = 0.2, diameter = '
+            '0.3, end_diameter = 0.25, inner_diameter = 0.05}').replace(
+            'radius = "10.5 in"', 'stroke = "21 in"'),
+        "tolerance_band": BASE + '[[coupling]]\nname = "C"\nfrom = "A"\nto = "B"\n'
+        'stiffness = 1e5\ntolerance = [10, 20]\nuse = "min"\ndamping = 3\n',
+        "rotor_equivalent": BASE + two + '[[rotor]]\nname = "R"\ninertia = 4\nmasses = 3\n'
+        'core_length = 0.5\nshaft_diameter = 0.1\ninner_diameter = 0.02\n'
+        'shear_modulus = "80 GPa"\nequivalent_diameter = 0.12\n[[coupling]]\nname = "C"\n'
+        'from = "B"\nto = "R.1"\nstiffness = 2e5\n',
+        "shaft_law": BASE + SHAFT + 'diameter = 0.1\nlength = 1\nmaterial = "steel"\n'
+        'elements = 3\nloss_factor = 0.05\ndamping_frequency = "30 Hz"\n'
+        "own_inertia = false\nscf = 1.3\n",
+        "taper_to_ground": BASE + '[[shaft]]\nname = "G"\nfrom = "ground"\nto = "A"\n'
+        "shear_modulus = 8e10\ndensity = 7800\nlength = 1\ndiameter = 0.1\n"
+        "end_diameter = 0.2\ninner_diameter = 0.01\nelements = 2\n" + two,
+        "lumped_damper": BASE + two + '[[damper]]\nname = "D"\nmodel = "lumped"\n'
+        'housing_inertia = 1\nring_inertia = 2\ndamping = "optimum"\nfrequency = "30 Hz"\n'
+        '[[shaft]]\nname = "DS"\nfrom = "D"\nto = "A"\nstiffness = 1e7\n',
+        "body_density": BASE.replace("inertia = 5.0", 'geometry = [{shape = "disc", '
+                                     'diameter = 0.5, length = 0.1}, {shape = "ring", '
+                                     "diameter = 0.6, inner_diameter = 0.5, length = 0.1, "
+                                     "density = 2700}]\ndensity = 7800\ncylinder_damping = "
+                                     '{coefficient = "3.9e-8 N*m*s/rad/mm^3", bore = "86 mm",'
+                                     ' stroke = "86 mm"}') + two,
+    }
+
+
+@pytest.mark.parametrize("name", sorted(_variants()))
+def test_every_component_variant_round_trips(name):
+    """Body-level materials, per-throw values, stroke instead of radius, stubs with a
+    taper, a tolerance band, an equivalent diameter, a shaft law at a fixed frequency,
+    a taper to ground, a lumped damper: load -> save -> load is equal and a fixed
+    point of the text."""
+    m = torsion.loads(_variants()[name])
+    out = torsion.dumps(m)
+    again = torsion.loads(out)
+    assert again == m
+    assert [p.source for p in again.train.inertias] == [p.source for p in m.train.inertias]
+    assert torsion.dumps(again) == out
