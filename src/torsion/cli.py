@@ -26,6 +26,18 @@ def _emit_json(obj) -> None:
 
 
 # ---------------------------------------------------------------------- commands
+#: Models with more stations than this are "large" for ``torsion modes``: by default
+#: only the lowest :data:`LARGE_MODEL_COUNT` modes, and no per-station JSON entries
+#: unless ``--shapes`` asks for them (all modes of a 2,000-station chain with every
+#: per-station entry are about 0.7 GB of JSON).
+LARGE_MODEL_STATIONS = 100
+LARGE_MODEL_COUNT = 20
+#: Text output: nodes listed per mode, and modes per mode-shape table, without --shapes.
+_TEXT_NODES = 8
+_TEXT_SHAPE_MODES = 8
+_TEXT_SHAPE_STATIONS = 30
+
+
 def cmd_modes(args) -> int:
     """``torsion modes``: natural frequencies, mode shapes and nodes.
 
@@ -44,37 +56,89 @@ def cmd_modes(args) -> int:
 
     model = _load(args.model)
     system = assemble(model.train)
+    large = len(system.stations) > LARGE_MODEL_STATIONS
+    want_shapes = bool(getattr(args, "shapes", False))
+    total = system.reduced_graph[0].n_nodes - system.rigid_body_count
+    count = args.count
+    if count is None and large:
+        count = min(LARGE_MODEL_COUNT, max(total, 1))
     method = getattr(args, "method", "eigen")
     if method != "eigen":
         from .analysis import methods
 
-        result = methods.modes_by(method, system, count=args.count)
+        result = methods.modes_by(method, system, count=count)
     else:
-        result = natural_modes(system, count=args.count)
+        result = natural_modes(system, count=count)
     if args.plot:
         from .plot._mpl import save
 
         save(result.plot(), args.plot)
     if args.json:
-        _emit_json(result.to_dict())
+        d = result.to_dict(shapes=want_shapes or not large)
+        d["elastic_modes_total"] = int(total)
+        d["shapes_included"] = bool(want_shapes or not large)
+        _emit_json(d)
         return 0
-    print(f"Natural frequencies of {result.model!r} ({result.method}); "
-          f"{result.rigid_body_modes} rigid-body mode(s) not listed")
-    print(f"{'mode':>4} {'f Hz':>12} {'omega rad/s':>13} {'1x rpm':>11} {'zeta':>8}  nodes")
-    for i in range(len(result)):
-        nodes = ", ".join(f"{n.element} @ {n.fraction:.3f}" if n.element
-                          else f"at {n.station}" for n in result.nodes[i]) or "-"
-        print(f"{i + 1:>4} {result.frequency_hz[i]:>12.6g} {result.omega[i]:>13.6g} "
-              f"{result.frequency_rpm[i]:>11.6g} {result.damping_ratio[i]:>8.4g}  {nodes}")
-    if len(result.stations) <= 30 and len(result):
-        shown = min(len(result), 8)
-        print("\nMode shapes (reference station = 1)")
-        print(f"{'station':<20}" + "".join(f"{'mode ' + str(i + 1):>11}" for i in range(shown)))
-        for s, row in zip(result.stations, result.shapes, strict=True):
-            print(f"{s:<20}" + "".join(f"{v:>11.4g}" for v in row[:shown]))
+    print(modes_text(result, total=total, shapes=want_shapes))
     if args.plot:
         print(f"\nplot written to {args.plot}")
     return 0
+
+
+def modes_text(result, *, total: int | None = None, shapes: bool = False) -> str:
+    """The text of ``torsion modes``: the frequency table and the mode-shape table.
+
+    Parameters
+    ----------
+    result : ModeResult
+        The modes.
+    total : int, optional
+        Number of elastic modes of the model (to say how many are not listed).
+    shapes : bool, optional
+        Print every station and every listed mode in the mode-shape table, and every
+        node (default: at most 30 stations and 8 modes, 8 nodes per mode, saying what is
+        left out).
+
+    Returns
+    -------
+    str
+    """
+    n_modes, n_st = len(result), len(result.stations)
+    rb = result.rigid_body_modes
+    head = f"Natural frequencies of {result.model!r} ({result.method})"
+    if rb:
+        head += f"; {rb} rigid-body mode(s) not listed"
+    lines = [head]
+    if total is not None and total > n_modes:
+        lines.append(f"lowest {n_modes} of {total} elastic modes (--count N for more)")
+    lines.append(f"{'mode':>4} {'f Hz':>12} {'omega rad/s':>13} {'1x rpm':>11} "
+                 f"{'zeta':>8}  nodes")
+    for i in range(n_modes):
+        nd = result.nodes[i]
+        show = nd if shapes else nd[:_TEXT_NODES]
+        nodes = ", ".join(f"{n.element} @ {n.fraction:.3f}" if n.element
+                          else f"at {n.station}" for n in show) or "-"
+        if len(show) < len(nd):
+            nodes += f", ... ({len(nd) - len(show)} more; --shapes for all)"
+        lines.append(f"{i + 1:>4} {result.frequency_hz[i]:>12.6g} {result.omega[i]:>13.6g} "
+                     f"{result.frequency_rpm[i]:>11.6g} {result.damping_ratio[i]:>8.4g}  "
+                     f"{nodes}")
+    if not n_modes:
+        return "\n".join(lines)
+    if n_st > _TEXT_SHAPE_STATIONS and not shapes:
+        lines.append(f"\n(mode-shape table of {n_st} stations not printed: --shapes prints "
+                     "it, --json gives the numbers, --plot draws them)")
+        return "\n".join(lines)
+    shown = n_modes if shapes else min(n_modes, _TEXT_SHAPE_MODES)
+    lines.append("\nMode shapes (reference station = 1)")
+    width = max(20, max(len(s) for s in result.stations) + 2)
+    lines.append(f"{'station':<{width}}"
+                 + "".join(f"{'mode ' + str(i + 1):>11}" for i in range(shown)))
+    for s, row in zip(result.stations, result.shapes, strict=True):
+        lines.append(f"{s:<{width}}" + "".join(f"{v:>11.4g}" for v in row[:shown]))
+    if shown < n_modes:
+        lines.append(f"(showing modes 1-{shown} of {n_modes}; --shapes for all)")
+    return "\n".join(lines)
 
 
 def cmd_mass_elastic(args) -> int:
@@ -228,9 +292,20 @@ def cmd_response(args) -> int:
     if args.csv:
         written += [str(p) for p in result.to_csv(args.csv)]
     if args.plot:
-        from .plot.response import save_response_plots
+        from .plot.response import save_response_plots_described
 
-        written += [str(p) for p in save_response_plots(result, args.plot)]
+        for p, q, item, why in save_response_plots_described(
+                result, args.plot, stations=args.station or (),
+                elements=args.element or ()):
+            what = {"angle": "angle of", "torque": "torque in", "stress": "stress in",
+                    "gear_torque": "mesh torque of"}[q]
+            hint = {"angle": "--station", "gear_torque": "--element"}.get(q, "--element")
+            note = ("chosen" if why == "chosen"
+                    else f"{why}; {hint} NAME to choose")
+            written.append(f"{p} ({what} {item!r}: {note})")
+    elif args.station or args.element:
+        raise TorsionError("--station and --element choose what --plot draws: give "
+                           "--plot DIR with them")
     if args.json:
         d = result.to_dict()
         d["verdicts"] = verdicts(model, result)
@@ -285,8 +360,13 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--json", action="store_true", help="one JSON object on stdout")
     m.add_argument("--plot", metavar="FILE", help="write a mode-shape plot (png, svg, pdf)")
     m.add_argument("--count", type=_positive_int, metavar="N",
-                   help="number of lowest elastic modes (default: all, or 20 for large "
-                        "models)")
+                   help=f"number of lowest elastic modes (default: all, or the lowest "
+                        f"{LARGE_MODEL_COUNT} for models of more than "
+                        f"{LARGE_MODEL_STATIONS} stations)")
+    m.add_argument("--shapes", action="store_true",
+                   help="text: the whole mode-shape table and every node; JSON: the "
+                        "shapes, energies and sensitivities also for models of more than "
+                        f"{LARGE_MODEL_STATIONS} stations")
     m.add_argument("--method", choices=["eigen", "holzer", "tmm"], default="eigen",
                    help="eigen-analysis (default), Holzer's method or transfer matrices")
     m.set_defaults(func=cmd_modes)
@@ -338,6 +418,13 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("--json", action="store_true", help="one JSON object on stdout")
     rs.add_argument("--csv", metavar="DIR", help="write CSV tables into DIR")
     rs.add_argument("--plot", metavar="DIR", help="write response plots (png) into DIR")
+    rs.add_argument("--station", action="append", metavar="NAME",
+                    help="with --plot: draw the angle of this station (repeatable; "
+                         "default: the station with the largest synthesised angle)")
+    rs.add_argument("--element", action="append", metavar="NAME",
+                    help="with --plot: draw the torque (and stress) of this shaft or mesh, "
+                         "or the mesh torque of this gear (repeatable; default: the one "
+                         "with the largest synthesised amplitude of each quantity)")
     rs.add_argument("--sweep", metavar="LO:HI", help="speeds analysed, rpm (overrides "
                                                      "[operating] sweep)")
     rs.add_argument("--orders", metavar="N,N,...", help="orders kept (default: all the "

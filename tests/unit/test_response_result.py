@@ -88,7 +88,7 @@ def test_to_dict_csv_and_plot(tmp_path):
     assert {p.name for p in files} == {"angle.csv", "torque.csv", "stress.csv",
                                        "angle_orders.csv", "torque_orders.csv"}
     text = (tmp_path / "csv" / "torque_orders.csv").read_text().splitlines()
-    assert text[0] == "speed_rpm,order,s" and len(text) == 1 + 3 * 2
+    assert text[0] == "speed_rpm,order,s torque_n_m" and len(text) == 1 + 3 * 2
     fig = r.plot("torque")
     assert fig.axes[0].get_xlabel() == "speed (rpm)"
 

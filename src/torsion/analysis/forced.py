@@ -422,7 +422,9 @@ class ResponseResult:
         list of pathlib.Path
             ``angle.csv`` (rad), ``torque.csv`` (N*m), ``stress.csv`` (Pa) -- one row per
             speed, synthesised amplitude per item -- and ``angle_orders.csv``,
-            ``torque_orders.csv`` (speed, order, ``|X|`` per item).
+            ``torque_orders.csv`` (speed, order, ``|X|`` per item).  Every header names
+            its unit: ``speed_rpm``, ``order`` and ``"NAME angle_rad"``,
+            ``"NAME torque_n_m"``, ``"NAME stress_pa"`` (SI, as the JSON).
         """
         import csv
         from pathlib import Path
@@ -435,7 +437,7 @@ class ResponseResult:
             p = out / f"{q}.csv"
             with p.open("w", newline="", encoding="utf-8") as fh:
                 w = csv.writer(fh)
-                w.writerow(["speed_rpm"] + list(syn.items))
+                w.writerow(["speed_rpm"] + [f"{n} {_CSV_UNIT[q]}" for n in syn.items])
                 for i, rpm in enumerate(self.speeds_rpm):
                     w.writerow([f"{rpm:.10g}"] + [f"{v:.10g}" for v in syn.amplitude[i]])
             files.append(p)
@@ -444,7 +446,7 @@ class ResponseResult:
             p = out / f"{q}_orders.csv"
             with p.open("w", newline="", encoding="utf-8") as fh:
                 w = csv.writer(fh)
-                w.writerow(["speed_rpm", "order"] + list(items))
+                w.writerow(["speed_rpm", "order"] + [f"{n} {_CSV_UNIT[q]}" for n in items])
                 for i, rpm in enumerate(self.speeds_rpm):
                     for k, o in enumerate(self.orders):
                         w.writerow([f"{rpm:.10g}", f"{o:g}"]
@@ -474,6 +476,10 @@ class ResponseResult:
         from ..plot.response import plot_response
 
         return plot_response(self, quantity=quantity, item=item, ax=ax, **kwargs)
+
+
+#: CSV column suffix (quantity and SI unit) of each quantity of :meth:`ResponseResult.to_csv`.
+_CSV_UNIT = {"angle": "angle_rad", "torque": "torque_n_m", "stress": "stress_pa"}
 
 
 def _num(v) -> float | None:

@@ -47,6 +47,14 @@ from ..model.parts import GROUND
 
 _DENSE_LIMIT = 2500
 
+#: Relative amplitude (to the mode's largest) at or below which a station counts as
+#: standing still in node detection.  The eigensolvers give shapes with an absolute
+#: error of about ``1e-16 * ||A|| / gap`` relative to the largest amplitude (1e-12 to
+#: 1e-9 for closely spaced or localised modes), so the sign of smaller amplitudes is
+#: noise; 1e-6 sits well above that noise and well below any amplitude that matters
+#: in practice (a millionth of the largest angle, twist or torque of the mode).
+NODE_THRESHOLD = 1e-6
+
 
 # ============================================================================ results
 @dataclass(frozen=True)
@@ -266,16 +274,32 @@ class ModeResult:
         """
         return dict(zip(self.stations, self.shapes[:, mode - 1].tolist(), strict=True))
 
-    def to_dict(self) -> dict:
-        """Return the JSON-ready dict described in ``docs/cli.md``."""
+    def to_dict(self, shapes: bool = True) -> dict:
+        """Return the JSON-ready dict described in ``docs/cli.md``.
+
+        Parameters
+        ----------
+        shapes : bool, optional
+            Include the per-station and per-element entries of every mode (``shape``,
+            ``strain_energy``, ``kinetic_energy`` and the sensitivities; default True).
+            Without them each mode keeps its frequencies, damping ratio and nodes, so
+            the dict of a long chain stays small.
+        """
         modes = []
         for i in range(len(self.omega)):
-            modes.append({
+            mode = {
                 "number": i + 1,
                 "frequency_hz": float(self.frequency_hz[i]),
                 "omega_rad_s": float(self.omega[i]),
                 "critical_speed_rpm": float(self.frequency_rpm[i]),
                 "damping_ratio": float(self.damping_ratio[i]),
+            }
+            if not shapes:
+                mode["nodes"] = [n.to_dict() for n in self.nodes[i]]
+                modes.append(mode)
+                continue
+            modes.append({
+                **mode,
                 "shape": {s: float(v) for s, v in zip(self.stations, self.shapes[:, i],
                                                       strict=True)},
                 "nodes": [n.to_dict() for n in self.nodes[i]],
@@ -633,7 +657,11 @@ def _all_nodes(system: System, shapes: np.ndarray) -> _NodeTable:
     (``a = phi_from``, ``b = ratio * phi_to``), have opposite signs; assuming a linear
     twist distribution it sits at the fraction ``a / (a - b)`` from the ``from`` end.
     Elements to ground are skipped (a fixed end is a node by definition).  A station
-    at zero counts as a node only if a spring (k > 0) joins it to a moving station.
+    whose amplitude is at most :data:`NODE_THRESHOLD` (1e-6) of the mode's largest is
+    taken as standing still: it is no end of a sign change (so rounding noise about
+    an exact zero, or in a part of the train the mode does not reach, makes no
+    nodes), and it counts as a node only if a spring (k > 0) joins it to a moving
+    station.
     The nodes of a mode are found when that mode is first read (see
     :class:`_NodeTable`).
     """
@@ -666,7 +694,9 @@ class _NodeTable(Sequence):
     def _build(self, j: int) -> tuple[Node, ...]:
         ia, ib, stiff = self._ia, self._ib, self._stiff
         phi = self._shapes[:, j]
-        tiny = 1e-9 * np.max(np.abs(phi))
+        # Amplitudes below NODE_THRESHOLD of the mode's largest are taken as zero: their
+        # sign is rounding noise, and sign changes between them are not nodes.
+        tiny = NODE_THRESHOLD * np.max(np.abs(phi))
         zero = np.abs(phi) <= tiny
         # A station at zero is a node only where a spring ties it to moving stations:
         # a part held by a pure damper (a viscous-damper ring, k = 0) stands still in

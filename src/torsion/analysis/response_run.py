@@ -127,12 +127,21 @@ def response_text(result: ResponseResult) -> str:
     heat = np.nansum(result.heat, axis=1)
     lines.append(f"{'element':<20}{'torque N m':>12}{'at rpm':>10}{'stress MPa':>12}"
                  f"{'heat W':>10}")
+    no_stress = []
     for j, n in enumerate(result.elements):
         v, at = worst(tq[:, j])
         s, _ = worst(st[:, j])
         h, _ = worst(heat[:, j])
-        lines.append(f"{n:<20}{v:>12.4g}{at:>10.5g}"
-                     f"{(s / 1e6 if np.isfinite(s) else float('nan')):>12.4g}{h:>10.4g}")
+        if np.isfinite(s):
+            stress = f"{s / 1e6:>12.4g}"
+        else:   # no diameter (or a mesh): no stress, not a number that is not one
+            stress = f"{'-':>12}"
+            no_stress.append(n)
+        lines.append(f"{n:<20}{v:>12.4g}{at:>10.5g}{stress}{h:>10.4g}")
+    if no_stress:
+        lines.append("(stress '-': no shaft 'diameter' to compute it from: "
+                     + ", ".join(no_stress[:6]) + (", ..." if len(no_stress) > 6 else "")
+                     + ")")
     if result.gears:
         g = result.synthesis("gear_torque").amplitude
         lines.append(f"{'gear mesh':<20}{'torque N m':>12}{'at rpm':>10}")

@@ -59,7 +59,9 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
     else:
         ks = [int(np.argmin(np.abs(result.orders - o))) for o in orders]
     for k in ks:
-        ax.plot(rpm, mag[:, k], lw=1.0, label=f"order {result.orders[k]:g}")
+        color, ls = order_style(k)
+        ax.plot(rpm, mag[:, k], lw=1.0, color=color, ls=ls,
+                label=f"order {result.orders[k]:g}")
     if synthesis and syn is not None:
         ax.plot(rpm, syn.amplitude[:, j] * factor, color="k", lw=2.0, label="synthesised")
     ax.set_xlabel("speed (rpm)")
@@ -67,8 +69,228 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
     ax.set_title(f"{result.model}: {items[j] if len(items) else ''}")
     ax.grid(True, alpha=0.3)
     if ks or synthesis:
-        ax.legend(fontsize="small", ncol=2)
+        outside_legend(ax)
     return fig
+
+
+def order_style(k: int) -> tuple:
+    """Colour and line style of the ``k``-th order of a result.
+
+    Ten colours (matplotlib's ``tab10``), then the same colours dashed, dotted and
+    dash-dotted: forty orders before a style repeats.  The style follows the order's
+    position in the result, so an order looks the same in every plot of one response.
+
+    Parameters
+    ----------
+    k : int
+        Index of the order in the result's ``orders``.
+
+    Returns
+    -------
+    (str, str)
+        Colour and line style.
+    """
+    return f"C{k % 10}", ("-", "--", ":", "-.")[(k // 10) % 4]
+
+
+def outside_legend(ax) -> None:
+    """Put the legend to the right of the axes, where it cannot hide a curve or peak.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes with labelled artists.
+    """
+    n = len(ax.get_legend_handles_labels()[0])
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0, ncol=1 if n <= 14 else 2, frameon=False)
+
+
+def save_response_plots(result, directory, *, stations=(), elements=()) -> list:
+    """Write the standard response plots as PNG files.
+
+    Parameters
+    ----------
+    result : ResponseResult
+        The response.
+    directory : str or pathlib.Path
+        Created if missing.
+    stations : sequence of str, optional
+        Stations whose angle is drawn (``angle_NAME.png`` each); default: the one with
+        the largest synthesised angle (``angle.png``).
+    elements : sequence of str, optional
+        Shafts, flexible meshes or gears whose torque (and stress, for a shaft with a
+        diameter; mesh torque for a gear) is drawn (``torque_NAME.png`` ...); default:
+        the one with the largest synthesised amplitude of each quantity.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``angle.png`` (station with the largest synthesised angle), ``torque.png``
+        (element with the largest synthesised torque), ``stress.png`` (if any shaft has
+        a diameter) and ``gear_torque.png`` (if the train has gears), or the files of
+        the chosen items; :func:`response_plot_plan` says which item each file shows.
+
+    Raises
+    ------
+    ModelError
+        If a station or element is not in the result.
+    """
+    return [p for p, _, _, _ in _save(result, directory, stations, elements)]
+
+
+def response_plot_plan(result, stations=(), elements=()) -> list:
+    """Which plots :func:`save_response_plots` draws, of which item, and why.
+
+    Parameters
+    ----------
+    result : ResponseResult
+        The response.
+    stations : sequence of str, optional
+        Chosen stations (see :func:`save_response_plots`).
+    elements : sequence of str, optional
+        Chosen elements or gears.
+
+    Returns
+    -------
+    list of (str, str, str, str)
+        ``(file name, quantity, item, reason)``, reason ``"chosen"`` or ``"largest
+        synthesised amplitude"``.
+
+    Raises
+    ------
+    ModelError
+        If a station or element is not in the result.
+    """
+    from ..errors import ModelError
+
+    plan = []
+    f = result.stress_factor
+    stressed = set() if f is None else {
+        n for n, x in zip(result.elements, np.asarray(f, dtype=float), strict=True)
+        if np.isfinite(x)}
+    for name in stations:
+        if name not in result.stations:
+            raise ModelError(f"--station {name!r}: no such station; stations: "
+                             + ", ".join(result.stations))
+        plan.append((f"angle_{_safe(name)}.png", "angle", name, "chosen"))
+    chosen_el = [n for n in elements if n in result.elements]
+    chosen_gear = [n for n in elements if n in result.gears]
+    for name in elements:
+        if name not in result.elements and name not in result.gears:
+            raise ModelError(f"--element {name!r}: no such shaft, mesh or gear; elements: "
+                             + ", ".join(list(result.elements) + list(result.gears)))
+    for name in chosen_el:
+        plan.append((f"torque_{_safe(name)}.png", "torque", name, "chosen"))
+        if name in stressed:
+            plan.append((f"stress_{_safe(name)}.png", "stress", name, "chosen"))
+    for name in chosen_gear:
+        plan.append((f"gear_torque_{_safe(name)}.png", "gear_torque", name, "chosen"))
+    wanted = [] if stations else ["angle"]
+    if not elements:
+        wanted.append("torque")
+        if stressed:
+            wanted.append("stress")
+        if result.gears:
+            wanted.append("gear_torque")
+    for q in wanted:
+        plan.append((f"{q}.png", q, largest_item(result, q), "largest synthesised amplitude"))
+    return plan
+
+
+def largest_item(result, quantity: str) -> str:
+    """The station, element or gear with the largest synthesised amplitude.
+
+    Parameters
+    ----------
+    result : ResponseResult
+        The response.
+    quantity : str
+        ``"angle"``, ``"torque"``, ``"stress"`` or ``"gear_torque"``.
+
+    Returns
+    -------
+    str
+    """
+    _, items = result._quantity(quantity)
+    amp = np.nan_to_num(result.synthesis(quantity).amplitude, nan=-np.inf)
+    return items[int(np.argmax(np.max(amp, axis=0))) if amp.size else 0]
+
+
+def _safe(name: str) -> str:
+    """A file-name-safe spelling of an item name."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+
+
+def _save(result, directory, stations, elements) -> list:
+    from pathlib import Path
+
+    from ._mpl import save
+
+    plan = response_plot_plan(result, stations, elements)
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    done = []
+    for fname, q, item, why in plan:
+        p = out / fname
+        save(plot_response(result, q, item), p)
+        done.append((p, q, item, why))
+    return done
+
+
+def save_response_plots_described(result, directory, *, stations=(), elements=()) -> list:
+    """:func:`save_response_plots` with what each file shows, for the command line.
+
+    Parameters
+    ----------
+    result : ResponseResult
+        The response.
+    directory : str or pathlib.Path
+        Created if missing.
+    stations : sequence of str, optional
+        Chosen stations.
+    elements : sequence of str, optional
+        Chosen elements or gears.
+
+    Returns
+    -------
+    list of (pathlib.Path, str, str, str)
+        ``(file, quantity, item, reason)``.
+    """
+    return _save(result, directory, stations, elements)
+
+
+def order_style(k: int) -> tuple:
+    """Colour and line style of the ``k``-th order of a result.
+
+    Ten colours (matplotlib's ``tab10``), then the same colours dashed, dotted and
+    dash-dotted: forty orders before a style repeats.  The style follows the order's
+    position in the result, so an order looks the same in every plot of one response.
+
+    Parameters
+    ----------
+    k : int
+        Index of the order in the result's ``orders``.
+
+    Returns
+    -------
+    (str, str)
+        Colour and line style.
+    """
+    return f"C{k % 10}", ("-", "--", ":", "-.")[(k // 10) % 4]
+
+
+def outside_legend(ax) -> None:
+    """Put the legend to the right of the axes, where it cannot hide a curve or peak.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes with labelled artists.
+    """
+    n = len(ax.get_legend_handles_labels()[0])
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0, ncol=1 if n <= 14 else 2, frameon=False)
 
 
 def save_response_plots(result, directory) -> list:
