@@ -32,6 +32,10 @@ def _emit_json(obj) -> None:
 #: per-station entry are about 0.7 GB of JSON).
 LARGE_MODEL_STATIONS = 100
 LARGE_MODEL_COUNT = 20
+#: Above this many coordinates ``torsion modes`` gives the modal approximation of the
+#: damping ratios instead of solving the dense complex eigenproblem (O(n^3): about
+#: 0.3 s at 200 coordinates, 5 s at 500).
+LARGE_MODEL_QZ_DOFS = 200
 #: Text output: nodes listed per mode, and modes per mode-shape table, without --shapes.
 _TEXT_NODES = 8
 _TEXT_SHAPE_MODES = 8
@@ -62,13 +66,16 @@ def cmd_modes(args) -> int:
     count = args.count
     if count is None and large:
         count = min(LARGE_MODEL_COUNT, max(total, 1))
+    # Complex modes (dense QZ, O(n^3) time and 64 n^2 bytes) only where they are quick;
+    # above, the damping ratios are the modal approximation and "method" says so.
+    damped = None if system.n_dofs <= LARGE_MODEL_QZ_DOFS else False
     method = getattr(args, "method", "eigen")
     if method != "eigen":
         from .analysis import methods
 
-        result = methods.modes_by(method, system, count=count)
+        result = methods.modes_by(method, system, count=count, damped=damped)
     else:
-        result = natural_modes(system, count=count)
+        result = natural_modes(system, count=count, damped=damped)
     if args.plot:
         from .plot._mpl import save
 
@@ -180,7 +187,9 @@ def cmd_holzer(args) -> int:
     from .units import to_si
 
     system = assemble(_load(args.model).train)
-    modes = holzer_modes(system)
+    # Only the frequencies are used: no complex modes; the lowest few of a large model.
+    count = LARGE_MODEL_COUNT if len(system.stations) > LARGE_MODEL_STATIONS else None
+    modes = holzer_modes(system, count=count, damped=False)
     if args.omega is None:
         w = float(modes.omega[0])
     else:

@@ -385,7 +385,7 @@ def residual_curve(system: System, omega, roots: bool = True) -> HolzerCurve:
                        scaled=not chain)
 
 
-def holzer_modes(system: System, count: int | None = None):
+def holzer_modes(system: System, count: int | None = None, *, damped: bool | None = None):
     """Natural modes by Holzer's method (trees through the TMM junction rule).
 
     Parameters
@@ -394,6 +394,10 @@ def holzer_modes(system: System, count: int | None = None):
         The assembled system.
     count : int, optional
         Number of lowest elastic modes.
+    damped : bool, optional
+        Match complex (damped) modes for the damping ratios, as
+        :func:`~torsion.analysis.modal.natural_modes` (default: when the system has
+        damping and no more than 2,500 coordinates; otherwise the modal approximation).
 
     Returns
     -------
@@ -414,7 +418,7 @@ def holzer_modes(system: System, count: int | None = None):
     def shapes(w):
         return _propagate(system, w, tree, ref)
 
-    return _modes(system, count, "holzer", res, shapes)
+    return _modes(system, count, "holzer", res, shapes, damped=damped)
 
 
 def _propagate(system, w, tree, ref):

@@ -598,6 +598,33 @@ def damped_modes(system: System) -> DampedModes:
                        stations=system.stations)
 
 
+def modal_damping_ratio(system: System, shapes: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Modal approximation of the damping ratios, ``phi^T C phi / (2 omega phi^T M phi)``.
+
+    Exact for proportional damping, first order in the damping otherwise; what
+    :func:`natural_modes` gives when it does not solve for complex modes.
+
+    Parameters
+    ----------
+    system : System
+        The assembled system.
+    shapes : numpy.ndarray, shape (n_stations, n_modes)
+        Station angles of each mode (own rotation, any scaling).
+    omega : numpy.ndarray
+        Natural frequencies, rad/s.
+
+    Returns
+    -------
+    numpy.ndarray
+        Damping ratio of each mode.
+    """
+    index = {s: i for i, s in enumerate(system.stations)}
+    q = np.asarray(shapes, dtype=float)[[index[d] for d in system.dofs]]
+    num = np.einsum("ij,ij->j", q, system.C @ q)
+    den = 2.0 * np.asarray(omega, dtype=float) * np.einsum("ij,ij->j", q, system.M @ q)
+    return num / den
+
+
 def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method: str,
                 damped: DampedModes | None = None) -> ModeResult:
     """Build a :class:`ModeResult` from frequencies and station shapes.

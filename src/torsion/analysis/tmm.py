@@ -381,7 +381,7 @@ def _accurate(system: System, theta: np.ndarray, omega: np.ndarray,
     return np.isfinite(rel) & (rel <= tol)
 
 
-def tmm_modes(system: System, count: int | None = None):
+def tmm_modes(system: System, count: int | None = None, *, damped: bool | None = None):
     """Natural modes by the transfer matrix method.
 
     Parameters
@@ -390,6 +390,10 @@ def tmm_modes(system: System, count: int | None = None):
         The assembled system.
     count : int, optional
         Number of lowest elastic modes (default: as :func:`natural_modes`).
+    damped : bool, optional
+        Match complex (damped) modes for the damping ratios, as
+        :func:`~torsion.analysis.modal.natural_modes` (default: when the system has
+        damping and no more than 2,500 coordinates; otherwise the modal approximation).
 
     Returns
     -------
@@ -401,11 +405,11 @@ def tmm_modes(system: System, count: int | None = None):
     tree = build_tree(system)
     return _modes(system, count, "tmm",
                   lambda w, scale_at=None: residual(system, w, tree, scale_at=scale_at),
-                  lambda w: shapes_at(system, w, tree))
+                  lambda w: shapes_at(system, w, tree), damped=damped)
 
 
-def _modes(system: System, count, label: str, res, shapes):
-    from .modal import mode_result, natural_modes
+def _modes(system: System, count, label: str, res, shapes, damped=None):
+    from .modal import modal_damping_ratio, mode_result, natural_modes
     from .roots import find_roots
 
     est_all = natural_modes(system, count=None if count is None else count + 1,
@@ -444,8 +448,17 @@ def _modes(system: System, count, label: str, res, shapes):
     method = label + (" (inverse-iteration shapes where the propagation was ill-conditioned)"
                       if fallback else "")
     dm = None
-    if system.has_damping and system.n_dofs <= 2500:
+    if damped is None:
+        damped = system.has_damping and system.n_dofs <= 2500
+    if damped:
         from .modal import damped_modes
 
         dm = damped_modes(system)
-    return mode_result(system, omega, theta, method=method, damped=dm)
+    result = mode_result(system, omega, theta, method=method, damped=dm)
+    if dm is None and system.has_damping:
+        import dataclasses
+
+        result = dataclasses.replace(
+            result, damping_ratio=modal_damping_ratio(system, result.shapes, result.omega),
+            method=result.method + ", modal damping approximation")
+    return result

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._mpl import axes
+from ._mpl import axes, outside_legend
 
 #: Display unit and factor (display = SI * factor) for each SI unit of a verdict.
 DISPLAY = {"rad": ("deg", 180.0 / np.pi), "Pa": ("MPa", 1e-6), "N*m": ("kN·m", 1e-3),
@@ -45,24 +45,35 @@ def plot_verdict(verdict, ax=None):
     """
     fig, ax = axes(ax, figsize=(8, 3.6))
     name, f = DISPLAY.get(verdict.unit, (verdict.unit, 1.0))
-    for s in verdict.series:
-        ax.plot(s.speeds_rpm, np.asarray(s.value) * f, lw=1.4, label=s.label)
+    limit_drawn = False
+    for k, s in enumerate(verdict.series):
+        ax.plot(s.speeds_rpm, np.asarray(s.value) * f, lw=1.4, label=s.label,
+                color=f"C{k % 10 if k % 10 != 3 else 9}")   # C3 (red) is the limit's
         lim = np.asarray(s.limit, dtype=float) * f
         if np.isfinite(lim).any():
-            ax.plot(s.speeds_rpm, lim, "--", color="C3", lw=1.2, label="limit")
+            ax.plot(s.speeds_rpm, lim, "--", color="C3", lw=1.2,
+                    label=None if limit_drawn else "limit")
+            limit_drawn = True
     _zoom(ax, verdict, f)
     for lo, hi in verdict.extras.get("barred_ranges_rpm", []):
         ax.axvspan(lo, hi, color="C3", alpha=0.12, lw=0)
-    if verdict.speed_rpm is not None and verdict.series:
+    if (verdict.speed_rpm is not None and verdict.series and verdict.worst is not None
+            and np.isfinite(verdict.worst)):
         ax.plot([verdict.speed_rpm], [verdict.worst * f], "o",
-                color="C3" if not verdict.passed else "C2", ms=6, label="worst")
+                color="C3" if not verdict.passed else "C2", ms=6,
+                label=f"worst: {verdict.worst * f:.4g} {name}\nat {verdict.speed_rpm:.5g} rpm")
     ax.set_xlabel("speed of the reference shaft (rpm)")
-    ax.set_ylabel(f"{name}" if name else "value")
+    what = _QUANTITY.get(verdict.unit, "value")
+    ax.set_ylabel(f"{what} ({name})" if name else what)
     ax.set_title(f"{verdict.item}: {verdict.criterion} — "
                  f"{'pass' if verdict.passed else 'FAIL'}", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    outside_legend(ax)
     return fig
+
+
+_QUANTITY = {"rad": "angle amplitude", "Pa": "shear stress amplitude",
+             "N*m": "torque amplitude", "W": "power", "rpm": "speed", "": "value"}
 
 
 def _zoom(ax, verdict, f) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._mpl import axes
+from ._mpl import axes, order_style, outside_legend
 
 
 def plot_order_curves(speeds_rpm, orders, per_order, synthesised=None, *, factor=1.0,
@@ -40,8 +40,10 @@ def plot_order_curves(speeds_rpm, orders, per_order, synthesised=None, *, factor
     if amp.size:
         peaks = np.nanmax(amp, axis=0)
         keep = np.argsort(-np.nan_to_num(peaks))[:max_orders]
-        for k in sorted(keep, key=lambda k: orders[k]):
-            ax.plot(speeds_rpm, amp[:, k], lw=1.0, label=f"order {orders[k]:g}")
+        for r, k in enumerate(sorted(keep, key=lambda k: orders[k])):
+            color, ls = order_style(r)
+            ax.plot(speeds_rpm, amp[:, k], lw=1.0, color=color, ls=ls,
+                    label=f"order {orders[k]:g}")
     if synthesised is not None:
         ax.plot(speeds_rpm, np.asarray(synthesised) * factor, "k", lw=2.0,
                 label="synthesised")
@@ -50,7 +52,10 @@ def plot_order_curves(speeds_rpm, orders, per_order, synthesised=None, *, factor
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="best")
+    outside_legend(ax)
+    if amp.size and len(orders) > max_orders:
+        ax.text(1.01, 0.0, f"{max_orders} of {len(orders)}\norders shown\n(largest peaks)",
+                transform=ax.transAxes, fontsize="x-small", va="bottom", color="0.35")
     return fig
 
 

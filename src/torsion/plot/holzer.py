@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._mpl import axes
+from ._mpl import axes, outside_legend
 
 
 def plot_residual(curve, ax=None, *, symlog: bool = True):
@@ -33,14 +33,14 @@ def plot_residual(curve, ax=None, *, symlog: bool = True):
     if len(curve.roots):
         ax.plot(curve.roots, np.zeros(len(curve.roots)), "o", color="C3",
                 label="natural frequencies")
-    if symlog and np.any(r != 0):
+    if symlog and np.any(r != 0) and not curve.scaled:   # a scaled residual: sign only
         finite = np.abs(r[np.isfinite(r) & (r != 0)])
         ax.set_yscale("symlog", linthresh=float(np.percentile(finite, 10)) if finite.size
                       else 1.0)
     ax.set_xlabel("trial frequency w (rad/s)")
-    unit = "scaled" if curve.scaled else "N·m"
-    ax.set_ylabel(f"residual torque ({unit})")
+    ax.set_ylabel("residual, scaled (sign and zeros only)" if curve.scaled
+                  else "residual torque (N·m)")
     ax.set_title(f"Holzer residual of {curve.model}")
-    ax.legend(fontsize="small")
+    outside_legend(ax)
     ax.grid(True, alpha=0.3)
     return fig

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._mpl import axes
+from ._mpl import axes, order_style, outside_legend
 
 _UNITS = {
     "angle": ("deg", np.degrees(1.0), "angle amplitude"),
@@ -58,8 +58,8 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
         ks = sorted(np.argsort(-top)[:max_orders].tolist())
     else:
         ks = [int(np.argmin(np.abs(result.orders - o))) for o in orders]
-    for k in ks:
-        color, ls = order_style(k)
+    for r, k in enumerate(ks):
+        color, ls = order_style(r)
         ax.plot(rpm, mag[:, k], lw=1.0, color=color, ls=ls,
                 label=f"order {result.orders[k]:g}")
     if synthesis and syn is not None:
@@ -71,39 +71,6 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
     if ks or synthesis:
         outside_legend(ax)
     return fig
-
-
-def order_style(k: int) -> tuple:
-    """Colour and line style of the ``k``-th order of a result.
-
-    Ten colours (matplotlib's ``tab10``), then the same colours dashed, dotted and
-    dash-dotted: forty orders before a style repeats.  The style follows the order's
-    position in the result, so an order looks the same in every plot of one response.
-
-    Parameters
-    ----------
-    k : int
-        Index of the order in the result's ``orders``.
-
-    Returns
-    -------
-    (str, str)
-        Colour and line style.
-    """
-    return f"C{k % 10}", ("-", "--", ":", "-.")[(k // 10) % 4]
-
-
-def outside_legend(ax) -> None:
-    """Put the legend to the right of the axes, where it cannot hide a curve or peak.
-
-    Parameters
-    ----------
-    ax : matplotlib.axes.Axes
-        Axes with labelled artists.
-    """
-    n = len(ax.get_legend_handles_labels()[0])
-    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
-              borderaxespad=0.0, ncol=1 if n <= 14 else 2, frameon=False)
 
 
 def save_response_plots(result, directory, *, stations=(), elements=()) -> list:
@@ -258,72 +225,3 @@ def save_response_plots_described(result, directory, *, stations=(), elements=()
         ``(file, quantity, item, reason)``.
     """
     return _save(result, directory, stations, elements)
-
-
-def order_style(k: int) -> tuple:
-    """Colour and line style of the ``k``-th order of a result.
-
-    Ten colours (matplotlib's ``tab10``), then the same colours dashed, dotted and
-    dash-dotted: forty orders before a style repeats.  The style follows the order's
-    position in the result, so an order looks the same in every plot of one response.
-
-    Parameters
-    ----------
-    k : int
-        Index of the order in the result's ``orders``.
-
-    Returns
-    -------
-    (str, str)
-        Colour and line style.
-    """
-    return f"C{k % 10}", ("-", "--", ":", "-.")[(k // 10) % 4]
-
-
-def outside_legend(ax) -> None:
-    """Put the legend to the right of the axes, where it cannot hide a curve or peak.
-
-    Parameters
-    ----------
-    ax : matplotlib.axes.Axes
-        Axes with labelled artists.
-    """
-    n = len(ax.get_legend_handles_labels()[0])
-    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
-              borderaxespad=0.0, ncol=1 if n <= 14 else 2, frameon=False)
-
-
-def save_response_plots(result, directory) -> list:
-    """Write the standard response plots as PNG files.
-
-    Parameters
-    ----------
-    result : ResponseResult
-        The response.
-    directory : str or pathlib.Path
-        Created if missing.
-
-    Returns
-    -------
-    list of pathlib.Path
-        ``angle.png`` (station with the largest synthesised angle), ``torque.png``
-        (element with the largest synthesised torque), ``stress.png`` (if any shaft has
-        a diameter) and ``gear_torque.png`` (if the train has gears).
-    """
-    from pathlib import Path
-
-    from ._mpl import save
-
-    out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
-    files = []
-    wanted = ["angle", "torque"]
-    if np.any(np.isfinite(result.stress)):
-        wanted.append("stress")
-    if result.gears:
-        wanted.append("gear_torque")
-    for q in wanted:
-        p = out / f"{q}.png"
-        save(plot_response(result, q), p)
-        files.append(p)
-    return files

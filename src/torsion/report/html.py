@@ -138,10 +138,15 @@ def model_sections(model: Model) -> list[Section]:
         Section("summary", "Model summary", summary),
         Section("mass-elastic", "Mass-elastic data (SI)", inert + conn),
         Section("modes", "Natural frequencies and mode shapes",
-                f"<p>{modes.rigid_body_modes} rigid-body mode(s) not listed; method "
+                f"<p>{_rigid_text(modes.rigid_body_modes)}method "
                 f"{html.escape(modes.method)}.</p>" + mtab
                 + figure_html(fig, "mode shapes")),
     ]
+
+
+def _rigid_text(n: int) -> str:
+    """The rigid-body note of the modes section (nothing for a grounded train)."""
+    return f"{n} rigid-body mode(s) not listed; " if n else ""
 
 
 def build_report(model: Model, extra: list[Section] | None = None, response=None) -> str:
