@@ -63,10 +63,14 @@ def figure_html(fig, alt: str) -> str:
     from ..plot._mpl import pyplot
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
+    # Laid out at 100 px per inch of the figure (8 in -> 800 px, as on screen), drawn at
+    # 150 dpi so that a printed page or a high-density screen shows sharp lines and text.
+    width = round(fig.get_figwidth() * 100)
+    fig.savefig(buf, format="png", dpi=150)
     pyplot().close(fig)
     data = base64.b64encode(buf.getvalue()).decode("ascii")
-    return f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}">'
+    return (f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" '
+            f'width="{width}">')
 
 
 def table_html(header: list[str], rows: list[list], left: int = 1) -> str:
