@@ -83,8 +83,12 @@ def plot_modes(result, modes=None, ax=None, *, max_labels: int = 40):
                     color=color)
     ax.axhline(0.0, color="0.6", lw=0.8)
     if not many:
-        ax.set_xticks(x, result.stations, rotation=45 if len(x) > 6 else 0, ha="right"
-                      if len(x) > 6 else "center")
+        # names upright up to 6 stations, slanted up to 12, then vertical in a smaller
+        # font, so that neighbouring names do not overlap (40 fit at 7 pt in 8 in)
+        n = len(x)
+        rot, ha, fs = ((0, "center", 10) if n <= 6 else (45, "right", 10) if n <= 12
+                       else (90, "center", 8 if n <= 25 else 7))
+        ax.set_xticks(x, result.stations, rotation=rot, ha=ha, fontsize=fs)
         ax.set_xlabel("station")
         ax.plot([], [], ls="none", marker="x", ms=8, mew=1.8, color="0.3", label="node")
     else:
