@@ -110,6 +110,8 @@ def modes_text(result, *, total: int | None = None, shapes: bool = False) -> str
     -------
     str
     """
+    import numpy as np
+
     n_modes, n_st = len(result), len(result.stations)
     rb = result.rigid_body_modes
     head = f"Natural frequencies of {result.model!r} ({result.method})"
@@ -141,10 +143,18 @@ def modes_text(result, *, total: int | None = None, shapes: bool = False) -> str
     width = max(20, max(len(s) for s in result.stations) + 2)
     lines.append(f"{'station':<{width}}"
                  + "".join(f"{'mode ' + str(i + 1):>11}" for i in range(shown)))
-    for s, row in zip(result.stations, result.shapes, strict=True):
-        lines.append(f"{s:<{width}}" + "".join(f"{v:>11.4g}" for v in row[:shown]))
+    from .analysis.modal import NODE_THRESHOLD
+
+    # amplitudes the node rule takes as standing still print as 0, not as rounding noise
+    big = np.max(np.abs(result.shapes[:, :shown]), axis=0)
+    table = np.where(np.abs(result.shapes[:, :shown]) <= NODE_THRESHOLD * big, 0.0,
+                     result.shapes[:, :shown])
+    for s, row in zip(result.stations, table, strict=True):
+        lines.append(f"{s:<{width}}" + "".join(f"{v:>11.4g}" for v in row))
     if shown < n_modes:
         lines.append(f"(showing modes 1-{shown} of {n_modes}; --shapes for all)")
+    if np.any(table == 0):
+        lines.append("(0: at most 1e-6 of the mode's largest amplitude, standing still)")
     return "\n".join(lines)
 
 
