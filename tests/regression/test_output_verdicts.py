@@ -270,3 +270,40 @@ def test_large_damped_model_uses_the_modal_approximation_also_by_holzer(tmp_path
         assert "modal damping approximation" in d["method"]
         for m in d["modes"]:
             assert m["damping_ratio"] == pytest.approx(beta * m["omega_rad_s"] / 2, rel=1e-8)
+
+
+# ------------------------------------------------------------------- plots (9)
+def test_order_curves_distinct_styles_and_legend_off_the_curves():
+    from torsion.plot.curves import plot_order_curves
+
+    rpm = np.linspace(100, 2000, 60)
+    orders = np.arange(1, 13, dtype=float)                # 12 orders: > 10 colours
+    per_order = np.array([1.0 / (1 + ((rpm - 150 * o) / 40) ** 2) for o in orders]).T
+    fig = plot_order_curves(rpm, orders, per_order, per_order.sum(axis=1))
+    ax = fig.axes[0]
+    styles = [(line.get_color(), line.get_linestyle()) for line in ax.lines[:12]]
+    assert len(set(styles)) == 12                         # no two orders look alike
+    fig.canvas.draw()
+    legend = ax.get_legend().get_window_extent()
+    assert legend.x0 >= ax.get_window_extent().x1         # beside the axes, not on a peak
+    torsion_plot_close(fig)
+
+
+def test_mode_shape_plot_of_a_long_chain_is_quick(tmp_path):
+    from torsion.io.model_file import loads
+
+    p = _chain_toml(2000)
+    result = torsion.natural_modes(torsion.assemble(loads(p).train), count=4)
+    t0 = time.perf_counter()
+    fig = result.plot()
+    fig.savefig(tmp_path / "m.png", dpi=50)
+    assert time.perf_counter() - t0 < 8                   # measured 0.5 s; was 11 s
+    # one collection of segments per mode, not one line per shaft (was 8,000 lines)
+    assert len(fig.axes[0].lines) < 20 and len(fig.axes[0].collections) <= 8
+    torsion_plot_close(fig)
+
+
+def torsion_plot_close(fig):
+    from torsion.plot._mpl import pyplot
+
+    pyplot().close(fig)
