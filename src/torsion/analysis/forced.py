@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from fractions import Fraction
 from functools import cached_property
 
 import numpy as np
@@ -53,6 +52,7 @@ from ..errors import AnalysisError, ModelError
 from ..excitation.base import HarmonicLoad
 from ..model.parts import GROUND, Shaft
 from ..units import RPM
+from .synthesis import common_cycle, extremes
 
 _CHUNK_UNKNOWNS = 1 << 17  # unknowns per LAPACK call (keeps the block in cache)
 _BAND_LIMIT = 0.4  # banded storage while bandwidth <= this fraction of n
@@ -135,7 +135,12 @@ class Synthesis:
     peak_to_peak : numpy.ndarray, shape (n_speeds, n_items)
         ``max - min``.
     cycle_deg : float
-        Length of the cycle, degrees of reference-shaft rotation.
+        Length of the cycle, degrees of reference-shaft rotation: the exact common
+        period of the orders in whole revolutions (see
+        :mod:`torsion.analysis.synthesis`).
+    bounded : bool
+        True when the orders have no common cycle short enough to sample (incommensurate
+        orders): ``amplitude`` and ``peak`` are then the upper bound ``sum_k |X_k|``.
     """
 
     quantity: str
@@ -148,6 +153,7 @@ class Synthesis:
     _orders: np.ndarray = field(repr=False, default=None)
     _phasors: np.ndarray = field(repr=False, default=None)
     _points: int = field(repr=False, default=720)
+    bounded: bool = False
 
     def waveform(self, speed_index: int, points: int | None = None):
         """The crank-angle history at one speed.
@@ -291,13 +297,15 @@ class ResponseResult:
         raise ValueError(f"quantity must be 'angle', 'torque', 'stress' or 'gear_torque', "
                          f"got {quantity!r}")
 
-    def cycle_revolutions(self) -> int:
-        """Revolutions of the reference shaft in one cycle (1, or 2 with half orders)."""
-        dens = [Fraction(float(o)).limit_denominator(24).denominator for o in self.orders]
-        p = 1
-        for d in dens:
-            p = p * d // math.gcd(p, d)
-        return int(p)
+    def cycle_revolutions(self) -> int | None:
+        """Revolutions of the reference shaft in the common cycle of the orders.
+
+        1 for whole orders, 2 with half orders, 60 with an order 1/60 (a once-per-turn
+        load behind a 60:1 gearbox); None when the orders have no common period (see
+        :mod:`torsion.analysis.synthesis`).
+        """
+        cyc = common_cycle(self.orders)
+        return None if cyc is None else int(cyc[0])
 
     def synthesis(self, quantity: str = "angle", points: int | None = None) -> Synthesis:
         """Sum the orders into the waveform over the cycle, at every speed.
@@ -327,19 +335,20 @@ class ResponseResult:
                  else self.stress_factor)
             return Synthesis("stress", t.items, t.speeds, t.amplitude * f, t.peak * f,
                              t.peak_to_peak * f, t.cycle_deg, t._orders,
-                             t._phasors * f[None, :, None], t._points)
+                             t._phasors * f[None, :, None], t._points, t.bounded)
         x, items = self._quantity(quantity)
-        p = self.cycle_revolutions()
-        cycle = 360.0 * p
         orders = np.asarray(self.orders, dtype=float)
         ph = np.moveaxis(x, 1, 2)  # (n_s, n_items, n_o)
-        if orders.size == 0:
-            z = np.zeros(x.shape[0:1] + x.shape[2:])
-            return Synthesis(quantity, items, self.speeds, z, z, z, cycle, orders, ph, 360)
-        pts = int(points or max(360, int(16 * orders.max() * p) + 1))
-        hi, lo = _extremes(ph, orders, cycle, pts)
+        ex = extremes(ph, orders, points)
+        if not ex.bounded:
+            cycle = 360.0 * ex.cycle_revolutions
+        else:  # no cycle short enough: one period of the slowest order, for the waveform
+            cycle = 360.0 / float(np.min(np.abs(orders[orders != 0]), initial=1.0))
+        pts = ex.points or 360
+        hi, lo = ex.hi, ex.lo
         return Synthesis(quantity, items, self.speeds, (hi - lo) / 2,
-                         np.maximum(hi, -lo), hi - lo, cycle, orders, ph, pts)
+                         np.maximum(hi, -lo), hi - lo, cycle, orders, ph, pts,
+                         ex.bounded)
 
     def resonances(self, quantity: str = "angle", item: str | None = None, *,
                    min_relative: float = 0.01) -> list[Resonance]:
@@ -380,9 +389,13 @@ class ResponseResult:
             synthesised shear-stress amplitude, Pa), ``gears`` (name -> synthesised
             mesh torque amplitude, N*m), ``mean_torque`` (element -> N*m per speed),
             ``heat`` (element -> total W over orders per speed), ``station_heat``,
-            ``net_mean_torque`` (N*m per speed, see the attribute), ``method``.
+            ``net_mean_torque`` (N*m per speed, see the attribute), ``method``,
+            ``synthesis`` (``cycle_revolutions``: the common cycle of the orders, and
+            ``bounded``: true when the orders have no common cycle short enough and the
+            synthesised amplitudes are the upper bound ``sum_k |X_k|``).
         """
-        a = self.synthesis("angle").amplitude
+        syn_a = self.synthesis("angle")
+        a = syn_a.amplitude
         t = self.synthesis("torque").amplitude
         s = self.synthesis("stress").amplitude
         g = self.synthesis("gear_torque").amplitude if self.gears else None
@@ -406,6 +419,9 @@ class ResponseResult:
                              if np.any(sheat[:, i] != 0)},
             "net_mean_torque": _list(self.net_mean_torque if self.net_mean_torque is not None
                                      else np.zeros(self.speeds.size)),
+            "synthesis": {"cycle_revolutions": (None if syn_a.bounded
+                                                else round(syn_a.cycle_deg / 360.0)),
+                          "bounded": bool(syn_a.bounded)},
         }
         return d
 
@@ -491,62 +507,6 @@ def _find(items, name, what) -> int:
     except ValueError:
         raise ModelError(f"no {what} item called {name!r}; items: "
                          + ", ".join(items)) from None
-
-
-def _extremes(ph: np.ndarray, orders: np.ndarray, cycle_deg: float, pts: int):
-    """Max and min over the cycle of ``Re(sum_k ph[..., k] exp(i n_k phi))``.
-
-    The waveform is sampled (``pts`` points, as real matrix products), the best sample
-    of each row is refined by three Newton steps on ``x'(phi) = 0`` (the powers
-    ``exp(i n_k phi)`` come from one exponential per row: every order is a whole multiple
-    of ``360 / cycle_deg``), and a refined value replaces the sample only if it is
-    larger (smaller) and stayed within one sample spacing.
-    """
-    shape = ph.shape[:-1]
-    x = ph.reshape(-1, ph.shape[-1])
-    finite = np.all(np.isfinite(x), axis=1)
-    x = np.where(finite[:, None], x, 0.0)
-    rev = cycle_deg / 360.0
-    m = np.rint(orders * rev).astype(int)  # orders in units of 1/rev
-    exact = np.allclose(m, orders * rev, rtol=0, atol=1e-9) and np.all(m >= 0)
-    phi = np.arange(pts) * np.radians(cycle_deg) / pts
-    cs = np.vstack([np.cos(np.outer(orders, phi)), -np.sin(np.outer(orders, phi))])
-    h = phi[1] - phi[0] if pts > 1 else 1.0
-    o1, o2 = orders, orders**2
-    hi = np.empty(x.shape[0])
-    lo = np.empty(x.shape[0])
-    mmax = int(m.max()) if m.size else 0
-
-    def powers(p):
-        if exact and mmax > 0:
-            z = np.exp(1j * p / rev)
-            zz = np.cumprod(np.broadcast_to(z[:, None], (p.size, mmax)), axis=1)
-            zz = np.concatenate([np.ones((p.size, 1), complex), zz], axis=1)
-            return zz[:, m]
-        return np.exp(1j * np.outer(p, orders))
-
-    step = max(1, (1 << 22) // max(pts, 1))
-    for a in range(0, x.shape[0], step):
-        xb = x[a:a + step]
-        wave = np.hstack([xb.real, xb.imag]) @ cs  # (rows, pts), one BLAS product
-        rows = np.arange(xb.shape[0])
-        for sign, dest in ((1.0, hi), (-1.0, lo)):
-            i0 = np.argmax(wave, axis=1) if sign > 0 else np.argmin(wave, axis=1)
-            p0 = phi[i0]
-            p = p0.copy()
-            for _ in range(3):  # Newton on f'(phi) = 0
-                P = xb * powers(p)
-                f1 = -(P.imag @ o1)
-                f2 = -(P.real @ o2)
-                ok = sign * f2 < 0
-                dp = np.where(ok, -f1 / np.where(f2 == 0, 1.0, f2), 0.0)
-                p = np.where(np.abs(p + dp - p0) <= h, p + dp, p)
-            val = (xb * powers(p)).real.sum(axis=1)
-            samp = wave[rows, i0]
-            dest[a:a + step] = np.where(sign * val >= sign * samp, val, samp)
-    hi = np.where(finite, hi, np.nan)
-    lo = np.where(finite, lo, np.nan)
-    return hi.reshape(shape), lo.reshape(shape)
 
 
 def _peaks(speeds, y, order, min_relative) -> list[Resonance]:

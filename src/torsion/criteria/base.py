@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analysis.synthesis import extremes
+
 #: SI unit of each quantity a criterion can check.
 UNITS = {"angle": "rad", "stress": "Pa", "torque": "N*m", "power": "W", "ratio": ""}
 
@@ -334,10 +336,10 @@ def synthesised_amplitude(complex_amp, orders, samples: int | None = None) -> np
         ``x(phi) = Re(sum_k a_k exp(1j * orders[k] * phi))`` with ``phi`` the angle of
         the reference shaft.
     orders : array_like, shape (n_o,)
-        Orders of the reference speed (integer or half orders, > 0).
+        Orders of the reference speed (any rational orders; see Notes).
     samples : int, optional
-        Samples over the cycle for the first search (default: 32 per cycle of the
-        highest order, at least 256).
+        Samples over the cycle for the first search (default: 16 per period of the
+        highest order, at least 360).
 
     Returns
     -------
@@ -346,42 +348,16 @@ def synthesised_amplitude(complex_amp, orders, samples: int | None = None) -> np
 
     Notes
     -----
-    The cycle is ``2 pi / g`` where ``g`` is the largest half-integer common divisor
-    of the orders (one revolution for integer orders, two for half orders).  The
-    waveform is sampled over the cycle and the extreme samples are then polished by
-    three Newton steps on the analytic derivative of the trigonometric polynomial, so
-    the extremes are exact to round-off.  The response module's own synthesis is used
-    wherever it is available.
+    The same routine as the response's own synthesis,
+    :func:`torsion.analysis.synthesis.extremes`: the cycle is the exact common period of
+    the orders (rationalised to a relative 1e-9), the waveform is sampled over it and
+    the extreme samples are polished by Newton steps, so the extremes are exact to
+    round-off.  Orders without a common period short enough to sample give the upper
+    bound ``sum_k |a_k|``.
     """
     a = np.asarray(complex_amp, dtype=complex)
-    o = np.asarray(orders, dtype=float)
-    twice = np.rint(2 * o).astype(int)
-    if np.any(np.abs(2 * o - twice) > 1e-9) or np.any(twice <= 0):
-        raise ValueError("orders must be positive multiples of 0.5")
-    g = np.gcd.reduce(twice) / 2.0
-    period = 2 * np.pi / g
-    n = samples or max(256, int(32 * o.max() / g))
-    phi = np.linspace(0.0, period, n, endpoint=False)
-    basis = np.exp(1j * np.outer(phi, o))  # (n, n_o)
-    wave = np.real(np.tensordot(basis, a, axes=([1], [1])))  # (n, n_s, ...)
     at = np.moveaxis(a, 1, -1)  # (n_s, ..., n_o)
-    # a polished maximum below the sampled one (Newton went astray) keeps the sample
-    hi = np.maximum(_polished(at, o, phi[np.argmax(wave, axis=0)]), wave.max(axis=0))
-    lo = np.minimum(_polished(at, o, phi[np.argmin(wave, axis=0)]), wave.min(axis=0))
-    return 0.5 * (hi - lo)
-
-
-def _polished(at, o, p0, steps: int = 3):
-    """Value of ``Re(sum a_k exp(1j o_k p))`` at a stationary point near ``p0``."""
-    p = p0.copy()
-    for _ in range(steps):
-        e = at * np.exp(1j * p[..., None] * o)
-        d1 = np.real((1j * o * e).sum(-1))
-        d2 = np.real((-(o**2) * e).sum(-1))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(d2 != 0, d1 / d2, 0.0)
-        p = p - step
-    return np.real((at * np.exp(1j * p[..., None] * o)).sum(-1))
+    return extremes(at, np.asarray(orders, dtype=float), samples).amplitude
 
 
 def speed_mask(speeds_rpm, window) -> np.ndarray:
