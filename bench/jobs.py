@@ -117,6 +117,17 @@ def _t_modes(count):
     return setup, run
 
 
+def _t_damped_setup(n):
+    return {"system": _torsion_system(n)}
+
+
+def _t_damped_run(st):
+    from torsion import damped_modes
+
+    d = damped_modes(st["system"])
+    return {"poles": d.poles}
+
+
 def _t_build_setup(n):
     return {"n": n, "arrays": chain(n)}
 
@@ -223,6 +234,21 @@ def _ot_modes_run(st):
     lam, vec = lam[order][1:], np.real(vec[:, order][:, 1:])  # drop the rigid-body mode
     m = min(LOW, len(lam))
     return {"omega": np.sqrt(np.abs(lam)), "shapes_low": vec[:, :m]}
+
+
+def _ot_damped_setup(n):
+    return {"asm": _ot_assembly(n)}
+
+
+def _ot_damped_run(st):
+    # modal_analysis: numpy.linalg.eig of the 2n first-order matrix (with M^-1 K,
+    # M^-1 C); it returns |s|, Im s and -Re s / |s| of all 2n eigenvalues, by |s|
+    wn, wd, zeta = st["asm"].modal_analysis()
+    wn, wd, zeta = np.asarray(wn), np.asarray(wd), np.asarray(zeta)
+    s = -zeta * wn + 1j * wd
+    osc = s.imag > 1e-9 * np.max(wn)
+    s = s[osc]
+    return {"poles": s[np.argsort(np.abs(s))]}
 
 
 def _ot_build_run(st):
@@ -459,6 +485,13 @@ JOBS: dict[str, dict] = {
         "impl": {"torsion": _t_modes(n_low), "opentorsion": (_ot_modes_setup, _ot_modes_run),
                  "kernel": _k_modes(n_low), "fast": _k_fast_modes(n_low)},
     },
+    "damped_modes": {
+        "title": "Damped complex modes, all of them (disk damping: non-proportional)",
+        "sizes": (10, 100, 1000), "quick": (10, 100),
+        "kernel_name": "-",
+        "impl": {"torsion": (_t_damped_setup, _t_damped_run),
+                 "opentorsion": (_ot_damped_setup, _ot_damped_run)},
+    },
     "response": {
         "title": "Steady-state response to one harmonic torque, 1,000 frequencies",
         "sizes": (10, 100, 1000), "quick": (10, 100),
@@ -505,6 +538,7 @@ PEER_MAX = 1000
 #: Stated tolerances of the answer checks (see run.py: compare()).
 TOLERANCES = {
     "omega": 1e-8,       # relative, per frequency
+    "poles": 1e-8,       # relative, per complex pole (Im s > 0, rising |s|)
     "shapes_low": 1e-8,  # 1 - MAC, per mode (lowest 10)
     "M": 1e-12, "K0": 1e-12, "K1": 1e-12, "C": 1e-12,  # relative, per entry
     "angle": 1e-7,       # normwise relative, per frequency

@@ -127,7 +127,8 @@ def _baseline_rss(python: str, modules: str) -> float | None:
 def compare(a: dict, b: dict) -> dict[str, float]:
     """Largest difference of each common answer, in the measure of jobs.TOLERANCES.
 
-    * ``omega``: relative difference per frequency (over the modes both have);
+    * ``omega``, ``poles``: relative difference per frequency or complex pole (over
+      the modes both have);
     * ``shapes_low``: ``1 - MAC`` per mode (sign and scaling free);
     * matrix bands: difference over the largest entry;
     * ``angle`` / ``torque``: ``||a - b|| / ||b||`` per frequency (or speed and order).
@@ -135,13 +136,13 @@ def compare(a: dict, b: dict) -> dict[str, float]:
     out = {}
     for key in sorted(set(a) & set(b)):
         x, y = np.asarray(a[key]), np.asarray(b[key])
-        if key == "omega":  # both rising; a subset solver gives the lowest ones
+        if key in ("omega", "poles"):  # both rising; a subset solver gives the lowest
             m = min(len(x), len(y))
             x, y = x[:m], y[:m]
         if x.shape != y.shape:
             out[key] = float("inf")
             continue
-        if key == "omega":
+        if key in ("omega", "poles"):
             d = np.max(np.abs(x - y) / np.abs(y)) if y.size else 0.0
         elif key == "shapes_low":
             num = np.abs(np.sum(x * y, axis=0)) ** 2

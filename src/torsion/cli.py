@@ -43,7 +43,7 @@ def cmd_modes(args) -> int:
     from .assembly.system import assemble
 
     model = _load(args.model)
-    system = assemble(model.train)
+    system = assemble(model.train, model.damping)
     method = getattr(args, "method", "eigen")
     if method != "eigen":
         from .analysis import methods

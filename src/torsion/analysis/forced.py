@@ -898,7 +898,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         Complex torques (N*m) by speed (rad/s) and order at stations.
     damping : RayleighDamping or ModalDamping, optional
         System-level damping (a model's ``damping``), added to the element and station
-        damping of the train.
+        damping of the train (default: ``system.damping``, the one given to
+        :func:`~torsion.assembly.system.assemble`).
     method : str, optional
         ``"direct"`` (default, exact) or ``"modal"`` (superposition of undamped modes).
     stations_out : sequence of str, optional
@@ -928,7 +929,7 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     """
     if method not in ("direct", "modal"):
         raise ModelError(f"method must be 'direct' or 'modal', got {method!r}")
-    op = _Operator(system, damping)
+    op = _Operator(system, damping if damping is not None else system.damping)
     speeds = np.asarray(load.speeds, dtype=float)
     orders = np.asarray(load.orders, dtype=float)
     ns, no = speeds.size, orders.size

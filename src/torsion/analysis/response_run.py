@@ -45,7 +45,7 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     if not model.excitations:
         raise AnalysisError(f"{model.source or model.name}: the model has no "
                             "[[excitation]], so there is nothing to respond to")
-    system = assemble(model.train)
+    system = assemble(model.train, model.damping)
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds)
     if op.orders is not None:

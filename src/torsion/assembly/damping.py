@@ -462,3 +462,92 @@ class PropellerDamping:
         """
         n = np.abs(np.asarray(speed, dtype=float)) / self.speed
         return self.exponent * self.torque / self.speed * n ** (self.exponent - 1)
+
+
+class DampingAtFrequency:
+    """Every damping model of an assembled system, evaluated at given frequencies.
+
+    The same laws as the forced response (:mod:`torsion.analysis.forced`): element
+    ratio laws at the excitation frequency (dynamic magnifier, loss factor, relative
+    damping), frequency tables and Maxwell elements, Rayleigh damping distributed as
+    ``alpha J`` at the stations and ``beta k`` (nominal ``k``) in the elements, and modal
+    damping as its matrix.  The free-vibration analysis evaluates them at each mode's own
+    frequency (see :func:`torsion.analysis.modal.damped_modes`), so that the modes and the
+    forced response see one damping.  Speed-dependent station damping
+    (:class:`PropellerDamping`) belongs to a running speed and is not included.
+
+    Parameters
+    ----------
+    system : torsion.assembly.system.System
+        The assembled system; its ``damping`` is the system-level model, if any.
+    """
+
+    def __init__(self, system):
+        from ..model.parts import Shaft
+
+        self.system = system
+        els = system.elements
+        self.k0 = np.array([e.stiffness for e in els], float)
+        self.c0 = np.array([e.damping for e in els], float)
+        J = np.asarray(system.station_inertia, float)
+        self.c_station = np.asarray(system.station_damping, float).copy()
+        damping = getattr(system, "damping", None)
+        self.modal = damping if isinstance(damping, ModalDamping) else None
+        if isinstance(damping, RayleighDamping):
+            self.c_station = self.c_station + damping.alpha * J
+            self.c0 = self.c0 + damping.beta * self.k0
+        parts = {c.name: c for c in system.train.connections}
+        self.varying = []
+        for e, el in enumerate(els):
+            p = parts.get(el.name)
+            if isinstance(p, Shaft):
+                law, tab = p.damping_law, p.dynamic_table
+                if (law is not None and law.frequency is None) or tab is not None:
+                    self.varying.append((e, p))
+
+    @property
+    def frequency_dependent(self) -> bool:
+        """True if some element law depends on the frequency."""
+        return bool(self.varying)
+
+    def element(self, w):
+        """Stiffness ``k`` and loss stiffness ``d = w c`` of every element at ``w``.
+
+        Parameters
+        ----------
+        w : array_like, shape (N,)
+            Frequencies, rad/s (> 0 where a law needs it).
+
+        Returns
+        -------
+        k, d : numpy.ndarray, shape (N, n_elements)
+            N*m/rad each; the equivalent viscous coefficient is ``d / w``.
+        """
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        k = np.broadcast_to(self.k0, (w.size, self.k0.size)).copy()
+        d = np.outer(w, self.c0)
+        for e, p in self.varying:
+            law, tab = p.damping_law, p.dynamic_table
+            de = None
+            if isinstance(tab, MaxwellElement):
+                ke, dm = tab.dynamic(w, p.stiffness)
+                k[:, e] = ke
+                base = (law.eta * p.stiffness if (law is not None and law.frequency is None)
+                        else w * p.damping)
+                d[:, e] = base + dm + w * (self.c0[e] - p.damping)
+                continue
+            if tab is not None:
+                pos = w > 0
+                ke = np.full(w.shape, float(p.stiffness))
+                de = np.zeros(w.shape)
+                ke[pos], de[pos] = tab.dynamic(w[pos], p.stiffness, p.name)
+                k[:, e] = ke
+                if tab.damping_kind is None:
+                    de = None
+            if de is None:
+                if law is not None and law.frequency is None:
+                    de = law.eta * k[:, e]
+                else:
+                    de = w * p.damping
+            d[:, e] = de + w * (self.c0[e] - p.damping)
+        return k, d

@@ -14,7 +14,7 @@ A flexible mesh between ``from`` (speed n times that of ``to``) and ``to`` has t
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -81,10 +81,18 @@ class System:
         Speed of each station divided by the speed of the reference station.
     M, C, K : scipy.sparse.csr_matrix
         Reduced inertia (kg*m^2), damping (N*m*s/rad) and stiffness (N*m/rad)
-        matrices in the coordinates ``q``.
+        matrices in the coordinates ``q``.  ``C`` holds every constant viscous damping:
+        the parts' own and the system damping (Rayleigh ``alpha M + beta K``, modal
+        ratios as their matrix).  Laws evaluated at a frequency (dynamic magnifier, loss
+        factor at the excitation frequency, tables) are not in it: see
+        :class:`torsion.assembly.damping.DampingAtFrequency`.
     rigid_body_count : int
         Number of rigid-body (zero-frequency) modes: stiffness-connected groups of
         coordinates that no spring ties to ground.
+    damping : RayleighDamping or ModalDamping or None
+        The system-level damping (a model's ``[damping]`` table) included in ``C``;
+        the analyses use it by default.  ``element_damping`` and ``station_damping``
+        stay the parts' own values.
     """
 
     train: Train
@@ -100,6 +108,7 @@ class System:
     C: sp.csr_matrix
     K: sp.csr_matrix
     rigid_body_count: int
+    damping: object = None
     _index: dict = field(default_factory=dict, repr=False)
 
     # ----------------------------------------------------------------- helpers
@@ -160,8 +169,12 @@ class System:
 
     @property
     def has_damping(self) -> bool:
-        """True if any damping is present."""
-        return self.C.nnz > 0 and bool(np.any(self.C.data != 0))
+        """True if any damping is present (in ``C`` or a frequency-dependent law)."""
+        if self.C.nnz > 0 and bool(np.any(self.C.data != 0)):
+            return True
+        from .damping import DampingAtFrequency
+
+        return DampingAtFrequency(self).frequency_dependent
 
     @cached_property
     def massless(self) -> np.ndarray:
@@ -233,13 +246,17 @@ class System:
         return Kc, m, E
 
 
-def assemble(train: Train) -> System:
+def assemble(train: Train, damping=None) -> System:
     """Assemble a Train into sparse matrices.
 
     Parameters
     ----------
     train : Train
         The validated model.
+    damping : RayleighDamping or ModalDamping, optional
+        System-level damping (a model's ``damping``, the ``[damping]`` table): added to
+        ``C`` and kept as ``System.damping``, so that the modes, the report and the
+        forced response all see it.
 
     Returns
     -------
@@ -319,9 +336,25 @@ def assemble(train: Train) -> System:
         mat.sort_indices()
 
     n_rb = _rigid_body_count(n_groups, BT, k)
-    return System(train=train, stations=stations, dofs=dofs, T=T, B=B,
-                  elements=tuple(elements), station_inertia=J, station_damping=c_abs,
-                  speed_ratio=speed_ratio, M=M, C=C, K=K, rigid_body_count=n_rb)
+    system = System(train=train, stations=stations, dofs=dofs, T=T, B=B,
+                    elements=tuple(elements), station_inertia=J, station_damping=c_abs,
+                    speed_ratio=speed_ratio, M=M, C=C, K=K, rigid_body_count=n_rb)
+    if damping is None:
+        return system
+    from .damping import ModalDamping, RayleighDamping
+
+    if isinstance(damping, RayleighDamping):
+        C = (C + damping.alpha * M + damping.beta * K).tocsr()
+    elif isinstance(damping, ModalDamping):
+        from ..analysis.forced import _modal_damping_matrix
+
+        C = (C + sp.csr_matrix(_modal_damping_matrix(system, damping))).tocsr()
+    else:
+        raise ModelError(f"unknown system damping {damping!r}: expected RayleighDamping "
+                         "or ModalDamping")
+    C.eliminate_zeros()
+    C.sort_indices()
+    return replace(system, C=C, damping=damping)
 
 
 def _speed_ratios(train: Train, idx: dict[str, int]) -> np.ndarray:

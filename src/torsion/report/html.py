@@ -106,7 +106,7 @@ def model_sections(model: Model) -> list[Section]:
     list of Section
     """
     train = model.train
-    system = assemble(train)
+    system = assemble(train, model.damping)
     me = mass_elastic(system)
     summary = table_html(["item", "value"], [
         ["model", train.name], ["description", train.description or "-"],
