@@ -699,15 +699,29 @@ class _Pencil:
         v[:, self.diag_entry] += (s * s)[:, None] * self.m + s[:, None] * self.cq
         return v
 
+    @staticmethod
+    def _tri_mul(d, du, x):
+        """Symmetric tridiagonal (diagonal d, superdiagonal du[:-1]) times each row."""
+        y = d * x
+        y[:, :-1] += du[..., :-1] * x[:, 1:]
+        y[:, 1:] += du[..., :-1] * x[:, :-1]
+        return y
+
     def apply_dq(self, s, c, x):
         """``Q'(s) x = (2 s M + C) x`` for each row (x: (R, n) in permuted order)."""
         if c is None:
+            if self.bw == 1:
+                cd, cu = self.tri["C"]
+                return 2 * s[:, None] * self.m * x + self._tri_mul(cd, cu, x)
             return 2 * s[:, None] * self.m * x + (self.Cp @ x.T).T
         tw = (self.BTp @ x.T).T
         return 2 * s[:, None] * self.m * x + (self.BTpT @ (c * tw).T).T + self.cq * x
 
     def apply_q(self, s, k, c, x):
         """``Q(s) x`` for each row."""
+        if k is None and self.bw == 1:
+            _, d, du = self.entries(s, None, None)
+            return self._tri_mul(d, du, x)
         if k is None:
             k = np.broadcast_to(self.laws.k0, (s.size, self.laws.k0.size))
             c = np.broadcast_to(self.laws.c0, (s.size, self.laws.c0.size))
@@ -819,7 +833,10 @@ def _refined_modes(system: System, laws) -> DampedModes:
         raise _Fallback("two modes converged to the same pole")
     q = np.empty((P.n, n_el), complex)
     q[P.perm] = X[o].T
-    theta = system.T @ q
+    T = system.T
+    ident = (T.shape[0] == T.shape[1] == T.nnz and np.all(T.data == 1.0)
+             and np.array_equal(T.indices, np.arange(T.shape[0])))
+    theta = q if ident else T @ q
     return DampedModes(poles=ps, shapes=_scale_shapes(system, theta), real_poles=real,
                        stations=system.stations)
 
