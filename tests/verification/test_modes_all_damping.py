@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 import torsion
-from torsion import Inertia, Shaft, Train
+from torsion import Gear, Inertia, Shaft, Train
 from torsion.analysis.forced import frequency_response
 from torsion.analysis.modal import damped_modes
 from torsion.assembly.damping import DampingLaw, ModalDamping, RayleighDamping
@@ -180,7 +180,13 @@ def test_refined_tree_with_gear_equals_qz():
     sh += [Shaft(f"b{i}", f"B{i}", f"B{i + 1}", float(rng.uniform(1e6, 2e6)))
            for i in range(29)]
     sh += [Shaft("branch", "A20", "B0", 8e5, damping=2.0)]
-    system = torsion.assemble(Train("tree", ins, sh))
+    # a rigid 2.5:1 gear to a damped third branch (coordinates referred by T)
+    ins += [Inertia(f"C{i}", float(rng.uniform(1, 2)), damping=0.8) for i in range(12)]
+    sh += [Shaft(f"c{i}", f"C{i}", f"C{i + 1}", float(rng.uniform(1e6, 2e6)), damping=1.0)
+           for i in range(11)]
+    gears = [Gear("g", "A39", "C0", 2.5)]
+    system = torsion.assemble(Train("tree", ins, sh, gears))
+    assert system.T.nnz == len(system.stations) and system.n_dofs < len(system.stations)
     a = damped_modes(system, solver="refined")
     b = damped_modes(system, solver="dense")
     np.testing.assert_allclose(a.poles, b.poles, rtol=1e-9)

@@ -896,18 +896,30 @@ def _ritz_starts(P: _Pencil, omega: np.ndarray, V: np.ndarray):
 def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = None):
     """Nonlinear inverse iteration (Newton on ``Q(s) x = 0``, ``u x = 1``), batched.
 
-    ``y = Q(s)^-1 Q'(s) x``, ``s <- s - u x / u y``, ``x <- y / (u y)``: quadratic
+    ``y = Q(s)^-1 Q'(s) x``, ``s <- s - x^H x / x^H y``, ``x <- y / ||y||``: quadratic
     convergence to the pole nearest the start.  The laws are re-evaluated at ``|s|``
     every step, so the limit is consistent with them (or at ``w_fixed`` if given).
     Converged rows leave the batch.
     """
     s = np.asarray(s, complex).copy()
     x = np.asarray(x, complex).copy()
-    u = x.conj() / np.einsum("ri,ri->r", x.conj(), x)[:, None]   # u x = 1 at start
     done = np.zeros(s.size, bool)
     act = np.arange(s.size)
+    prev = np.zeros(s.size)
+    kmax, cmax = P.max_coefficients(None, None)
+    mmax = float(np.max(P.m))
+    cmax = max(cmax, float(np.max(P.cq, initial=0.0)))
+
+    def floor(sv):
+        # round-off floor of a pole: eps ||Q(s)|| / ||Q'(s)|| (a low pole of a stiff
+        # train cannot be resolved below it)
+        a = np.abs(sv)
+        return 64 * np.finfo(float).eps * (4 * kmax + a * cmax + a * a * mmax) / (
+            2 * a * mmax + cmax)
+
     for _ in range(_REFINE_ITER):
-        sa, xa, ua = s[act], x[act], u[act]
+        sa, xa = s[act], x[act]
+        ua = xa.conj()   # u = x^H of the current iterate: the normalisation follows x
         k, c = P.coefficients(np.abs(sa) if w_fixed is None else np.full(act.size, w_fixed))
         y = P.solve(P.entries(sa, k, c), P.apply_dq(sa, c, xa))
         ux = np.einsum("ri,ri->r", ua, xa)
@@ -915,8 +927,17 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
         uy = np.where(uy == 0, 1.0, uy)
         step = ux / uy
         s[act] = sa - step
-        x[act] = y / uy[:, None]
-        small = np.abs(step) <= _REFINE_TOL * np.abs(s[act])
+        x[act] = y / np.linalg.norm(y, axis=1)[:, None]
+        a_new = np.abs(s[act])
+        h = np.abs(step)
+        # in the quadratic regime the error left after this step is ~ h^3 / h_prev^2
+        # (e_k+1 = C e_k^2 with C = h / h_prev^2): accept when that is below the tolerance
+        pa = prev[act]
+        pred = np.full(h.shape, np.inf)
+        np.divide(h**3, pa * pa, out=pred, where=pa * pa > 0)
+        small = ((h <= np.maximum(_REFINE_TOL * a_new, floor(s[act])))
+                 | ((pred <= 0.01 * _REFINE_TOL * a_new) & (h <= 1e-6 * a_new)))
+        prev[act] = h
         done[act[small]] = True
         act = act[~small]
         if not act.size:
