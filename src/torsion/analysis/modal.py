@@ -677,6 +677,7 @@ class _Pencil:
                 d[self.ui[self.dg]] = b[self.dg]
                 du[self.ui[self.up]] = b[self.up]
                 self.tri[name] = (d, du)
+            self.c_off = bool(np.any(self.tri["C"][1] != 0))   # C not diagonal
 
     def coefficients(self, w):
         """Element stiffness (R, ne) and viscous coefficient (R, ne) at frequencies w;
@@ -692,7 +693,16 @@ class _Pencil:
             if self.bw == 1:  # (d, du) of every row directly
                 (kd, ku), (cd, cu), (md, _) = self.tri["K"], self.tri["C"], self.tri["M"]
                 sc = s[:, None]
-                return ("tri", kd + sc * (cd + sc * md), ku + sc * cu)
+                d = sc * md           # ((s m + c) s + k), in place
+                d += cd
+                d *= sc
+                d += kd
+                if self.c_off:
+                    du = sc * cu
+                    du += ku
+                else:
+                    du = np.broadcast_to(ku.astype(complex), d.shape)
+                return ("tri", d, du)
             return (self.Kb[None, :] + s[:, None] * self.Cb[None, :]
                     + (s * s)[:, None] * self.Mb[None, :])
         v = (self.S @ (k + s[:, None] * c).T).T.astype(complex)
@@ -712,7 +722,13 @@ class _Pencil:
         if c is None:
             if self.bw == 1:
                 cd, cu = self.tri["C"]
-                return 2 * s[:, None] * self.m * x + self._tri_mul(cd, cu, x)
+                t = s[:, None] * (2 * self.m)
+                t += cd
+                t *= x
+                if self.c_off:
+                    t[:, :-1] += cu[:-1] * x[:, 1:]
+                    t[:, 1:] += cu[:-1] * x[:, :-1]
+                return t
             return 2 * s[:, None] * self.m * x + (self.Cp @ x.T).T
         tw = (self.BTp @ x.T).T
         return 2 * s[:, None] * self.m * x + (self.BTpT @ (c * tw).T).T + self.cq * x
@@ -743,7 +759,7 @@ class _Pencil:
         if self.bw == 1:
             if isinstance(vals, tuple):
                 _, d, du = vals
-                du = du.copy()
+                du = np.array(du, dtype=complex)   # a fresh, writable copy
             else:
                 d = np.zeros((R, n), complex)
                 du = np.zeros((R, n), complex)
@@ -813,7 +829,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
         lo, hi = max(0, a - 2), min(n_el, b + 2)
         ritz_s, ritz_x = _ritz_starts(P, omega[lo:hi], x0[lo:hi].real)
         s0[a:b], x0[a:b] = ritz_s[a - lo:b - lo], ritz_x[a - lo:b - lo]
-    chunk = max(1, (1 << 18) // P.n)
+    chunk = max(1, (1 << 17) // P.n)
     poles = np.empty(n_el, complex)
     X = np.empty((n_el, P.n), complex)
     for a in range(0, n_el, chunk):
@@ -903,6 +919,7 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
     """
     s = np.asarray(s, complex).copy()
     x = np.asarray(x, complex).copy()
+    x /= np.linalg.norm(x, axis=1)[:, None]   # ||x|| = 1 throughout: x^H x = 1
     done = np.zeros(s.size, bool)
     act = np.arange(s.size)
     prev = np.zeros(s.size)
@@ -922,10 +939,9 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
         ua = xa.conj()   # u = x^H of the current iterate: the normalisation follows x
         k, c = P.coefficients(np.abs(sa) if w_fixed is None else np.full(act.size, w_fixed))
         y = P.solve(P.entries(sa, k, c), P.apply_dq(sa, c, xa))
-        ux = np.einsum("ri,ri->r", ua, xa)
         uy = np.einsum("ri,ri->r", ua, y)
         uy = np.where(uy == 0, 1.0, uy)
-        step = ux / uy
+        step = 1.0 / uy
         s[act] = sa - step
         x[act] = y / np.linalg.norm(y, axis=1)[:, None]
         a_new = np.abs(s[act])
