@@ -488,7 +488,8 @@ JOBS: dict[str, dict] = {
     "damped_modes": {
         "title": "Damped complex modes, all of them (disk damping: non-proportional)",
         "sizes": (10, 100, 1000), "quick": (10, 100),
-        "kernel_name": "-",
+        "kernel_name": "none: no single LAPACK routine gives the complex modes of a banded "
+                       "quadratic pencil (dense QZ is what openTorsion runs)",
         "impl": {"torsion": (_t_damped_setup, _t_damped_run),
                  "opentorsion": (_ot_damped_setup, _ot_damped_run)},
     },
