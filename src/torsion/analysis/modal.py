@@ -93,12 +93,16 @@ class DampedModes:
         Non-oscillatory (overdamped or rigid-body) eigenvalues, 1/s.
     stations : tuple of str
         Station names.
+    solver : str
+        ``"refined"`` or ``"dense"`` (with the reason when the refined solver fell
+        back), see :func:`damped_modes`.
     """
 
     poles: np.ndarray
     shapes: np.ndarray
     real_poles: np.ndarray
     stations: tuple[str, ...]
+    solver: str = "dense"
 
     @property
     def natural_frequency_hz(self) -> np.ndarray:
@@ -576,6 +580,7 @@ def damped_modes(system: System, *, solver: str = "auto") -> DampedModes:
                 why = str(exc)
         if solver == "refined":
             raise AnalysisError(f"solver 'refined' does not apply: {why}; use 'dense'")
+        return dataclasses.replace(_dense_modes(system, laws), solver=f"dense ({why})")
     return _dense_modes(system, laws)
 
 
@@ -854,7 +859,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
              and np.array_equal(T.indices, np.arange(T.shape[0])))
     theta = q if ident else T @ q
     return DampedModes(poles=ps, shapes=_scale_shapes(system, theta), real_poles=real,
-                       stations=system.stations)
+                       stations=system.stations, solver="refined")
 
 
 def _starts(graph, n_el: int, n_rb: int):
