@@ -797,19 +797,29 @@ def _refined_modes(system: System, laws) -> DampedModes:
     omega, v = _starts(reduced, n_el, n_rb)
     q0 = ratio[:, None] * (E_u @ v)                    # (n_dofs, n_el)
     P = _Pencil(system, laws)
-    x0 = q0[P.perm].T                                  # (n_el, n)
+    x0 = np.ascontiguousarray(q0[P.perm].T)            # (n_el, n)
     m = P.m
     k, c = P.coefficients(omega)
-    if c is None:
-        c = np.broadcast_to(laws.c0, (omega.size, laws.c0.size))
-    tw = (P.BTp @ x0.T).T
-    num = np.einsum("re,re->r", c, tw * tw) + (P.cq * x0 * x0).sum(axis=1)
-    den = 2 * omega * (m * x0 * x0).sum(axis=1)
+    if c is None:   # constant C: C x of every mode by one sparse product
+        Cx = np.asarray(P.Cp @ x0.T).T
+
+        def coupling(j):
+            return np.einsum("ri,ri->r", x0[:-j], Cx[j:])
+        num = np.einsum("ri,ri->r", x0, Cx)
+    else:           # the laws at each mode's frequency
+        tw = (P.BTp @ x0.T).T
+
+        def coupling(j):
+            return (np.einsum("re,re,re->r", c[:-j], tw[:-j], tw[j:])
+                    + (P.cq * x0[:-j] * x0[j:]).sum(axis=1))
+        num = np.einsum("re,re->r", c, tw * tw) + (P.cq * x0 * x0).sum(axis=1)
+    den = 2 * omega * np.einsum("ri,i,ri->r", x0, m, x0)
     zeta = num / den
     if np.any(zeta > _REFINE_ZETA):
         raise _Fallback(f"strongly damped (estimated zeta up to {zeta.max():.2g})")
     s0 = omega * (-zeta + 1j * np.sqrt(np.maximum(1 - zeta**2, 0.0)))
     x0 = x0.astype(complex)
+    del q0
     # Modes that non-proportional damping couples strongly -- neighbours whose modal
     # damping coupling |s C_rs| is not small against |w_r^2 - w_s^2|, and the lowest,
     # heavily damped modes -- could run from one undamped start to a neighbour's pole:
@@ -818,8 +828,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
     flag = np.zeros(n_el, bool)
     for j in (1, 2):
         if n_el > j:
-            crs = (np.einsum("re,re,re->r", c[:-j], tw[:-j], tw[j:])
-                   + (P.cq * x0[:-j].real * x0[j:].real).sum(axis=1))
+            crs = coupling(j)
             gamma = np.abs(crs) * omega[j:] / np.abs(omega[j:]**2 - omega[:-j]**2)
             hit = ~(gamma < _COUPLED)
             for i in range(j + 1):
@@ -842,7 +851,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
         poles[sl], X[sl] = _newton(P, s0[sl], x0[sl])
     real = np.zeros(0)
     if n_rb:
-        real = _rigid_poles(P, system, q0.shape[0], n_rb, float(np.median(omega)))
+        real = _rigid_poles(P, system, P.n, n_rb, float(np.median(omega)))
     # completeness: n_el distinct poles with Im s > 0 are all of them (the 2n eigenvalues
     # of a real quadratic pencil come in conjugate pairs, n_rb of them at s = 0)
     if np.any(poles.imag <= 0):
@@ -852,13 +861,23 @@ def _refined_modes(system: System, laws) -> DampedModes:
     gap = np.abs(np.diff(ps))
     if np.any(gap <= 1e-8 * np.abs(ps[1:])):
         raise _Fallback("two modes converged to the same pole")
-    q = np.empty((P.n, n_el), complex)
-    q[P.perm] = X[o].T
     T = system.T
     ident = (T.shape[0] == T.shape[1] == T.nnz and np.all(T.data == 1.0)
              and np.array_equal(T.indices, np.arange(T.shape[0])))
-    theta = q if ident else T @ q
-    return DampedModes(poles=ps, shapes=_scale_shapes(system, theta), real_poles=real,
+    if ident:  # scale the rows (contiguous), then one transpose into station order
+        Xo = X[o][:, P.pos]
+        ref = system.station_index(system.train.reference_station)
+        mag2 = Xo.real**2 + Xo.imag**2
+        big = np.argmax(mag2, axis=1)
+        rows = np.arange(n_el)
+        use_ref = mag2[:, ref] > 1e-4 * mag2[rows, big]
+        piv = np.where(use_ref, Xo[:, ref], Xo[rows, big])
+        shapes = (Xo / piv[:, None]).T
+    else:
+        q = np.empty((P.n, n_el), complex)
+        q[P.perm] = X[o].T
+        shapes = _scale_shapes(system, T @ q)
+    return DampedModes(poles=ps, shapes=shapes, real_poles=real,
                        stations=system.stations, solver="refined")
 
 
@@ -941,14 +960,13 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
 
     for _ in range(_REFINE_ITER):
         sa, xa = s[act], x[act]
-        ua = xa.conj()   # u = x^H of the current iterate: the normalisation follows x
         k, c = P.coefficients(np.abs(sa) if w_fixed is None else np.full(act.size, w_fixed))
         y = P.solve(P.entries(sa, k, c), P.apply_dq(sa, c, xa))
-        uy = np.einsum("ri,ri->r", ua, y)
+        uy = np.vecdot(xa, y)   # x^H y (u = x^H of the current iterate), no copy
         uy = np.where(uy == 0, 1.0, uy)
         step = 1.0 / uy
         s[act] = sa - step
-        x[act] = y / np.linalg.norm(y, axis=1)[:, None]
+        x[act] = y / np.sqrt(np.vecdot(y, y).real)[:, None]
         a_new = np.abs(s[act])
         h = np.abs(step)
         # in the quadratic regime the error left after this step is ~ h^3 / h_prev^2
@@ -971,7 +989,7 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
     kmax, cmax = P.max_coefficients(k, c)
     a = np.abs(s)
     scale = a**2 * np.max(P.m) + a * (4 * cmax + np.max(P.cq, initial=0.0)) + 4 * kmax
-    res = np.linalg.norm(r, axis=1) / (scale * np.linalg.norm(x, axis=1))
+    res = np.sqrt(np.vecdot(r, r).real) / (scale * np.sqrt(np.vecdot(x, x).real))
     if not np.all(done) or np.any(~np.isfinite(res)) or np.any(res > _RESIDUAL):
         raise _Fallback(f"a mode did not converge (relative residual {np.nanmax(res):.1e})")
     return s, x
