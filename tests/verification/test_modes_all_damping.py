@@ -254,3 +254,21 @@ def test_benchmark_chain_1000_refined_with_small_residuals():
         r = (s * s * M + s * C + K) @ x
         scale = abs(s) ** 2 * 1.5 + abs(s) * 5.0 + nK
         assert np.linalg.norm(r) <= 1e-10 * scale * np.linalg.norm(x)
+
+
+def test_mode_beyond_a_damping_table_holds_its_end_value():
+    """A viscous table over 1..10 Hz and a mode at ~16 Hz: the modes hold the table's
+    last coefficient (c = 40 N m s/rad) and say so; a 1-DOF with that constant c has
+    zeta = c / (2 sqrt(k J)), and the forced response still refuses the range."""
+    from torsion.assembly.damping import DynamicTable
+
+    J, k = 10.0, 1e5
+    tab = DynamicTable(frequency=tuple(2 * np.pi * np.array([1.0, 10.0])),
+                       damping_kind="damping", damping=(20.0, 40.0))
+    tr = Train("t", [Inertia("J", J)], [Shaft("c", "ground", "J", k, dynamic_table=tab)])
+    system = torsion.assemble(tr)
+    m = torsion.natural_modes(system)
+    assert m.damping_ratio[0] == pytest.approx(40.0 / (2 * np.sqrt(k * J)), rel=1e-9)
+    assert "held at their end values" in m.method and "c" in m.method
+    with pytest.raises(torsion.TorsionError):
+        frequency_response(system, [2 * np.pi * 16.0], "J")

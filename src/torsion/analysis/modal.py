@@ -393,21 +393,27 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
     if damped:
         dm = damped_modes(system)
     result = mode_result(system, omega, theta, method=f"eigen ({used})", damped=dm)
+    if dm is not None and "held at" in dm.solver:
+        result = dataclasses.replace(result, method=result.method + "; damping "
+                                     + dm.solver.split("; ", 1)[1])
     if dm is None and system.has_damping:
         # No complex modes: the modal (diagonal) approximation of the damping ratio,
         # zeta = phi^T C phi / (2 omega phi^T M phi), exact for proportional damping
         # and first-order accurate for light damping.
         q = ratio[:, None] * u
         num = np.einsum("ij,ij->j", q, system.C @ q)
-        laws = DampingAtFrequency(system)
+        laws = DampingAtFrequency(system, hold_tables=True)
         if laws.frequency_dependent:  # the laws at each mode's own frequency
             _, d = laws.element(omega)
             tw = (system.B @ (system.T @ q)).T
             num = num + np.einsum("je,je->j", d / omega[:, None] - laws.c0, tw * tw)
         den = 2.0 * omega * np.einsum("ij,ij->j", q, system.M @ q)
         zeta = num / den
-        result = dataclasses.replace(result, damping_ratio=zeta,
-                                     method=result.method + ", modal damping approximation")
+        note = ", modal damping approximation"
+        if laws.held:
+            note += ("; frequency tables held at their end values beyond their range: "
+                     + ", ".join(sorted(laws.held)))
+        result = dataclasses.replace(result, damping_ratio=zeta, method=result.method + note)
     return result
 
 
@@ -568,20 +574,28 @@ def damped_modes(system: System, *, solver: str = "auto") -> DampedModes:
     """
     if solver not in ("auto", "refined", "dense"):
         raise ValueError(f"unknown solver {solver!r}; use auto, refined or dense")
-    laws = DampingAtFrequency(system)
+    laws = DampingAtFrequency(system, hold_tables=True)
     if solver == "auto" and system.n_dofs <= _REFINE_MIN:
         solver = "dense"   # small: QZ is faster than the batched iteration's overhead
+    out = None
     if solver in ("auto", "refined"):
         why = _refined_unsuitable(system, laws)
         if why is None:
             try:
-                return _refined_modes(system, laws)
+                out = _refined_modes(system, laws)
             except _Fallback as exc:
                 why = str(exc)
-        if solver == "refined":
+        if out is None and solver == "refined":
             raise AnalysisError(f"solver 'refined' does not apply: {why}; use 'dense'")
-        return dataclasses.replace(_dense_modes(system, laws), solver=f"dense ({why})")
-    return _dense_modes(system, laws)
+        if out is None:
+            out = dataclasses.replace(_dense_modes(system, laws), solver=f"dense ({why})")
+    else:
+        out = _dense_modes(system, laws)
+    if laws.held:
+        out = dataclasses.replace(out, solver=out.solver + "; frequency tables held at "
+                                  "their end values beyond their range: "
+                                  + ", ".join(sorted(laws.held)))
+    return out
 
 
 class _Fallback(Exception):

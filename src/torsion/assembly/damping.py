@@ -480,12 +480,19 @@ class DampingAtFrequency:
     ----------
     system : torsion.assembly.system.System
         The assembled system; its ``damping`` is the system-level model, if any.
+    hold_tables : bool, optional
+        Hold a frequency table at its end values beyond its range instead of raising
+        (the free-vibration analysis: a mode outside a table's range still gets the
+        nearest tabulated behaviour; the names are collected in :attr:`held`).  The
+        forced response keeps the error.
     """
 
-    def __init__(self, system):
+    def __init__(self, system, hold_tables: bool = False):
         from ..model.parts import Shaft
 
         self.system = system
+        self.hold_tables = hold_tables
+        self.held: set[str] = set()
         els = system.elements
         self.k0 = np.array([e.stiffness for e in els], float)
         self.c0 = np.array([e.damping for e in els], float)
@@ -540,7 +547,18 @@ class DampingAtFrequency:
                 pos = w > 0
                 ke = np.full(w.shape, float(p.stiffness))
                 de = np.zeros(w.shape)
-                ke[pos], de[pos] = tab.dynamic(w[pos], p.stiffness, p.name)
+                wp = w[pos]
+                if self.hold_tables:
+                    f = np.asarray(tab.frequency, float)
+                    wc = np.clip(wp, f[0], f[-1])
+                    if np.any(wc != wp):
+                        self.held.add(p.name)
+                    kp, dp = tab.dynamic(wc, p.stiffness, p.name)
+                    if tab.damping_kind == "damping":   # d = w c(w): c held, not d
+                        dp = dp * wp / wc
+                    ke[pos], de[pos] = kp, dp
+                else:
+                    ke[pos], de[pos] = tab.dynamic(wp, p.stiffness, p.name)
                 k[:, e] = ke
                 if tab.damping_kind is None:
                     de = None
