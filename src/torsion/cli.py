@@ -73,7 +73,7 @@ def cmd_modes(args) -> int:
     from .assembly.system import assemble
 
     model = _load(args.model)
-    system = assemble(model.train)
+    system = assemble(model.train, model.damping)
     large = len(system.stations) > LARGE_MODEL_STATIONS
     want_shapes = bool(getattr(args, "shapes", False))
     total = system.reduced_graph[0].n_nodes - system.rigid_body_count
