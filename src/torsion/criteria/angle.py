@@ -94,7 +94,7 @@ def rigid_body_modes(system) -> np.ndarray:
     return R
 
 
-def angle_parts(response, train) -> tuple[np.ndarray, np.ndarray]:
+def angle_parts(response, train, group=None) -> tuple[np.ndarray, np.ndarray]:
     """Rolling (rigid-body) and vibratory parts of every station angle of a response.
 
     Parameters
@@ -103,15 +103,24 @@ def angle_parts(response, train) -> tuple[np.ndarray, np.ndarray]:
         Forced response with ``angle`` (n_s, n_o, n_stations) for every station.
     train : Train
         The model's train (inertias, speed ratios).
+    group : sequence of str, optional
+        Stations whose common motion is the rolling part (e.g. the crankshaft's: seed
+        001's "no relative torsion of the crankshaft"), for a train where that body is
+        not free as a whole (an engine behind a dual-mass flywheel or a soft coupling
+        swings rigidly against the rest in an elastic mode of the train).  Then
+        ``rolling_s = rho_s sum_g J_g rho_g theta_g / sum_g J_g rho_g^2`` over the
+        group, at every station.  Default: the train's rigid-body mode(s).
 
     Returns
     -------
     rolling, vibratory : numpy.ndarray of complex, shape (n_s, n_o, n_stations)
-        ``rolling = R (R^T J R)^-1 R^T J theta`` (R: :func:`rigid_body_modes`, J: the
-        station inertias) and ``vibratory = theta - rolling``, in the response's station
-        order, rad.  Rolling + vibratory = the response's angle exactly.
+        ``rolling = R (R^T J R)^-1 R^T J theta`` (R: :func:`rigid_body_modes`, or the
+        group's rigid rotation, J: the station inertias) and ``vibratory = theta -
+        rolling``, in the response's station order, rad.  Rolling + vibratory = the
+        response's angle exactly.
     """
-    key = ("criteria.angle_parts", id(train))
+    group = tuple(group) if group else None
+    key = ("criteria.angle_parts", id(train), group)
     memo = getattr(response, "_memo", None)
     if memo is not None and key in memo:
         return memo[key]
@@ -126,7 +135,25 @@ def angle_parts(response, train) -> tuple[np.ndarray, np.ndarray]:
         raise AnalysisError(f"the rolling/vibratory split needs the angle of every station;"
                             f" the response lacks {', '.join(missing[:5])}")
     take = np.array([pos[n] for n in names])
-    R = rigid_body_modes(system)[take]                  # (n_st, n_rb), response order
+    if group is None:
+        R = rigid_body_modes(system)[take]              # (n_st, n_rb), response order
+    else:
+        unknown = [g for g in group if g not in pos]
+        if unknown:
+            raise AnalysisError(f"rolling_stations: no station called {unknown[0]!r}")
+        rho = np.asarray(system.speed_ratio, dtype=float)[take]
+        Rall = rho[:, None]                             # the group's rigid rotation ...
+        inside = np.isin(np.asarray(names), np.asarray(group))
+        J = np.asarray(system.station_inertia, dtype=float)[take]
+        if not np.any(J[inside] > 0):
+            raise AnalysisError("rolling_stations: the stations named carry no inertia")
+        W = np.where(inside, J, 0.0)[:, None] * Rall   # ... weighted over the group only
+        coef = (theta @ W) / float(Rall[:, 0] @ W[:, 0])
+        rolling = coef * Rall[:, 0]
+        parts = (rolling, theta - rolling)
+        if memo is not None:
+            memo[key] = parts
+        return parts
     if R.shape[1] == 0:
         parts = (np.zeros_like(theta), theta.copy())
     else:
@@ -262,6 +289,10 @@ class AngleLimit:
     speeds : str, optional
         Without ``range``: ``"operating"`` (default) judges the ``[operating] range``
         when the model has one (else the whole sweep); ``"sweep"``: every speed analysed.
+    rolling_stations : tuple of str, optional
+        Stations whose common motion is the rolling part (the crankshaft's, for an
+        engine behind a dual-mass flywheel or a soft coupling); default the train's
+        rigid-body mode(s).  See :func:`angle_parts`.
     """
 
     at: str
@@ -270,6 +301,7 @@ class AngleLimit:
     range: tuple | None = None
     part: str = "absolute"
     speeds: str = "operating"
+    rolling_stations: tuple | None = None
     type: ClassVar[str] = "angle"
 
     def check(self, response, train) -> list:
@@ -297,7 +329,8 @@ class AngleLimit:
         else:
             syn_abs = synthesis_amplitude(response, "angle", s)
         try:
-            rolling, vibratory = (p[:, :, s] for p in angle_parts(response, train))
+            rolling, vibratory = (p[:, :, s] for p in angle_parts(
+                response, train, self.rolling_stations))
         except AnalysisError:
             if self.part == "vibratory":
                 raise

@@ -98,7 +98,27 @@ def _angle(t, train):
     at = _name(t, "at", train.station_names, "station")
     return AngleLimit(at, t.quantity("max", "angle", positive=True),
                       basis=t.string("basis", "order", choices=["order", "combined"]),
-                      range=_range(t), part=t.string("part", "absolute", choices=list(PARTS)))
+                      range=_range(t), part=t.string("part", "absolute", choices=list(PARTS)),
+                      rolling_stations=_rolling_stations(t, train))
+
+
+def _rolling_stations(t, train):
+    v = t.raw("rolling_stations", None)
+    if v is None:
+        return None
+    if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
+        raise t.error("expected a list of station names, e.g. [\"CYL1\", \"CYL2\"]",
+                      "rolling_stations")
+    names = set(train.station_names)
+    for x in v:
+        if x not in names:
+            import difflib
+            hint = difflib.get_close_matches(x, sorted(names), n=1)
+            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            raise t.error(f"no station called {x!r}{more}", "rolling_stations")
+    if t.data.get("part", "absolute") != "vibratory":
+        raise t.error("rolling_stations needs part = \"vibratory\"", "rolling_stations")
+    return tuple(v)
 
 
 def _twist(t, train):
@@ -271,7 +291,9 @@ def limits_to_tables(limits) -> list[dict]:
         d: dict = {"type": lim.type}
         if isinstance(lim, AngleLimit):
             d.update(at=lim.at, max=lim.max, basis=lim.basis,
-                     part=None if lim.part == "absolute" else lim.part)
+                     part=None if lim.part == "absolute" else lim.part,
+                     rolling_stations=(list(lim.rolling_stations) if lim.rolling_stations
+                                       else None))
         elif isinstance(lim, TwistLimit):
             d.update(between=list(lim.between), max=lim.max, basis=lim.basis)
         elif isinstance(lim, HeatLimit):

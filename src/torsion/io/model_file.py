@@ -71,7 +71,7 @@ TABLE_KEYS: dict[str, frozenset] = {
         "reliability", "misc_factor", "safety_factor", "mean_stress", "sigma_b", "ck",
         "rated_speed", "diameter", "tkw", "pkw", "tkmax", "frequency_factor",
         "temperature_factor", "gear", "rated_torque", "fraction", "transmitted_torque",
-        "part", "between", "from", "to", "speeds")),
+        "part", "between", "from", "to", "speeds", "rolling_stations")),
 }
 
 
