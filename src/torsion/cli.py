@@ -197,12 +197,16 @@ def cmd_campbell(args) -> int:
     """
     from .analysis.campbell import campbell
     from .assembly.system import assemble
-    from .excitation.cli_options import operating_from_options
+    from .cli_options import operating_from_options
 
     model = _load(args.model)
     system = assemble(model.train)
     op = operating_from_options(model.operating, args.sweep, args.range, args.margin,
                                 args.orders)
+    if op is None:
+        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
+                           "[operating] sweep = [\"0 rpm\", \"... rpm\"] to the model or "
+                           "give --sweep LO:HI (rpm)")
     kw = {} if args.significance is None else {"significance": args.significance}
     result = campbell(model, system, op, count=args.count, **kw)
     if args.plot:
@@ -212,7 +216,7 @@ def cmd_campbell(args) -> int:
     if args.json:
         _emit_json(result.to_dict())
         return 0
-    from .excitation.cli_options import campbell_text
+    from .cli_options import campbell_text
 
     print(campbell_text(result))
     if args.plot:
@@ -236,8 +240,18 @@ def cmd_response(args) -> int:
     from .analysis.response_run import counted_from_rpm, response_text, run_response, verdicts
 
     model = _load(args.model)
-    result = run_response(model, sweep=args.sweep, orders=args.orders, points=args.points,
-                          method=args.method)
+    from .cli_options import operating_from_options
+
+    op = operating_from_options(model.operating, args.sweep, None, None, args.orders)
+    if op is None:
+        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
+                           "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
+    try:
+        result = run_response(model, operating=op, points=args.points, method=args.method)
+    except TorsionError as exc:
+        if args.orders and str(exc).startswith("orders: "):  # the orders typed here
+            raise type(exc)("option --orders: " + str(exc)[len("orders: "):]) from None
+        raise
     written = []
     if args.csv:
         written += [str(p) for p in result.to_csv(args.csv)]

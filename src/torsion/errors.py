@@ -30,3 +30,32 @@ class TopologyError(ModelError):
 
 class AnalysisError(TorsionError, RuntimeError):
     """An analysis cannot be carried out on this model (e.g. no elastic mode)."""
+
+
+def did_you_mean(word, choices, cutoff: float = 0.6) -> str:
+    """The did-you-mean tail of a message: ``" (did you mean 'x'?)"`` or ``""``.
+
+    Parameters
+    ----------
+    word : object
+        What was given (compared as a string).
+    choices : iterable of str
+        The valid values.
+    cutoff : float, optional
+        Similarity a suggestion needs (:func:`difflib.get_close_matches`).
+
+    Returns
+    -------
+    str
+        The closest valid value in the message's wording, or an empty string.
+
+    Examples
+    --------
+    >>> did_you_mean("enigne", ["engine", "harmonic"])
+    " (did you mean 'engine'?)"
+    """
+    import difflib
+
+    hint = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1,
+                                     cutoff=cutoff)
+    return f" (did you mean {hint[0]!r}?)" if hint else ""

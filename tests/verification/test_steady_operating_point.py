@@ -27,13 +27,19 @@ from torsion.io.model_file import example_path
 from torsion.model.model import Model
 from torsion.units import RPM
 
+
+def _sweep(model, lo_rpm, hi_rpm):
+    """The model's operating conditions swept from ``lo_rpm`` to ``hi_rpm``."""
+    return model.operating.replace(sweep=(lo_rpm * RPM, hi_rpm * RPM))
+
+
 MARINE = Path(__file__).parent.parent / "data" / "marine-7-5-2.toml"
 
 
 @pytest.fixture(scope="module")
 def genset():
     m = torsion.load_model("example:diesel-generator")
-    return m, run_response(m, sweep="1450:1550", points=5)
+    return m, run_response(m, operating=_sweep(m, 1450, 1550), points=5)
 
 
 def _without_loads(m):
@@ -67,8 +73,9 @@ def test_genset_verdicts_see_the_steady_mean_torque(genset):
     text = example_path("diesel-generator").read_text()
     text = text.replace('pkw = "500 W"', 'pkw = "500 W"\ntkmax = "3.2 kN*m"')
     mt = torsion.loads(text)
-    steady = assess(mt, run_response(mt, sweep="1450:1550", points=5))
-    old = assess(mt, run_response(_without_loads(mt), sweep="1450:1550", points=5))
+    steady = assess(mt, run_response(mt, operating=_sweep(mt, 1450, 1550), points=5))
+    old = assess(mt, run_response(_without_loads(mt), operating=_sweep(mt, 1450, 1550),
+                              points=5))
 
     def row(vs, crit):
         return [v for v in vs if v.criterion.startswith(crit)][0]
@@ -88,7 +95,7 @@ def test_genset_verdicts_see_the_steady_mean_torque(genset):
 
 def test_marine_shaft_line_carries_the_propeller_torque():
     m = torsion.load_model(MARINE)
-    r = run_response(m, sweep="80:100", points=3)  # 80, 90, 100 rpm
+    r = run_response(m, operating=_sweep(m, 80, 100), points=3)  # 80, 90, 100 rpm
     n = r.speeds_rpm
     el = {e: i for i, e in enumerate(r.elements)}
     prop = 1296e3 * (n / 100.0) ** 2  # the propeller law, hand value

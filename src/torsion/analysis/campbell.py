@@ -399,7 +399,8 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     op = operating if operating is not None else model.operating
     if op is None:
         raise AnalysisError("no speeds to analyse: add [operating] sweep = [\"0 rpm\", "
-                            "\"... rpm\"] to the model or give --sweep LO:HI (rpm)")
+                            "\"... rpm\"] to the model or pass operating=Operating("
+                            "sweep=(lo, hi)) (rad/s)")
     if system is None:
         system = assemble(model.train)
     grid = op.speed_grid()
@@ -425,7 +426,8 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     has_lines = any(hasattr(s, "campbell_line") for s in model.excitations)
     if orders.size == 0 and not has_lines:
         raise AnalysisError("no excitation orders: add [[excitation]] sources or "
-                            "[operating] orders = [...] to the model, or give --orders")
+                            "[operating] orders = [...] to the model (or orders to the "
+                            "operating conditions analysed)")
     n_el = max(1, system.n_dofs - system.rigid_body_count)
     if count is None:
         count = min(20, n_el)

@@ -10,23 +10,22 @@ from ..units import RPM
 from .forced import ResponseResult, harmonic_response
 
 
-def run_response(model, *, sweep: str | None = None, orders: str | None = None,
-                 points: int | None = None, method: str = "direct") -> ResponseResult:
+def run_response(model, *, operating=None, points: int | None = None,
+                 method: str = "direct") -> ResponseResult:
     """Evaluate the model's excitation and loads over its speed grid and solve the response.
 
     Parameters
     ----------
     model : Model
-        With ``operating`` (or ``sweep`` given) and periodic ``excitations``.
-    sweep : str, optional
-        ``"LO:HI"`` in rpm, overriding ``[operating] sweep``.
-    orders : str, optional
-        Comma-separated orders to keep (overriding ``[operating] orders``).  A typed
-        order is the source order within 0.1 % of it
-        (:func:`torsion.excitation.evaluation.match_orders`, so ``3.333`` is 10/3); an
+        With ``operating`` (or ``operating`` given) and periodic ``excitations``.
+    operating : Operating, optional
+        Speeds and orders analysed, replacing the model's ``[operating]`` (e.g.
+        ``model.operating.replace(sweep=(lo, hi))``, rad/s).  Its ``orders`` are kept
+        (a typed order is the source order within 0.1 % of it,
+        :func:`torsion.excitation.evaluation.match_orders`, so ``3.333`` is 10/3); an
         order no source produces is refused with the nearest one.
     points : int, optional
-        Number of speeds, overriding ``[operating] points``.
+        Number of speeds, overriding the operating ``points``.
     method : str, optional
         ``"direct"`` or ``"modal"``.
 
@@ -36,12 +35,12 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     """
     from ..assembly.system import assemble
     from ..excitation import evaluate
-    from ..excitation.cli_options import operating_from_options
 
-    op = operating_from_options(model.operating, sweep, None, None, orders)
+    op = operating if operating is not None else model.operating
     if op is None:
         raise AnalysisError(f"{model.source or model.name}: no speeds to analyse: add "
-                            "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
+                            "[operating] sweep = [\"LO rpm\", \"HI rpm\"] to the model "
+                            "or pass operating=Operating(sweep=(lo, hi)) (rad/s)")
     if points is not None:
         op = op.replace(points=points)
     if not model.excitations:
@@ -51,8 +50,9 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
-        where = ("option --orders" if orders is not None else
-                 f"{model.source or model.name}: [operating] orders")
+        from_file = model.operating is not None and op.orders == model.operating.orders
+        where = (f"{model.source or model.name}: [operating] orders" if from_file
+                 else "orders")
         load = _select_orders(load, np.asarray(op.orders, float), where)
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "

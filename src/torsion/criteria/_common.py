@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import AnalysisError
+from ..errors import AnalysisError, did_you_mean
 from .base import Verdict, speed_mask, verdict_from_curve
 
 
@@ -12,10 +12,7 @@ def index_of(names, name: str, what: str) -> int:
     """Position of ``name`` in ``names`` or an AnalysisError naming the choices."""
     names = list(names)
     if name not in names:
-        import difflib
-
-        hint = difflib.get_close_matches(name, names, n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(name, names)
         raise AnalysisError(f"limit on {what} {name!r}: the response has no such {what}"
                             f"{more}; it has: {', '.join(names)}")
     return names.index(name)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from .base import HarmonicLoad
 
 
@@ -13,10 +13,7 @@ def station_index(system, name: str, where: str) -> int:
     try:
         return system.stations.index(name)
     except ValueError:
-        import difflib
-
-        hint = difflib.get_close_matches(name, list(system.stations), n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(name, system.stations)
         raise ModelError(f"{where}: no inertia is called {name!r}{more}") from None
 
 

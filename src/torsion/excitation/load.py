@@ -40,7 +40,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from .base import HarmonicLoad
 
 LAWS = ("constant", "quadratic", "table", "balance")
@@ -91,10 +91,7 @@ class Load:
         if not isinstance(self.at, str) or not self.at:
             raise ModelError(f"a load needs 'at' (a station name), got {self.at!r}")
         if self.law not in LAWS:
-            import difflib
-
-            hint = difflib.get_close_matches(str(self.law), LAWS, n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(self.law, LAWS)
             raise ModelError(f"unknown load law {self.law!r}{more}; laws: "
                              + ", ".join(LAWS))
         if self.law == "balance":

@@ -9,9 +9,7 @@ and :func:`torsion.excitation.evaluate` look them up here.
 
 from __future__ import annotations
 
-import difflib
-
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 
 _REGISTRY: dict[str, type] = {}
 
@@ -65,8 +63,7 @@ def source_class(name: str) -> type:
     try:
         return _REGISTRY[name]
     except KeyError:
-        hint = difflib.get_close_matches(str(name), list(_REGISTRY), n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(name, _REGISTRY)
         raise ModelError(f"unknown excitation type {name!r}{more}; known types: "
                          + ", ".join(sorted(_REGISTRY))) from None
 

@@ -9,7 +9,6 @@ are checked against the train.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import replace
 
 from ..criteria import CK_FACTORS, CRITERIA, DEMA_COMBINED, DEMA_PER_ORDER
@@ -20,6 +19,7 @@ from ..criteria.endurance import SURFACE_FINISH, GoodmanLimit
 from ..criteria.gear import GearLimit
 from ..criteria.heat import HeatLimit
 from ..criteria.stress import StressLimit
+from ..errors import did_you_mean
 from ..model.train import Train
 from ..units import si_text
 from .tables import Table
@@ -62,8 +62,7 @@ def _name(t: Table, key: str, names, what: str) -> str:
     v = t.string(key)
     names = list(names)
     if v not in names:
-        hint = difflib.get_close_matches(v, names, n=1, cutoff=0.5)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(v, names, cutoff=0.5)
         raise t.error(f"no {what} called {v!r}{more}; {what}s: {', '.join(names) or '-'}",
                       key)
     return v
@@ -115,8 +114,7 @@ def _twist(t, train):
                           "between")
         for x in pair:
             if x not in names:
-                hint = difflib.get_close_matches(x, list(names), n=1, cutoff=0.5)
-                more = f" (did you mean {hint[0]!r}?)" if hint else ""
+                more = did_you_mean(x, names, cutoff=0.5)
                 raise t.error(f"no station called {x!r}{more}; stations: "
                               f"{', '.join(names)}", "between")
         a, b = pair
@@ -201,8 +199,7 @@ def _m68(t, train):
     feature = None
     if isinstance(raw, str):
         if raw not in CK_FACTORS:
-            hint = difflib.get_close_matches(raw, list(CK_FACTORS), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(raw, CK_FACTORS)
             raise t.error(f"unknown design feature {raw!r}{more}; give a number or one of "
                           f"{', '.join(CK_FACTORS)}", "ck")
         feature, ck = raw, CK_FACTORS[raw]

@@ -1,15 +1,18 @@
-"""Command-line options of ``torsion campbell`` (rpm and percent) and its text output.
+"""Option strings of the command line (rpm, percent, order lists) and the campbell text.
 
-Kept out of :mod:`torsion.cli` so that the CLI stays a thin layer.
+The parsing of ``--sweep``/``--range``/``--margin``/``--orders`` and the text table of
+``torsion campbell``: command-line concerns, kept next to :mod:`torsion.cli` (which
+stays a thin layer) and out of the core, whose functions take typed values (an
+:class:`~torsion.excitation.Operating`, speeds in rad/s).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..errors import ModelError
-from ..units import RPM, check_magnitude
-from .operating import DEFAULT_MARGIN, Operating
+from .errors import ModelError
+from .excitation.operating import DEFAULT_MARGIN, Operating
+from .units import RPM, check_magnitude
 
 
 def _rpm_pair(text: str, option: str, allow_single: bool) -> tuple[float, float]:
