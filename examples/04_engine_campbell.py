@@ -20,7 +20,7 @@ import numpy as np
 import torsion
 from torsion.analysis.campbell import campbell
 from torsion.excitation import evaluate
-from torsion.excitation.cli_options import campbell_text
+from torsion.cli_options import campbell_text
 from torsion.units import RPM
 
 model = torsion.load_model("example:diesel-generator")

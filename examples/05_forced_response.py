@@ -50,7 +50,8 @@ shafts = [replace(s, damping_law=DampingLaw("dynamic_magnifier", 6.0))
           if s.name == "coupling" else s for s in model.train.shafts]
 model = replace(model, train=model.train.replace(shafts=shafts),
                 damping=ModalDamping(ratio=0.02))
-res = run_response(model, sweep="300:1800", points=301)
+sweep = (300 * torsion.units.RPM, 1800 * torsion.units.RPM)  # rad/s
+res = run_response(model, operating=model.operating.replace(sweep=sweep), points=301)
 syn_a = res.synthesis("angle").amplitude
 syn_t = res.synthesis("torque").amplitude
 print(f"\n{model.name}: {res.speeds.size} speeds x {res.orders.size} orders ({res.method})")
