@@ -19,8 +19,8 @@ import numpy as np
 
 import torsion
 from torsion.analysis.campbell import campbell
-from torsion.excitation import evaluate
 from torsion.cli_options import campbell_text
+from torsion.excitation import evaluate
 from torsion.units import RPM
 
 model = torsion.load_model("example:diesel-generator")
