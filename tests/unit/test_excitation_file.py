@@ -158,8 +158,8 @@ def test_every_type_reads_and_round_trips():
     text = torsion.dumps(m)
     m2 = torsion.loads(text)
     assert m2 == m
-    # written back as the user wrote it
-    assert '"1500 rpm"' in text and 'type = "compressor"' in text
+    # written back from the fields (SI, read back exactly), saved again identically
+    assert 'type = "compressor"' in text and torsion.dumps(m2) == text
     assert m.operating.orders == (0.5, 1.0, 2.0) and m.operating.points == 301
     # "50 Hz" supply frequencies are cycles per second
     assert m.excitations[6].line_frequency == pytest.approx(50.0)

@@ -75,3 +75,42 @@ def load(system, speeds: np.ndarray, orders_own: np.ndarray, columns: dict,
             m[:, i] += v
     return HarmonicLoad(np.asarray(speeds, float), np.asarray(orders_own, float) * ratio,
                         tq, tuple(system.stations), m)
+
+
+def invalid(key: str, message: str) -> ModelError:
+    """A ModelError about the field ``key`` (the file reader names that key).
+
+    Parameters
+    ----------
+    key : str
+        The field (and model-file key) at fault.
+    message : str
+        What is wrong.
+
+    Returns
+    -------
+    ModelError
+        With ``key`` as an attribute.
+    """
+    err = ModelError(message)
+    err.key = key
+    return err
+
+
+def of_rated(values, rated: float) -> tuple[float, ...]:
+    """Fractions of a rated value as absolute values: ``fraction * rated``.
+
+    Parameters
+    ----------
+    values : sequence of float
+        Fractions (1 = the rated value).
+    rated : float
+        The rated value (e.g. a rated torque, N*m), > 0.
+
+    Returns
+    -------
+    tuple of float
+    """
+    if not rated > 0:
+        raise invalid("rated_torque", f"rated_torque must be positive, got {rated}")
+    return tuple(float(v) * rated for v in values)

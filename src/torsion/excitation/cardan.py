@@ -23,7 +23,7 @@ cancel for equal angles and correct phasing) need the user's judgement.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -95,8 +95,6 @@ class CardanSource:
         Highest order kept (default 8).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "cardan"
@@ -109,7 +107,6 @@ class CardanSource:
     phase: float = 0.0
     max_order: float = 8.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not 0 <= self.angle < np.pi / 2:

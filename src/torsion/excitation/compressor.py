@@ -23,7 +23,7 @@ head-end TDC) can replace the ideal cards per end.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, ClassVar
 
@@ -211,8 +211,6 @@ class CompressorSource:
         Highest order kept (default 24).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "compressor"
@@ -222,7 +220,6 @@ class CompressorSource:
     crankcase_pressure: float = ATMOSPHERE
     max_order: float = 24.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not self.throws:

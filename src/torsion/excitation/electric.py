@@ -42,7 +42,7 @@ analysis.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -97,8 +97,6 @@ class MotorStartup(_TimeFunction):
         Pulsating torque amplitude (0-peak) at those slips, N*m.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "motor_startup"
@@ -111,7 +109,37 @@ class MotorStartup(_TimeFunction):
     average: tuple
     pulsating: tuple
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rated(cls, at: str, line_frequency: float, pole_pairs: int, slip, average,
+                   pulsating, rated_torque: float, **kw) -> MotorStartup:
+        """A start-up curve whose torques are fractions of the rated torque.
+
+        Parameters
+        ----------
+        at : str
+            Motor rotor station.
+        line_frequency : float
+            Hz.
+        pole_pairs : int
+            Pole pairs.
+        slip : sequence of float
+            Slip points (1 = standstill).
+        average, pulsating : sequence of float
+            Average and pulsating torque at those slips, fractions of ``rated_torque``.
+        rated_torque : float
+            N*m (> 0).
+        **kw
+            ``name``.
+
+        Returns
+        -------
+        MotorStartup
+            Torques ``fraction * rated_torque``, N*m.
+        """
+        return cls(at, line_frequency, pole_pairs, tuple(slip),
+                   _common.of_rated(average, rated_torque),
+                   _common.of_rated(pulsating, rated_torque), **kw)
 
     def __post_init__(self):
         if not self.line_frequency > 0:
@@ -258,8 +286,6 @@ class VFDHarmonics:
         of the first ``len(amplitudes)`` k) to the Campbell diagram (LCI drives).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "vfd"
@@ -272,7 +298,31 @@ class VFDHarmonics:
     slip: float = 0.0
     line_frequency: float | None = None
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rated(cls, at: str, pole_pairs: int, fractions, rated_torque: float,
+                   **kw) -> VFDHarmonics:
+        """Drive pulsations whose amplitudes are fractions of the rated torque.
+
+        Parameters
+        ----------
+        at : str
+            Motor rotor station.
+        pole_pairs : int
+            Pole pairs.
+        fractions : sequence of float
+            Amplitude for k = 1, 2 ... as fractions of ``rated_torque``.
+        rated_torque : float
+            N*m (> 0).
+        **kw
+            ``pulse_number``, ``slip``, ``line_frequency``, ``name``.
+
+        Returns
+        -------
+        VFDHarmonics
+            Amplitudes ``fraction * rated_torque``, N*m.
+        """
+        return cls(at, pole_pairs, _common.of_rated(fractions, rated_torque), **kw)
 
     def __post_init__(self):
         if int(self.pole_pairs) != self.pole_pairs or self.pole_pairs < 1:
@@ -363,8 +413,6 @@ class ShortCircuit(_TimeFunction):
         Time of the fault, s.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "short_circuit"
@@ -379,7 +427,46 @@ class ShortCircuit(_TimeFunction):
     voltage: float = 1.0
     start: float = 0.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rating(cls, at: str, kind: str, x_subtransient: float,
+                    rated_apparent_power: float, pole_pairs: int, line_frequency: float,
+                    armature_time_constant: float, **kw) -> ShortCircuit:
+        """A short circuit whose base torque follows from the machine's rating.
+
+        Parameters
+        ----------
+        at : str
+            Rotor station.
+        kind : str
+            ``"three-phase"`` or ``"line-to-line"``.
+        x_subtransient : float
+            ``X''_d``, per unit.
+        rated_apparent_power : float
+            ``S``, V*A (W) (> 0).
+        pole_pairs : int
+            Pole pairs ``p``.
+        line_frequency : float
+            Hz.
+        armature_time_constant : float
+            s.
+        **kw
+            ``voltage``, ``start``, ``name``.
+
+        Returns
+        -------
+        ShortCircuit
+            With ``base_torque = S / Omega_sync``, ``Omega_sync = 2 pi f / p``.
+        """
+        if not rated_apparent_power > 0:
+            raise _common.invalid("rated_apparent_power", "must be positive")
+        if int(pole_pairs) != pole_pairs or pole_pairs < 1:
+            raise _common.invalid("pole_pairs", "pole_pairs must be a whole number >= 1")
+        if not line_frequency > 0:
+            raise _common.invalid("line_frequency", "line_frequency must be positive")
+        base = rated_apparent_power / (2 * np.pi * line_frequency / pole_pairs)
+        return cls(at, kind, x_subtransient, base, line_frequency, armature_time_constant,
+                   **kw)
 
     def __post_init__(self):
         if self.kind not in ("three-phase", "line-to-line"):

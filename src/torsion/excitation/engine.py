@@ -19,7 +19,7 @@ shift), gas and inertia parts separately because the inertia part scales with
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, ClassVar
 
@@ -126,12 +126,79 @@ class TangentialEffort:
     mean : float
         Mean tangential pressure, Pa (``IMEP / pi`` two-stroke, ``IMEP / (2 pi)``
         four-stroke).
+    imep : float or None
+        The IMEP the table is for, Pa, when it was given (:meth:`from_table`); kept so
+        that a saved model gives the same ``mean`` back.
     """
 
     orders: tuple
     coefficients: tuple
     phases: tuple = ()
     mean: float = 0.0
+    imep: float | None = None
+
+    @classmethod
+    def from_table(cls, orders, coefficients, cycle: int, *, imep: float | None = None,
+                   imep_points=None, relative: bool = False,
+                   phases=()) -> TangentialEffort:
+        """A tangential-effort table as class rules print it.
+
+        Parameters
+        ----------
+        orders : sequence of float
+            Orders of the engine speed (> 0).
+        coefficients : sequence
+            One entry per order: a tangential pressure (Pa) or, with ``relative``, a
+            fraction of the mean tangential pressure; with ``imep_points``, a sequence
+            of such values, one per IMEP point, interpolated linearly at ``imep``.
+        cycle : int
+            2 or 4 (strokes): the mean tangential pressure is ``imep / pi``
+            (two-stroke) or ``imep / (2 pi)`` (four-stroke).
+        imep : float, optional
+            The engine's IMEP, Pa.
+        imep_points : sequence of float, optional
+            The IMEPs of the table's columns, Pa (no extrapolation beyond them).
+        relative : bool, optional
+            True when the coefficients are fractions of the mean tangential pressure.
+        phases : sequence of float, optional
+            Cosine phase of each order, rad.
+
+        Returns
+        -------
+        TangentialEffort
+            Coefficients in Pa; ``mean`` from ``imep`` (0 without it).
+        """
+        orders = tuple(float(o) for o in orders)
+        if len(coefficients) != len(orders):
+            raise _common.invalid("coefficients", f"expected one entry per order "
+                                  f"({len(orders)}), got {len(coefficients)}")
+        ptm = None
+        if imep is not None:
+            ptm = imep / np.pi if cycle == 2 else imep / (2 * np.pi)
+        coeffs = []
+        if imep_points is not None:
+            pts = np.asarray(imep_points, float)
+            if imep is None:
+                raise _common.invalid("imep_points", "needs 'imep' to interpolate between "
+                                      "'imep_points'")
+            if not pts.min() <= imep <= pts.max():
+                raise _common.invalid("imep", f"imep {imep / 1e5:g} bar is outside "
+                                      "imep_points; torsion does not extrapolate")
+            o = np.argsort(pts)
+            for k, c in enumerate(coefficients):
+                if np.ndim(c) != 1 or len(c) != len(pts):
+                    raise _common.invalid("coefficients", f"entry {k + 1}: expected "
+                                          f"{len(pts)} values (one per imep_points)")
+                coeffs.append(float(np.interp(imep, pts[o], np.asarray(c, float)[o])))
+        else:
+            coeffs = [float(c) for c in coefficients]
+        if relative:
+            if ptm is None:
+                raise _common.invalid("relative", "relative coefficients need 'imep' (the "
+                                      "mean tangential pressure is imep/pi two-stroke, "
+                                      "imep/(2 pi) four-stroke)")
+            coeffs = [c * ptm for c in coeffs]
+        return cls(orders, tuple(coeffs), tuple(phases or ()), ptm or 0.0, imep)
 
     def __post_init__(self):
         if len(self.orders) != len(self.coefficients) or not self.orders:
@@ -197,13 +264,20 @@ class EngineSource:
         mismatched-ignition form of pressure imbalance.  Needs the synthetic
         pressure model (a measured card cannot be re-timed without re-modelling it).
     compression_ratio : float, optional
-        Used for the motored card of a misfiring cylinder when the pressure is a card.
+        Used for the motored card of a misfiring cylinder when the pressure is a card;
+        default that of the pressure model (a synthetic one has it).
     max_order : float, optional
         Highest order kept (default 24).
     name : str, optional
         A label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
+
+    Notes
+    -----
+    The engine's geometry is the cylinder's: a synthetic pressure model is re-made on
+    the engine's crank, bore and cycle (so ``dataclasses.replace(engine, bore=...)``
+    changes the cycle too), a card takes the engine's cycle length.  Derived inputs have
+    constructors: :meth:`from_firing_order` (firing angles from the firing order and the
+    crank), :meth:`from_rating` (synthetic cycle with the IMEP of a rated power).
     """
 
     type: ClassVar[str] = "engine"
@@ -225,7 +299,112 @@ class EngineSource:
     compression_ratio: float | None = None
     max_order: float = 24.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_firing_order(cls, at, cycle: int, bore: float, stroke: float, rod: float,
+                          firing_order, pressure, *, crank_angles=None, bank=None,
+                          bank_angle: float = 0.0, **kw) -> EngineSource:
+        """An engine whose firing angles follow from its firing order.
+
+        Parameters
+        ----------
+        at : sequence of str
+            Station of each cylinder (cylinder 1 first).
+        cycle : int
+            2 or 4 (strokes).
+        bore, stroke, rod : float
+            m.
+        firing_order : sequence of int
+            Cylinder numbers (1-based) in firing sequence.
+        pressure : object
+            The pressure model (see the class).
+        crank_angles : sequence of float, optional
+            Throw angle of each cylinder, rad (default: even firing intervals).
+        bank : sequence of str, optional
+            ``"A"``/``"B"`` per cylinder of a V engine (needs ``crank_angles``).
+        bank_angle : float, optional
+            V angle, rad.
+        **kw
+            The other fields (``reciprocating_mass``, ``misfire`` ...).
+
+        Returns
+        -------
+        EngineSource
+            With ``firing`` from :func:`firing_angles`.
+        """
+        n = len(at)
+        if len(firing_order) != n:
+            raise _common.invalid("firing_order", f"lists {len(firing_order)} cylinders, "
+                                  f"'at' has {n}")
+        if bank is not None and crank_angles is None:
+            raise _common.invalid("bank", "needs 'crank_angles' (the throw angles) with "
+                                  "'bank'")
+        try:
+            fa = firing_angles(firing_order, cycle, crank_angles, bank, bank_angle or 0.0)
+        except ModelError as exc:
+            raise _common.invalid("firing_order", str(exc)) from None
+        return cls(at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                   firing=fa, pressure=pressure, **kw)
+
+    @classmethod
+    def from_rating(cls, at, cycle: int, bore: float, stroke: float, rod: float, *,
+                    rated_power: float, rated_speed: float, compression_ratio: float,
+                    mechanical_efficiency: float = 0.9, firing=None, firing_order=None,
+                    crank_angles=None, bank=None, bank_angle: float = 0.0,
+                    synthetic: dict | None = None, **kw) -> EngineSource:
+        """An engine on the synthetic cycle whose IMEP delivers its rated power.
+
+        Parameters
+        ----------
+        at : sequence of str
+            Station of each cylinder (cylinder 1 first).
+        cycle : int
+            2 or 4 (strokes).
+        bore, stroke, rod : float
+            m.
+        rated_power : float
+            Brake power, W.
+        rated_speed : float
+            Engine speed at that power, rad/s.
+        compression_ratio : float
+            Geometric compression ratio.
+        mechanical_efficiency : float, optional
+            ``eta_m`` (default 0.9): ``IMEP = BMEP / eta_m``.
+        firing : sequence of float, optional
+            Firing angles, rad; or give ``firing_order``.
+        firing_order : sequence of int, optional
+            Cylinder numbers in firing sequence (:meth:`from_firing_order`).
+        crank_angles, bank, bank_angle : optional
+            As for :meth:`from_firing_order`.
+        synthetic : dict, optional
+            Other fields of the synthetic cycle
+            (:class:`~torsion.excitation.pressure.SyntheticPressure`:
+            ``inlet_pressure``, ``combustion_start`` ...).
+        **kw
+            The other fields of the engine (``reciprocating_mass``, ``pin_offset`` ...).
+
+        Returns
+        -------
+        EngineSource
+            Its pressure a SyntheticPressure with the IMEP of
+            :func:`~torsion.excitation.pressure.imep_from_rating`.
+        """
+        from .pressure import SyntheticPressure
+
+        if (firing is None) == (firing_order is None):
+            raise _common.invalid("firing_order", "give 'firing_order' (cylinder numbers) "
+                                  "or 'firing_angles', one of them")
+        crank = SliderCrank(stroke / 2.0, rod, kw.get("pin_offset", 0.0))
+        pressure = SyntheticPressure.from_rating(
+            crank, bore, compression_ratio, 2 * np.pi * (cycle // 2),
+            rated_power=rated_power, rated_speed=rated_speed, cylinders=len(at),
+            mechanical_efficiency=mechanical_efficiency, **(synthetic or {}))
+        if firing_order is not None:
+            return cls.from_firing_order(at, cycle, bore, stroke, rod, firing_order,
+                                         pressure, crank_angles=crank_angles, bank=bank,
+                                         bank_angle=bank_angle, **kw)
+        return cls(at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                   firing=tuple(firing), pressure=pressure, **kw)
 
     def __post_init__(self):
         n = len(self.at)
@@ -255,6 +434,22 @@ class EngineSource:
         if self.reciprocating_mass < 0:
             raise ModelError("reciprocating_mass must not be negative")
         _ = self.crank  # checks the rod length
+        if self.compression_ratio is None:  # the motored cycle of a misfire uses it
+            object.__setattr__(self, "compression_ratio",
+                               getattr(self.pressure, "compression_ratio", None))
+        # the cylinder's pressure model lives on the engine's own geometry and cycle
+        from dataclasses import replace
+
+        from .pressure import PressureCard
+
+        period = 2 * np.pi * self.revolutions
+        p = self.pressure
+        if isinstance(p, SyntheticPressure) and (p.crank, p.bore, p.period) != (
+                self.crank, self.bore, period):
+            object.__setattr__(self, "pressure", replace(p, crank=self.crank,
+                                                         bore=self.bore, period=period))
+        elif isinstance(p, PressureCard) and p.period != period:
+            object.__setattr__(self, "pressure", replace(p, period=period))
 
     # ------------------------------------------------------------ geometry
     @cached_property
@@ -458,6 +653,10 @@ class EngineSource:
             cols[i] = cols.get(i, 0) + col
             mean[i] = mean.get(i, 0) + np.full(len(speeds), g.mean)
         return _common.load(system, speeds, orders, cols, r, mean)
+
+
+#: The engine source by its short name (``Engine.from_rating(...)``).
+Engine = EngineSource
 
 
 def _on(series: HarmonicSeries, orders: np.ndarray) -> np.ndarray:

@@ -10,7 +10,7 @@ the reference speed the order is ``order * r_at``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -44,8 +44,6 @@ class HarmonicSource:
         (0: constant).  Needs ``reference_speed``.
     reference_speed : float, optional
         Speed of the station's shaft at which ``amplitude`` holds, rad/s.
-    spec : dict, optional
-        The model-file table as written (for saving back).
     """
 
     type: ClassVar[str] = "harmonic"
@@ -58,7 +56,6 @@ class HarmonicSource:
     name: str = ""
     speed_exponent: float = 0.0
     reference_speed: float | None = None
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not np.isfinite(self.order) or self.order <= 0:
@@ -70,17 +67,6 @@ class HarmonicSource:
         if self.speed_exponent and not (self.reference_speed and self.reference_speed > 0):
             raise ModelError(f"harmonic source at {self.at!r}: speed_exponent needs a "
                              "positive reference_speed")
-
-    def to_spec(self) -> dict:
-        """The model-file table of this source (SI values), for saving."""
-        d = {"type": self.type, "at": self.at, "order": self.order,
-             "amplitude": f"{self.amplitude!r} N*m", "phase": f"{self.phase!r} rad"}
-        if self.name:
-            d["name"] = self.name
-        if self.speed_exponent:
-            d["speed_exponent"] = self.speed_exponent
-            d["reference_speed"] = f"{self.reference_speed!r} rad/s"
-        return d
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""

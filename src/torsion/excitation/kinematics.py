@@ -52,8 +52,10 @@ class SliderCrank:
         if not (np.isfinite(r) and r > 0):
             raise ModelError(f"crank radius must be positive, got {r}")
         if not (np.isfinite(l) and l > r + abs(e)):
-            raise ModelError(f"connecting-rod length ({l} m) must exceed crank radius "
-                             f"plus pin offset ({r + abs(e)} m)")
+            from ._common import invalid
+
+            raise invalid("rod", f"connecting-rod length ({l} m) must exceed crank radius "
+                                 f"plus pin offset ({r + abs(e)} m)")
 
     @property
     def ratio(self) -> float:

@@ -65,8 +65,6 @@ class Load:
         the table's speeds (``table``, strictly increasing, >= 0).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     where : str, optional
         Its place in the model file, for messages (not compared).
 
@@ -84,7 +82,6 @@ class Load:
     torque: float | tuple | None = None
     speed: float | tuple | None = None
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
     where: str = field(default="", compare=False, repr=False)
 
     def __post_init__(self):
@@ -175,20 +172,6 @@ class Load:
             return np.interp(w, s, np.asarray(self.torque))
         raise ModelError("a 'balance' load has no torque of its own: it absorbs the net "
                          "mean torque of the drivers (see load_means)")
-
-    def to_spec(self) -> dict:
-        """The model-file table of this load (SI values), for saving."""
-        d: dict = {"at": self.at, "law": self.law}
-        if self.law == "table":
-            d["torque"] = [f"{t!r} N*m" for t in self.torque]
-            d["speed"] = [f"{s!r} rad/s" for s in self.speed]
-        elif self.law != "balance":
-            d["torque"] = f"{self.torque!r} N*m"
-            if self.law == "quadratic":
-                d["speed"] = f"{self.speed!r} rad/s"
-        if self.name:
-            d["name"] = self.name
-        return d
 
 
 _RPM = 2 * np.pi / 60

@@ -7,7 +7,7 @@ the required separation in percent.  All speeds are of the reference shaft, rad/
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,8 +38,6 @@ class Operating:
     orders : tuple of float or None
         Orders to show and check (of the reference speed); ``None``: the orders the
         excitation sources produce.
-    spec : dict or None
-        The table as written in the model file (for saving it back).
     """
 
     sweep: tuple[float, float]
@@ -47,7 +45,6 @@ class Operating:
     margin: float = DEFAULT_MARGIN
     points: int = DEFAULT_POINTS
     orders: tuple[float, ...] | None = None
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         lo, hi = (float(x) for x in self.sweep)
@@ -91,7 +88,7 @@ class Operating:
         ----------
         **changes
             Field values to change (``sweep``, ``range``, ``margin``, ``points``,
-            ``orders``); the spec is dropped unless given.
+            ``orders``).
 
         Returns
         -------
@@ -99,5 +96,4 @@ class Operating:
         """
         from dataclasses import replace
 
-        changes.setdefault("spec", None)
         return replace(self, **changes)

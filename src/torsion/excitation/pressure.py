@@ -201,6 +201,48 @@ class SyntheticPressure:
     wiebe_m: float = 2.0
     fired: bool = True
 
+    @classmethod
+    def from_rating(cls, crank: SliderCrank, bore: float, compression_ratio: float,
+                    period: float, *, rated_power: float, rated_speed: float,
+                    cylinders: int = 1, mechanical_efficiency: float = 0.9,
+                    **kw) -> SyntheticPressure:
+        """The synthetic cycle of an engine whose IMEP follows from its rating.
+
+        The brake mean effective pressure is the work per cycle over the swept volume
+        of all cylinders, ``BMEP = P (2 pi n_rev / Omega) / (z V_d)``, and
+        ``IMEP = BMEP / eta_m`` (:func:`imep_from_rating`).
+
+        Parameters
+        ----------
+        crank : SliderCrank
+            Kinematics of each cylinder.
+        bore : float
+            Bore, m.
+        compression_ratio : float
+            Geometric compression ratio (> 1).
+        period : float
+            ``2 pi`` (two-stroke) or ``4 pi`` (four-stroke), rad.
+        rated_power : float
+            Rated (brake) power of the engine, W.
+        rated_speed : float
+            Engine speed at that power, rad/s.
+        cylinders : int, optional
+            Number of cylinders sharing the power.
+        mechanical_efficiency : float, optional
+            ``eta_m`` in (0, 1] (default 0.9).
+        **kw
+            The other fields of :class:`SyntheticPressure` (``inlet_pressure``,
+            ``combustion_start`` ...).
+
+        Returns
+        -------
+        SyntheticPressure
+            With ``imep`` set.
+        """
+        imep = imep_from_rating(rated_power, rated_speed, crank, bore, period, cylinders,
+                                mechanical_efficiency)
+        return cls(crank, bore, compression_ratio, period, imep=imep, **kw)
+
     def __post_init__(self):
         if not self.compression_ratio > 1:
             raise ModelError(f"compression_ratio must exceed 1, got "
@@ -373,3 +415,61 @@ def imep_of(pressure_at, crank: SliderCrank, bore: float, period: float,
     p = pressure_at(th)
     vd = area * float(crank.displacement(np.pi))
     return float(np.trapezoid(p, area * x) / vd)
+
+
+def imep_from_rating(rated_power: float, rated_speed: float, crank: SliderCrank,
+                     bore: float, period: float, cylinders: int = 1,
+                     mechanical_efficiency: float = 0.9) -> float:
+    """The IMEP that delivers a rated power: ``BMEP / eta_m``, Pa.
+
+    ``BMEP = P * (2 pi n_rev / Omega) / (z V_d)``: the work per cycle (power times the
+    time of one cycle of ``n_rev`` revolutions) over the swept volume of the ``z``
+    cylinders.
+
+    Parameters
+    ----------
+    rated_power : float
+        Brake power, W (> 0).
+    rated_speed : float
+        Engine speed, rad/s (> 0).
+    crank : SliderCrank
+        Kinematics of each cylinder.
+    bore : float
+        Bore, m.
+    period : float
+        Cycle length, rad (``2 pi`` or ``4 pi``).
+    cylinders : int, optional
+        Number of cylinders.
+    mechanical_efficiency : float, optional
+        ``eta_m`` in (0, 1].
+
+    Returns
+    -------
+    float
+        IMEP, Pa.
+
+    Examples
+    --------
+    One cylinder of 1 litre, four-stroke, 10 kW at 3000 rpm, ``eta_m = 1``: the work of
+    a cycle (2 revolutions, 0.04 s) is 400 J, so the mean pressure is 4 bar.
+
+    >>> import math
+    >>> crank = SliderCrank(0.05, 0.2)
+    >>> bore = math.sqrt(1e-3 / 0.1 * 4 / math.pi)
+    >>> round(imep_from_rating(10e3, 100 * math.pi, crank, bore, 4 * math.pi,
+    ...                        mechanical_efficiency=1.0) / 1e5, 9)
+    4.0
+    """
+    from ._common import invalid
+
+    if not rated_power > 0:
+        raise invalid("rated_power", f"rated_power must be positive, got {rated_power}")
+    if not rated_speed > 0:
+        raise invalid("rated_speed", f"rated_speed must be positive, got {rated_speed}")
+    if not 0 < mechanical_efficiency <= 1:
+        raise invalid("mechanical_efficiency", f"must be a fraction <= 1, got "
+                      f"{mechanical_efficiency:g}")
+    revs = period / (2 * np.pi)
+    vd = np.pi * bore**2 / 4 * float(crank.displacement(np.pi))
+    return float(rated_power / rated_speed * 2 * np.pi * revs / (vd * cylinders)
+                 / mechanical_efficiency)

@@ -15,7 +15,7 @@ machine's speed with amplitudes in N*m or as fractions of a rated torque.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -49,8 +49,6 @@ class PropellerSource:
         Cosine phase of each order, rad.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "propeller"
@@ -65,7 +63,39 @@ class PropellerSource:
     exponent: float = 2.0
     phases: tuple = ()
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_power(cls, at: str, blades: int, fractions, rated_power: float,
+                   rated_speed: float, **kw) -> PropellerSource:
+        """A propeller whose mean torque at the rated speed follows from its power.
+
+        Parameters
+        ----------
+        at : str
+            Propeller station.
+        blades : int
+            Number of blades.
+        fractions : sequence of float
+            Amplitudes of orders ``z, 2z ...`` as fractions of the mean torque.
+        rated_power : float
+            Power absorbed at ``rated_speed``, W (> 0).
+        rated_speed : float
+            Propeller speed, rad/s (> 0).
+        **kw
+            ``exponent``, ``phases``, ``name``.
+
+        Returns
+        -------
+        PropellerSource
+            With ``rated_torque = rated_power / rated_speed``.
+        """
+        if not rated_power > 0:
+            raise _common.invalid("rated_power", f"rated_power must be positive, got "
+                                  f"{rated_power}")
+        if not rated_speed > 0:
+            raise _common.invalid("rated_speed", "rated_speed must be positive")
+        return cls(at, blades, tuple(fractions), rated_power / rated_speed, rated_speed,
+                   **kw)
 
     def __post_init__(self):
         if int(self.blades) != self.blades or self.blades < 1:
@@ -76,18 +106,6 @@ class PropellerSource:
             raise ModelError("give one phase per fraction (or none)")
         if not self.rated_speed > 0:
             raise ModelError("rated_speed must be positive")
-
-    def to_spec(self) -> dict:
-        """The model-file table of this source (SI values), for saving."""
-        d = {"type": self.type, "at": self.at, "blades": int(self.blades),
-             "fractions": list(self.fractions),
-             "rated_torque": f"{self.rated_torque!r} N*m",
-             "rated_speed": f"{self.rated_speed!r} rad/s", "exponent": self.exponent}
-        if self.phases:
-            d["phases"] = [f"{p!r} rad" for p in self.phases]
-        if self.name:
-            d["name"] = self.name
-        return d
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""
@@ -158,8 +176,6 @@ class RippleSource:
         Cosine phases, rad.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "ripple"
@@ -170,7 +186,31 @@ class RippleSource:
     amplitudes: tuple
     phases: tuple = ()
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rated(cls, at: str, orders, fractions, rated_torque: float,
+                   **kw) -> RippleSource:
+        """Ripple whose amplitudes are fractions of a rated torque.
+
+        Parameters
+        ----------
+        at : str
+            Rotor station.
+        orders : sequence of float
+            Orders of the machine's speed.
+        fractions : sequence of float
+            Amplitude of each order as a fraction of ``rated_torque``.
+        rated_torque : float
+            N*m (> 0).
+        **kw
+            ``phases``, ``name``.
+
+        Returns
+        -------
+        RippleSource
+            Amplitudes ``fraction * rated_torque``, N*m.
+        """
+        return cls(at, tuple(orders), _common.of_rated(fractions, rated_torque), **kw)
 
     def __post_init__(self):
         if not self.orders or len(self.orders) != len(self.amplitudes):
@@ -179,16 +219,6 @@ class RippleSource:
             raise ModelError("orders must be positive and amplitudes >= 0")
         if self.phases and len(self.phases) != len(self.orders):
             raise ModelError("give one phase per order (or none)")
-
-    def to_spec(self) -> dict:
-        """The model-file table of this source (SI values), for saving."""
-        d = {"type": self.type, "at": self.at, "orders": list(self.orders),
-             "amplitudes": [f"{a!r} N*m" for a in self.amplitudes]}
-        if self.phases:
-            d["phases"] = [f"{p!r} rad" for p in self.phases]
-        if self.name:
-            d["name"] = self.name
-        return d
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""

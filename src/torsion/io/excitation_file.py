@@ -1,27 +1,29 @@
-"""Reading the ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
+"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
 
-Called from :func:`torsion.io.model_file._build`.  Each excitation ``type`` has a reader
-here that turns one table into a source object of :mod:`torsion.excitation`; unknown
-types and keys are errors with a did-you-mean.  Cylinder-pressure cards given as CSV
-files are read relative to the model file's directory (numbers only; nothing is
-executed).  Every source keeps the table as written (``spec``) so that
-:func:`write_sections` saves it back unchanged.  The keys are documented in
-``docs/model-format-excitation.md``.
+Called from :func:`torsion.io.model_file._build` and :func:`torsion.io.model_file.dumps`.
+This module only translates: each excitation ``type`` has a reader that turns one
+table into a constructor call of its class in :mod:`torsion.excitation` (the derived
+inputs -- IMEP from a rating, firing angles from a firing order, amplitudes relative
+to a rated torque -- are the classes' ``from_*`` constructors) and a writer that turns
+a source's fields back into a table, in SI.  Both are entries of the one registry of
+source types (:mod:`torsion.excitation.registry`).  Unknown types and keys are errors
+with a did-you-mean.  Cylinder-pressure cards given as CSV files are read relative to
+the model file's directory (numbers only; nothing is executed) and saved inline.  The
+keys are documented in ``docs/model-format-excitation.md``.
 """
 
 from __future__ import annotations
 
-import copy
-import difflib
 import math
+import re
 from pathlib import Path
 
-from ..errors import ModelError, ModelFileError
+from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import DEFAULT_MARGIN, DEFAULT_POINTS, Operating
-from ..units import short
+from ..excitation.registry import register_file_format, source_entry, source_types
+from ..units import short, si_text
 from .tables import Table
 
-_READERS: dict = {}
 REQUIRED_LIST = object()
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
@@ -53,25 +55,6 @@ EXCITATION_KEYS = frozenset((
     "action", "clearance_crank", "clearance_head", "discharge_pressure", "piston_rod",
     "pressure", "suction_pressure", "throw", "unloaded", "crank_angle",
 ))
-
-
-def reader(type_name: str):
-    """Decorator: register the model-file reader of an excitation type.
-
-    Parameters
-    ----------
-    type_name : str
-        The ``type`` value in ``[[excitation]]``.
-
-    Returns
-    -------
-    callable
-        The decorator.
-    """
-    def deco(fn):
-        _READERS[type_name] = fn
-        return fn
-    return deco
 
 
 # ---------------------------------------------------------------------- operating
@@ -123,7 +106,7 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
                       "range")
     try:
         return Operating(tuple(sweep), None if rng is None else tuple(rng), margin, points,
-                         orders, spec=copy.deepcopy(raw))
+                         orders)
     except ModelError as exc:
         raise t.error(str(exc)) from None
 
@@ -159,23 +142,14 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
         t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
                   keys=EXCITATION_KEYS)
         kind = t.string("type")
-        fn = _READERS.get(kind)
-        if fn is None:
-            from ..excitation.registry import source_types
-
-            known = sorted(set(_READERS) | set(source_types()))
-            hint = difflib.get_close_matches(kind, known, n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise t.error(f"unknown excitation type {kind!r}{more}; known types: "
-                          + ", ".join(known), "type")
         try:
-            src = fn(t, base)
-        except ModelFileError:
-            raise
+            read = source_entry(kind).read
         except ModelError as exc:
-            raise t.error(str(exc)) from None
+            raise t.error(str(exc), "type") from None
+        if read is None:
+            raise t.error(f"excitation type {kind!r} has no model-file reader", "type")
+        src = _call(t, read, t, base)
         t.finish()
-        object.__setattr__(src, "spec", copy.deepcopy(item))
         out.append(src)
     return tuple(out)
 
@@ -203,8 +177,6 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     tuple of Load
         In file order.
     """
-    import difflib
-
     from ..excitation.load import LAWS, Load
 
     v = data.get("load", [])
@@ -222,8 +194,7 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                   keys=LOAD_KEYS)
         st = t.string("at")
         if st not in names:
-            hint = difflib.get_close_matches(st, sorted(names), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(st, sorted(names))
             raise t.error(f"no inertia is called {st!r}{more}", "at")
         law = t.string("law", choices=LAWS)
         name = t.string("name", "")
@@ -266,7 +237,7 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                       (tuple(torque) if isinstance(torque, list) else torque),
                       speed=None if speed is None else
                       (tuple(speed) if isinstance(speed, list) else speed),
-                      name=name, spec=copy.deepcopy(item), where=t.where())
+                      name=name, where=t.where())
         except ModelError as exc:
             raise t.error(str(exc)) from None
         out.append(ld)
@@ -292,8 +263,7 @@ def check_stations(excitations, train, source: str, lines) -> None:
     for i, src in enumerate(excitations):
         for st in src.station_names():
             if st not in names:
-                hint = difflib.get_close_matches(st, sorted(names), n=1)
-                more = f" (did you mean {hint[0]!r}?)" if hint else ""
+                more = did_you_mean(st, sorted(names))
                 loc = source + (f":{at[i]}" if i < len(at) else "")
                 label = getattr(src, "name", "") or src.type
                 raise ModelFileError(f"{loc}: [[excitation]] #{i + 1} {label!r}, key "
@@ -301,7 +271,7 @@ def check_stations(excitations, train, source: str, lines) -> None:
 
 
 def write_sections(model) -> dict:
-    """The ``operating`` and ``excitation`` entries for :func:`torsion.io.dumps`.
+    """The ``operating``, ``excitation`` and ``load`` entries for :func:`torsion.io.dumps`.
 
     Parameters
     ----------
@@ -311,44 +281,106 @@ def write_sections(model) -> dict:
     Returns
     -------
     dict
-        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the keys
-        present), each
-        table as the user wrote it when the model came from a file, else built from
-        the object's fields in SI.
+        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the entries
+        present): each table made from the object's fields, values as quantity strings
+        in SI that read back to the same floats, so that a model read from a file, or
+        built or edited in Python, saves and reloads equal.
+
+    Raises
+    ------
+    ModelError
+        For a source whose type has no model-file writer.
     """
     doc: dict = {}
     op = getattr(model, "operating", None)
     if op is not None:
-        if op.spec is not None:
-            doc["operating"] = copy.deepcopy(op.spec)
-        else:
-            d: dict = {"sweep": [f"{op.sweep[0]!r} rad/s", f"{op.sweep[1]!r} rad/s"]}
-            if op.range is not None:
-                d["range"] = [f"{op.range[0]!r} rad/s", f"{op.range[1]!r} rad/s"]
-            d["margin"] = op.margin
-            if op.points != DEFAULT_POINTS:
-                d["points"] = op.points
-            if op.orders is not None:
-                d["orders"] = list(op.orders)
-            doc["operating"] = d
+        doc["operating"] = write_operating(op)
     ex = []
     for src in getattr(model, "excitations", ()) or ():
-        spec = getattr(src, "spec", None)
-        if spec is None:
-            to_spec = getattr(src, "to_spec", None)
-            if to_spec is None:
-                raise ModelError(f"cannot save the {src.type!r} source built in Python: "
-                                 "give it a spec (the model-file table) or write the "
-                                 "[[excitation]] table by hand")
-            spec = to_spec()
-        ex.append(copy.deepcopy(spec))
+        write = source_entry(src.type).write
+        if write is None:
+            raise ModelError(f"cannot save the {src.type!r} source: its type has no "
+                             "model-file writer")
+        ex.append({"type": src.type, **write(src)})
     if ex:
         doc["excitation"] = ex
-    lds = [copy.deepcopy(ld.spec) if ld.spec is not None else ld.to_spec()
-           for ld in getattr(model, "loads", ()) or ()]
+    lds = [write_load(ld) for ld in getattr(model, "loads", ()) or ()]
     if lds:
         doc["load"] = lds
     return doc
+
+
+def write_operating(op: Operating) -> dict:
+    """The ``[operating]`` table of an :class:`~torsion.excitation.Operating`.
+
+    Parameters
+    ----------
+    op : Operating
+        The operating conditions.
+
+    Returns
+    -------
+    dict
+    """
+    d: dict = {"sweep": [_si(op.sweep[0], "speed"), _si(op.sweep[1], "speed")]}
+    if op.range is not None:
+        d["range"] = [_si(op.range[0], "speed"), _si(op.range[1], "speed")]
+    d["margin"] = op.margin
+    if op.points != DEFAULT_POINTS:
+        d["points"] = op.points
+    if op.orders is not None:
+        d["orders"] = list(op.orders)
+    return d
+
+
+def write_load(ld) -> dict:
+    """The ``[[load]]`` table of a :class:`~torsion.excitation.load.Load`.
+
+    Parameters
+    ----------
+    ld : Load
+        The load.
+
+    Returns
+    -------
+    dict
+    """
+    d: dict = {"at": ld.at, "law": ld.law}
+    if ld.law == "table":
+        d["torque"] = [_si(x, "torque") for x in ld.torque]
+        d["speed"] = [_si(x, "speed") for x in ld.speed]
+    elif ld.law != "balance":
+        d["torque"] = _si(ld.torque, "torque")
+        if ld.law == "quadratic":
+            d["speed"] = _si(ld.speed, "speed")
+    if ld.name:
+        d["name"] = ld.name
+    return d
+
+
+def _call(t: Table, fn, *args, **kw):
+    """``fn(*args, **kw)``, a ModelError from it placed in ``t`` (at its key if known)."""
+    try:
+        return fn(*args, **kw)
+    except ModelFileError:
+        raise
+    except ModelError as exc:
+        raise t.error(str(exc), getattr(exc, "key", None)) from None
+
+
+def _si(value: float, kind: str) -> str:
+    return si_text(value, kind)
+
+
+def _hz_text(f: float) -> str:
+    return f"{float(f)!r} Hz"
+
+
+def _put(d: dict, key: str, value, default, text=None) -> None:
+    """Set ``d[key]`` unless ``value`` is the reader's default."""
+    if value is None or value == default:
+        return
+    d[key] = text(value) if text is not None else value
 
 
 # ------------------------------------------------------------------------ readers
@@ -356,17 +388,25 @@ def _rad(t: Table, key: str, default=0.0) -> float:
     return t.quantity(key, "angle", default)
 
 
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
+
+
 def _hz(t: Table, key: str) -> float:
-    """A supply frequency in Hz; a bare number is refused (it would be rad/s)."""
+    """A supply frequency in Hz; a bare number is refused (it would be rad/s).
+
+    A value written in plain ``Hz`` is taken as that number exactly (not through rad/s
+    and back), so that a saved frequency reads back equal.
+    """
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
         raise t.error(f"write the unit, e.g. \"{v:g} Hz\": a bare number would be read "
                       "as rad/s", key)
-    return t.quantity(key, "frequency", positive=True) / (2 * math.pi)
+    f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
+    m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
+    return float(m.group(1)) if m else f
 
 
-@reader("harmonic")
-def _harmonic(t: Table, base: Path):
+def _read_harmonic(t: Table, base: Path):
     from ..excitation.harmonic import HarmonicSource
 
     at = t.string("at")
@@ -381,6 +421,16 @@ def _harmonic(t: Table, base: Path):
                       "speed_exponent")
     return HarmonicSource(at=at, order=order, amplitude=amp, phase=phase, name=name,
                           speed_exponent=exp, reference_speed=ref)
+
+
+def _write_harmonic(src) -> dict:
+    d = {"at": src.at, "order": src.order, "amplitude": _si(src.amplitude, "torque"),
+         "phase": _si(src.phase, "angle")}
+    _put(d, "name", src.name, "")
+    if src.speed_exponent:
+        d["speed_exponent"] = src.speed_exponent
+        d["reference_speed"] = _si(src.reference_speed, "speed")
+    return d
 
 
 # ------------------------------------------------------------- shared helpers
@@ -510,101 +560,6 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
         raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
 
 
-def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
-    from ..excitation.pressure import ATMOSPHERE, SyntheticPressure
-
-    imep = s.quantity("imep", "pressure", None, positive=True)
-    power = s.quantity("rated_power", "power", None, positive=True)
-    speed = s.quantity("rated_speed", "speed", None, positive=True)
-    eta = s.number("mechanical_efficiency", None, positive=True)
-    if power is not None or speed is not None or eta is not None:
-        if power is None or speed is None:
-            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
-                          "rating) to derive the IMEP", "rated_power" if power is None
-                          else "rated_speed")
-        if imep is not None:
-            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
-                          "not both", "imep")
-        eta = 0.9 if eta is None else eta
-        if eta > 1:
-            raise s.error(f"must be a fraction <= 1, got {eta:g}", "mechanical_efficiency")
-        revs = period / (2 * math.pi)
-        vd = math.pi * bore**2 / 4 * float(crank.displacement(math.pi))
-        # BMEP = work per cycle / swept volume of all cylinders; IMEP = BMEP / eta_m
-        imep = power / speed * 2 * math.pi * revs / (vd * cylinders) / eta
-    kw = dict(
-        compression_ratio=s.number("compression_ratio", positive=True),
-        peak_pressure=s.quantity("peak_pressure", "pressure", None, positive=True),
-        imep=imep,
-        inlet_pressure=s.quantity("inlet_pressure", "pressure", ATMOSPHERE, positive=True),
-        exhaust_pressure=s.quantity("exhaust_pressure", "pressure", None, positive=True),
-        compression_exponent=s.number("compression_exponent", 1.35),
-        expansion_exponent=s.number("expansion_exponent", 1.30),
-        combustion_start=s.quantity("combustion_start", "angle", math.radians(-10.0)),
-        combustion_duration=s.quantity("combustion_duration", "angle", math.radians(60.0)),
-        wiebe_a=s.number("wiebe_a", 6.908, positive=True),
-        wiebe_m=s.number("wiebe_m", 2.0, minimum=0.0),
-    )
-    s.finish()
-    if (kw["peak_pressure"] is None) == (kw["imep"] is None):
-        raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
-                      "('rated_power' with 'rated_speed')")
-    try:
-        p = SyntheticPressure(crank, bore, period=period, **kw)
-        p.heat()  # an unreachable peak pressure or IMEP is refused here, with its place
-    except ModelError as exc:
-        raise s.error(str(exc)) from None
-    return p
-
-
-def _tangential(s: Table, cycle: int):
-    import numpy as np
-
-    from ..excitation.engine import TangentialEffort
-
-    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
-    if orders is REQUIRED_LIST:
-        raise s.error("is missing", "orders")
-    imep = s.quantity("imep", "pressure", None, positive=True)
-    pts = s.quantity_list("imep_points", "pressure", None)
-    rel = s.raw("relative", False)
-    if not isinstance(rel, bool):
-        raise s.error(f"expected true or false, got {short(rel)}", "relative")
-    raw = s.raw("coefficients")
-    if not isinstance(raw, list) or len(raw) != len(orders):
-        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
-                      "coefficients")
-    ptm = None
-    if imep is not None:
-        ptm = imep / math.pi if cycle == 2 else imep / (2 * math.pi)
-    coeffs = []
-    for k, c in enumerate(raw):
-        where = f"{s.where('coefficients')}[{k}]"
-        if pts is not None:
-            if not isinstance(c, list) or len(c) != len(pts):
-                raise s.error(f"entry {k + 1}: expected {len(pts)} values (one per "
-                              "imep_points)", "coefficients")
-            vals = [_coef(x, rel, where, s) for x in c]
-            if imep is None:
-                raise s.error("needs 'imep' to interpolate between 'imep_points'",
-                              "imep_points")
-            if not (min(pts) <= imep <= max(pts)):
-                raise s.error(f"imep {imep / 1e5:g} bar is outside imep_points; "
-                              "torsion does not extrapolate", "imep")
-            o = np.argsort(pts)
-            coeffs.append(float(np.interp(imep, np.asarray(pts)[o], np.asarray(vals)[o])))
-        else:
-            coeffs.append(_coef(c, rel, where, s))
-    if rel:
-        if ptm is None:
-            raise s.error("relative coefficients need 'imep' (the mean tangential "
-                          "pressure is imep/pi two-stroke, imep/(2 pi) four-stroke)",
-                          "relative")
-        coeffs = [c * ptm for c in coeffs]
-    phases = s.quantity_list("phases", "angle", None, length=len(orders))
-    s.finish()
-    return TangentialEffort(tuple(orders), tuple(coeffs), tuple(phases or ()),
-                            ptm or 0.0)
 
 
 def _coef(x, rel: bool, where: str, s: Table) -> float:
@@ -621,9 +576,153 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
         raise ModelFileError(str(exc)) from None
 
 
-@reader("engine")
-def _engine(t: Table, base: Path):
-    from ..excitation.engine import EngineSource, firing_angles
+
+
+def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
+    """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
+    from ..excitation._common import of_rated
+    from ..units import to_si
+
+    v = t.raw(key)
+    if not isinstance(v, list) or not v:
+        raise t.error(f"expected a non-empty list, got {short(v)}", key)
+    out = []
+    for k, x in enumerate(v):
+        where = f"{t.where(key)}[{k}]"
+        if isinstance(x, bool):
+            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
+        if isinstance(x, int | float):
+            if rated is None:
+                raise t.error("plain numbers are fractions of 'rated_torque', which is "
+                              "not given; write torques with units (\"120 N*m\") or add "
+                              "'rated_torque'", key)
+            out.append(of_rated([x], rated)[0])
+        else:
+            try:
+                out.append(to_si(x, "torque", where))
+            except ModelError as exc:
+                raise ModelFileError(str(exc)) from None
+        if not math.isfinite(out[-1]) or out[-1] < 0:
+            raise t.error(f"entry {k + 1} must be >= 0", key)
+    return out
+
+
+
+
+
+def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
+    from ..excitation.pressure import ATMOSPHERE, SyntheticPressure
+
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    power = s.quantity("rated_power", "power", None, positive=True)
+    speed = s.quantity("rated_speed", "speed", None, positive=True)
+    eta = s.number("mechanical_efficiency", None, positive=True)
+    rating = power is not None or speed is not None or eta is not None
+    if rating:
+        if power is None or speed is None:
+            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
+                          "rating) to derive the IMEP", "rated_power" if power is None
+                          else "rated_speed")
+        if imep is not None:
+            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
+                          "not both", "imep")
+    kw = dict(
+        peak_pressure=s.quantity("peak_pressure", "pressure", None, positive=True),
+        inlet_pressure=s.quantity("inlet_pressure", "pressure", ATMOSPHERE, positive=True),
+        exhaust_pressure=s.quantity("exhaust_pressure", "pressure", None, positive=True),
+        compression_exponent=s.number("compression_exponent", 1.35),
+        expansion_exponent=s.number("expansion_exponent", 1.30),
+        combustion_start=s.quantity("combustion_start", "angle", math.radians(-10.0)),
+        combustion_duration=s.quantity("combustion_duration", "angle", math.radians(60.0)),
+        wiebe_a=s.number("wiebe_a", 6.908, positive=True),
+        wiebe_m=s.number("wiebe_m", 2.0, minimum=0.0),
+    )
+    cr = s.number("compression_ratio", positive=True)
+    s.finish()
+    if (kw["peak_pressure"] is None) == (imep is None and not rating):
+        raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
+                      "('rated_power' with 'rated_speed')")
+    if rating:
+        p = _call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
+                  rated_power=power, rated_speed=speed, cylinders=cylinders,
+                  mechanical_efficiency=0.9 if eta is None else eta, **kw)
+    else:
+        p = _call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
+    _call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
+    return p
+
+
+def _write_synthetic(p) -> dict:
+    from ..excitation.pressure import ATMOSPHERE
+
+    d: dict = {"compression_ratio": p.compression_ratio}
+    if p.peak_pressure is not None:
+        d["peak_pressure"] = _si(p.peak_pressure, "pressure")
+    else:
+        d["imep"] = _si(p.imep, "pressure")
+    _put(d, "inlet_pressure", p.inlet_pressure, ATMOSPHERE, lambda v: _si(v, "pressure"))
+    _put(d, "exhaust_pressure", p.exhaust_pressure, None, lambda v: _si(v, "pressure"))
+    _put(d, "compression_exponent", p.compression_exponent, 1.35)
+    _put(d, "expansion_exponent", p.expansion_exponent, 1.30)
+    _put(d, "combustion_start", p.combustion_start, math.radians(-10.0),
+         lambda v: _si(v, "angle"))
+    _put(d, "combustion_duration", p.combustion_duration, math.radians(60.0),
+         lambda v: _si(v, "angle"))
+    _put(d, "wiebe_a", p.wiebe_a, 6.908)
+    _put(d, "wiebe_m", p.wiebe_m, 2.0)
+    return d
+
+
+def _tangential(s: Table, cycle: int):
+    from ..excitation.engine import TangentialEffort
+
+    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
+    if orders is REQUIRED_LIST:
+        raise s.error("is missing", "orders")
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    pts = s.quantity_list("imep_points", "pressure", None)
+    rel = s.raw("relative", False)
+    if not isinstance(rel, bool):
+        raise s.error(f"expected true or false, got {short(rel)}", "relative")
+    raw = s.raw("coefficients")
+    if not isinstance(raw, list) or len(raw) != len(orders):
+        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
+                      "coefficients")
+    coeffs = []
+    for k, c in enumerate(raw):
+        where = f"{s.where('coefficients')}[{k}]"
+        if pts is not None:
+            if not isinstance(c, list) or len(c) != len(pts):
+                raise s.error(f"entry {k + 1}: expected {len(pts)} values (one per "
+                              "imep_points)", "coefficients")
+            coeffs.append([_coef(x, rel, where, s) for x in c])
+        else:
+            coeffs.append(_coef(c, rel, where, s))
+    phases = s.quantity_list("phases", "angle", None, length=len(orders))
+    s.finish()
+    return _call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
+                 imep_points=pts, relative=rel, phases=phases)
+
+
+def _write_tangential(te, cycle: int) -> dict:
+    d: dict = {"orders": list(te.orders),
+               "coefficients": [_si(c, "pressure") for c in te.coefficients]}
+    if te.imep is not None:
+        d["imep"] = _si(te.imep, "pressure")
+    elif te.mean:  # built in Python with a mean and no IMEP: the IMEP that gives it
+        d["imep"] = _si(te.mean * (math.pi if cycle == 2 else 2 * math.pi), "pressure")
+    if te.phases:
+        d["phases"] = [_si(x, "angle") for x in te.phases]
+    return d
+
+
+def _write_card(card, prefix: str = "card") -> dict:
+    return {f"{prefix}_angle": [_si(x, "angle") for x in card.angle],
+            f"{prefix}_pressure": [_si(x, "pressure") for x in card.pressure]}
+
+
+def _read_engine(t: Table, base: Path):
+    from ..excitation.engine import EngineSource, TangentialEffort
     from ..excitation.kinematics import SliderCrank
     from ..excitation.pressure import ATMOSPHERE
 
@@ -638,10 +737,7 @@ def _engine(t: Table, base: Path):
     rod = t.quantity("rod", "length", positive=True)
     offset = t.quantity("pin_offset", "length", 0.0)
     mass = t.quantity("reciprocating_mass", "mass", 0.0, minimum=0.0)
-    try:
-        crank = SliderCrank(stroke / 2, rod, offset)
-    except ModelError as exc:
-        raise t.error(str(exc), "rod") from None
+    crank = _call(t, SliderCrank, stroke / 2, rod, offset)
     fo = _numbers(t, "firing_order", None, integer=True)
     fa = t.quantity_list("firing_angles", "angle", None, length=n)
     ca = t.quantity_list("crank_angles", "angle", None, length=n)
@@ -656,15 +752,6 @@ def _engine(t: Table, base: Path):
     if (bank is None) != (bank_angle is None):
         raise t.error("a V engine needs both 'bank' and 'bank_angle'",
                       "bank" if bank is None else "bank_angle")
-    if bank is not None and ca is None:
-        raise t.error("needs 'crank_angles' (the throw angles) with 'bank'", "bank")
-    if fo is not None:
-        if len(fo) != n:
-            raise t.error(f"lists {len(fo)} cylinders, 'at' has {n}", "firing_order")
-        try:
-            fa = firing_angles(fo, cycle, ca, bank, bank_angle or 0.0)
-        except ModelError as exc:
-            raise t.error(str(exc), "firing_order") from None
     period = 2 * math.pi * (cycle // 2)
     card = _card(t, base, period)
     syn = _sub(t, "synthetic")
@@ -689,7 +776,7 @@ def _engine(t: Table, base: Path):
     for c in misfire:
         if not 1 <= c <= n:
             raise t.error(f"cylinder {c} does not exist (cylinders 1..{n})", "misfire")
-    if misfire and te is not None:
+    if misfire and isinstance(pressure, TangentialEffort):
         raise t.error("needs a pressure card or a synthetic model (a tangential-effort "
                       "table has no motored cycle)", "misfire")
     cr = t.number("compression_ratio", None, positive=True)
@@ -697,48 +784,59 @@ def _engine(t: Table, base: Path):
     if offset_t is not None and syn is None:
         raise t.error("needs the synthetic pressure model ([excitation.synthetic]); a "
                       "card cannot be re-timed", "timing_offset")
-    return EngineSource(
-        at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod, firing=tuple(fa),
+    kw = dict(
         pressure=pressure, reciprocating_mass=mass, pin_offset=offset,
         crankcase_pressure=t.quantity("crankcase_pressure", "pressure", ATMOSPHERE,
                                       minimum=0.0),
         pressure_scale=tuple(scale or ()), misfire=tuple(misfire),
         timing_offset=tuple(offset_t or ()),
-        compression_ratio=cr if cr is not None else getattr(pressure,
-                                                            "compression_ratio", None),
+        compression_ratio=cr,
         max_order=t.number("max_order", 24.0, positive=True), name=name)
+    if fo is not None:
+        kw.pop("pressure")
+        return _call(t, EngineSource.from_firing_order, tuple(at), cycle, bore, stroke,
+                     rod, fo, pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle,
+                     **kw)
+    return EngineSource(at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                        firing=tuple(fa), **kw)
 
 
-def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
-    """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
-    from ..units import to_si
+def _write_engine(e) -> dict:
+    from ..excitation.engine import TangentialEffort
+    from ..excitation.pressure import ATMOSPHERE, PressureCard, SyntheticPressure
 
-    v = t.raw(key)
-    if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list, got {short(v)}", key)
-    out = []
-    for k, x in enumerate(v):
-        where = f"{t.where(key)}[{k}]"
-        if isinstance(x, bool):
-            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
-        if isinstance(x, int | float):
-            if rated is None:
-                raise t.error("plain numbers are fractions of 'rated_torque', which is "
-                              "not given; write torques with units (\"120 N*m\") or add "
-                              "'rated_torque'", key)
-            out.append(float(x) * rated)
-        else:
-            try:
-                out.append(to_si(x, "torque", where))
-            except ModelError as exc:
-                raise ModelFileError(str(exc)) from None
-        if not math.isfinite(out[-1]) or out[-1] < 0:
-            raise t.error(f"entry {k + 1} must be >= 0", key)
-    return out
+    d: dict = {}
+    _put(d, "name", e.name, "")
+    d.update({"at": list(e.at), "cycle": int(e.cycle), "bore": _si(e.bore, "length"),
+              "stroke": _si(e.stroke, "length"), "rod": _si(e.rod, "length"),
+              "firing_angles": [_si(x, "angle") for x in e.firing]})
+    _put(d, "pin_offset", e.pin_offset, 0.0, lambda v: _si(v, "length"))
+    _put(d, "reciprocating_mass", e.reciprocating_mass, 0.0, lambda v: _si(v, "mass"))
+    _put(d, "crankcase_pressure", e.crankcase_pressure, ATMOSPHERE,
+         lambda v: _si(v, "pressure"))
+    _put(d, "pressure_scale", tuple(e.pressure_scale), (), list)
+    _put(d, "misfire", tuple(e.misfire), (), lambda v: [int(c) for c in v])
+    _put(d, "timing_offset", tuple(e.timing_offset), (),
+         lambda v: [_si(x, "angle") for x in v])
+    _put(d, "max_order", e.max_order, 24.0)
+    p = e.pressure
+    if e.compression_ratio is not None and e.compression_ratio != getattr(
+            p, "compression_ratio", None):
+        d["compression_ratio"] = e.compression_ratio
+    if isinstance(p, PressureCard):
+        d.update(_write_card(p))
+    elif isinstance(p, SyntheticPressure):
+        d["synthetic"] = _write_synthetic(p)
+    elif isinstance(p, TangentialEffort):
+        d["tangential_effort"] = _write_tangential(p, e.cycle)
+    else:
+        raise ModelError(f"cannot save the engine's pressure model "
+                         f"({type(p).__name__}): not a card, synthetic or "
+                         "tangential-effort model")
+    return d
 
 
-@reader("propeller")
-def _propeller(t: Table, base: Path):
+def _read_propeller(t: Table, base: Path):
     from ..excitation.propeller import PropellerSource
 
     at = t.string("at")
@@ -753,16 +851,26 @@ def _propeller(t: Table, base: Path):
     if (tq is None) == (pw is None):
         raise t.error("give 'rated_torque' or 'rated_power' (with 'rated_speed')",
                       "rated_torque")
-    if tq is None:
-        tq = pw / sp
     phases = t.quantity_list("phases", "angle", None, length=len(fr))
+    kw = dict(exponent=t.number("exponent", 2.0), phases=tuple(phases or ()),
+              name=t.string("name", ""))
+    if tq is None:
+        return _call(t, PropellerSource.from_power, at, blades, tuple(fr), pw, sp, **kw)
     return PropellerSource(at=at, blades=blades, fractions=tuple(fr), rated_torque=tq,
-                           rated_speed=sp, exponent=t.number("exponent", 2.0),
-                           phases=tuple(phases or ()), name=t.string("name", ""))
+                           rated_speed=sp, **kw)
 
 
-@reader("ripple")
-def _ripple(t: Table, base: Path):
+def _write_propeller(src) -> dict:
+    d = {"at": src.at, "blades": int(src.blades), "fractions": list(src.fractions),
+         "rated_torque": _si(src.rated_torque, "torque"),
+         "rated_speed": _si(src.rated_speed, "speed")}
+    _put(d, "exponent", src.exponent, 2.0)
+    _put(d, "phases", tuple(src.phases), (), lambda v: [_si(x, "angle") for x in v])
+    _put(d, "name", src.name, "")
+    return d
+
+
+def _read_ripple(t: Table, base: Path):
     from ..excitation.propeller import RippleSource
 
     at = t.string("at")
@@ -778,8 +886,15 @@ def _ripple(t: Table, base: Path):
                         phases=tuple(phases or ()), name=t.string("name", ""))
 
 
-@reader("vfd")
-def _vfd(t: Table, base: Path):
+def _write_ripple(src) -> dict:
+    d = {"at": src.at, "orders": list(src.orders),
+         "amplitudes": [_si(a, "torque") for a in src.amplitudes]}
+    _put(d, "phases", tuple(src.phases), (), lambda v: [_si(x, "angle") for x in v])
+    _put(d, "name", src.name, "")
+    return d
+
+
+def _read_vfd(t: Table, base: Path):
     from ..excitation.electric import VFDHarmonics
 
     at = t.string("at")
@@ -794,12 +909,20 @@ def _vfd(t: Table, base: Path):
         raise t.error("must be below 1", "slip")
     lf = _hz(t, "line_frequency") if t.has("line_frequency") else None
     return VFDHarmonics(at=at, pole_pairs=pp, amplitudes=tuple(amps), pulse_number=pulse,
-                        slip=slip, line_frequency=lf,
-                        name=t.string("name", ""))
+                        slip=slip, line_frequency=lf, name=t.string("name", ""))
 
 
-@reader("cardan")
-def _cardan(t: Table, base: Path):
+def _write_vfd(src) -> dict:
+    d = {"at": src.at, "pole_pairs": int(src.pole_pairs),
+         "amplitudes": [_si(a, "torque") for a in src.amplitudes]}
+    _put(d, "pulse_number", int(src.pulse_number), 6)
+    _put(d, "slip", src.slip, 0.0)
+    _put(d, "line_frequency", src.line_frequency, None, _hz_text)
+    _put(d, "name", src.name, "")
+    return d
+
+
+def _read_cardan(t: Table, base: Path):
     from ..excitation.cardan import CardanSource
 
     ang = t.quantity("angle", "angle")
@@ -815,8 +938,17 @@ def _cardan(t: Table, base: Path):
                         name=t.string("name", ""))
 
 
-@reader("motor_startup")
-def _motor_startup(t: Table, base: Path):
+def _write_cardan(src) -> dict:
+    d = {"at": src.at, "angle": _si(src.angle, "angle")}
+    _put(d, "torque", src.torque, 0.0, lambda v: _si(v, "torque"))
+    _put(d, "driven_inertia", src.driven_inertia, None, lambda v: _si(v, "inertia"))
+    _put(d, "phase", src.phase, 0.0, lambda v: _si(v, "angle"))
+    _put(d, "max_order", src.max_order, 8.0)
+    _put(d, "name", src.name, "")
+    return d
+
+
+def _read_motor_startup(t: Table, base: Path):
     from ..excitation.electric import MotorStartup
 
     at = t.string("at")
@@ -837,8 +969,16 @@ def _motor_startup(t: Table, base: Path):
                         average=tuple(avg), pulsating=tuple(pul), name=t.string("name", ""))
 
 
-@reader("short_circuit")
-def _short_circuit(t: Table, base: Path):
+def _write_motor_startup(src) -> dict:
+    d = {"at": src.at, "line_frequency": _hz_text(src.line_frequency),
+         "pole_pairs": int(src.pole_pairs), "slip": list(src.slip),
+         "average": [_si(a, "torque") for a in src.average],
+         "pulsating": [_si(a, "torque") for a in src.pulsating]}
+    _put(d, "name", src.name, "")
+    return d
+
+
+def _read_short_circuit(t: Table, base: Path):
     from ..excitation.electric import ShortCircuit
 
     at = t.string("at")
@@ -847,30 +987,38 @@ def _short_circuit(t: Table, base: Path):
     base_t = t.quantity("base_torque", "torque", None, positive=True)
     s_rated = t.quantity("rated_apparent_power", "power", None, positive=True)
     pp = t.number("pole_pairs", None, integer=True, minimum=1)
+    kw = dict(voltage=t.number("voltage", 1.0, positive=True),
+              start=t.quantity("start", "time", 0.0, minimum=0.0), name=t.string("name", ""))
+    xd = t.number("x_subtransient", positive=True)
+    ta = t.quantity("armature_time_constant", "time", positive=True)
     if base_t is None:
         if s_rated is None or pp is None:
             raise t.error("give 'base_torque', or 'rated_apparent_power' and "
                           "'pole_pairs' (base torque = S / synchronous speed)",
                           "base_torque")
-        base_t = s_rated / (2 * math.pi * f / pp)
-    elif s_rated is not None or pp is not None:
+        return _call(t, ShortCircuit.from_rating, at, kind, xd, s_rated, pp, f, ta, **kw)
+    if s_rated is not None or pp is not None:
         raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
                       "not both", "base_torque")
-    return ShortCircuit(at=at, kind=kind,
-                        x_subtransient=t.number("x_subtransient", positive=True),
-                        base_torque=base_t, line_frequency=f,
-                        armature_time_constant=t.quantity("armature_time_constant", "time",
-                                                          positive=True),
-                        voltage=t.number("voltage", 1.0, positive=True),
-                        start=t.quantity("start", "time", 0.0, minimum=0.0),
-                        name=t.string("name", ""))
+    return ShortCircuit(at=at, kind=kind, x_subtransient=xd, base_torque=base_t,
+                        line_frequency=f, armature_time_constant=ta, **kw)
+
+
+def _write_short_circuit(src) -> dict:
+    d = {"at": src.at, "kind": src.kind, "x_subtransient": src.x_subtransient,
+         "base_torque": _si(src.base_torque, "torque"),
+         "line_frequency": _hz_text(src.line_frequency),
+         "armature_time_constant": _si(src.armature_time_constant, "time")}
+    _put(d, "voltage", src.voltage, 1.0)
+    _put(d, "start", src.start, 0.0, lambda v: _si(v, "time"))
+    _put(d, "name", src.name, "")
+    return d
 
 
 _THROW_DEFAULTS = ("suction_pressure", "discharge_pressure", "exponent")
 
 
-@reader("compressor")
-def _compressor(t: Table, base: Path):
+def _read_compressor(t: Table, base: Path):
     from ..excitation.compressor import CompressorSource, Throw
     from ..excitation.pressure import ATMOSPHERE
 
@@ -901,25 +1049,20 @@ def _compressor(t: Table, base: Path):
         for u in unloaded:
             if u not in ("head", "crank"):
                 raise s.error(f"expected 'head' or 'crank', got {short(u)}", "unloaded")
-        try:
-            th = Throw(
-                at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),
-                bore=s.quantity("bore", "length", positive=True),
-                stroke=s.quantity("stroke", "length", positive=True),
-                rod=s.quantity("rod", "length", positive=True),
-                piston_rod=s.quantity("piston_rod", "length", 0.0, minimum=0.0),
-                action=s.string("action", "double", choices=("double", "head", "crank")),
-                clearance_head=s.number("clearance_head", 0.15, positive=True),
-                clearance_crank=s.number("clearance_crank", 0.15, positive=True),
-                unloaded=tuple(unloaded),
-                reciprocating_mass=s.quantity("reciprocating_mass", "mass", 0.0,
-                                              minimum=0.0),
-                head_card=_card(s, base, 2 * math.pi, "head_card"),
-                crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
-        except ModelError as exc:
-            if isinstance(exc, ModelFileError):
-                raise
-            raise s.error(str(exc)) from None
+        th = _call(
+            s, Throw,
+            at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),
+            bore=s.quantity("bore", "length", positive=True),
+            stroke=s.quantity("stroke", "length", positive=True),
+            rod=s.quantity("rod", "length", positive=True),
+            piston_rod=s.quantity("piston_rod", "length", 0.0, minimum=0.0),
+            action=s.string("action", "double", choices=("double", "head", "crank")),
+            clearance_head=s.number("clearance_head", 0.15, positive=True),
+            clearance_crank=s.number("clearance_crank", 0.15, positive=True),
+            unloaded=tuple(unloaded),
+            reciprocating_mass=s.quantity("reciprocating_mass", "mass", 0.0, minimum=0.0),
+            head_card=_card(s, base, 2 * math.pi, "head_card"),
+            crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
         s.finish()
         throws.append(th)
     return CompressorSource(throws=tuple(throws),
@@ -927,3 +1070,43 @@ def _compressor(t: Table, base: Path):
                                                           ATMOSPHERE, minimum=0.0),
                             max_order=t.number("max_order", 24.0, positive=True),
                             name=t.string("name", ""))
+
+
+def _write_throw(th) -> dict:
+    d = {"at": th.at}
+    _put(d, "crank_angle", th.crank_angle, 0.0, lambda v: _si(v, "angle"))
+    d.update({"bore": _si(th.bore, "length"), "stroke": _si(th.stroke, "length"),
+              "rod": _si(th.rod, "length")})
+    _put(d, "piston_rod", th.piston_rod, 0.0, lambda v: _si(v, "length"))
+    _put(d, "action", th.action, "double")
+    d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
+              "discharge_pressure": _si(th.discharge_pressure, "pressure"),
+              "exponent": th.exponent})
+    _put(d, "clearance_head", th.clearance_head, 0.15)
+    _put(d, "clearance_crank", th.clearance_crank, 0.15)
+    _put(d, "unloaded", tuple(th.unloaded), (), list)
+    _put(d, "reciprocating_mass", th.reciprocating_mass, 0.0, lambda v: _si(v, "mass"))
+    if th.head_card is not None:
+        d.update(_write_card(th.head_card, "head_card"))
+    if th.crank_card is not None:
+        d.update(_write_card(th.crank_card, "crank_card"))
+    return d
+
+
+def _write_compressor(src) -> dict:
+    from ..excitation.pressure import ATMOSPHERE
+
+    d: dict = {}
+    _put(d, "name", src.name, "")
+    _put(d, "crankcase_pressure", src.crankcase_pressure, ATMOSPHERE,
+         lambda v: _si(v, "pressure"))
+    _put(d, "max_order", src.max_order, 24.0)
+    d["throw"] = [_write_throw(th) for th in src.throws]
+    return d
+
+
+source_types()  # the built-in classes are registered
+for _name in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
+              "motor_startup", "short_circuit"):
+    register_file_format(_name, globals()[f"_read_{_name}"], globals()[f"_write_{_name}"])
+del _name
