@@ -110,8 +110,8 @@ class CardanSource:
 
     def __post_init__(self):
         if not 0 <= self.angle < np.pi / 2:
-            raise ModelError(f"Cardan joint angle must be in [0, 90) deg, got "
-                             f"{np.degrees(self.angle):g} deg")
+            raise _common.invalid("angle", f"expected an angle in [0, 90) deg, got "
+                                  f"{np.degrees(self.angle):g} deg")
         if self.driven_inertia is not None and self.driven_inertia < 0:
             raise ModelError("driven_inertia must not be negative")
 

@@ -29,7 +29,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from . import _common
 from .base import HarmonicLoad
 from .fourier import HarmonicSeries, analyse, crank_angles
@@ -38,6 +38,9 @@ from .pressure import ATMOSPHERE
 from .registry import register
 
 SAMPLES = 1440
+
+#: The values of a throw's ``action``.
+ACTIONS = ("double", "head", "crank")
 
 
 def ideal_end_pressure(volume_fraction, compressing, suction: float, discharge: float,
@@ -116,20 +119,23 @@ class Throw:
     crank_card: Any = None
 
     def __post_init__(self):
-        if self.action not in ("double", "head", "crank"):
-            raise ModelError(f"action must be 'double', 'head' or 'crank', got "
-                             f"{self.action!r}")
+        if self.action not in ACTIONS:
+            raise _common.invalid("action", f"expected one of 'double', 'head', 'crank', "
+                                  f"got {self.action!r}"
+                                  + did_you_mean(self.action, ACTIONS))
         for u in self.unloaded:
             if u not in ("head", "crank"):
-                raise ModelError(f"unloaded ends are 'head' or 'crank', got {u!r}")
+                raise _common.invalid("unloaded", f"expected 'head' or 'crank', got {u!r}")
         if not 0 <= self.piston_rod < self.bore:
-            raise ModelError("piston_rod must be smaller than the bore")
+            raise _common.invalid("piston_rod", "piston_rod must be smaller than the bore")
         if not self.discharge_pressure > self.suction_pressure > 0:
-            raise ModelError("need discharge_pressure > suction_pressure > 0")
+            raise _common.invalid("discharge_pressure", "need discharge_pressure > "
+                                  "suction_pressure > 0")
         if not 1.0 <= self.exponent < 2.0:
-            raise ModelError("exponent must be between 1 and 2")
-        if self.clearance_head <= 0 or self.clearance_crank <= 0:
-            raise ModelError("clearances must be positive fractions")
+            raise _common.invalid("exponent", "exponent must be between 1 and 2")
+        for k in ("clearance_head", "clearance_crank"):
+            if not getattr(self, k) > 0:
+                raise _common.invalid(k, "clearances must be positive fractions")
         SliderCrank(self.stroke / 2, self.rod)
 
     @cached_property

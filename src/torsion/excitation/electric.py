@@ -47,7 +47,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from . import _common
 from .base import HarmonicLoad
 from .registry import register
@@ -147,13 +147,11 @@ class MotorStartup(_TimeFunction):
         if int(self.pole_pairs) != self.pole_pairs or self.pole_pairs < 1:
             raise ModelError("pole_pairs must be a whole number >= 1")
         n = len(self.slip)
+        if any(not 0 <= s <= 1 for s in self.slip) or len(set(self.slip)) != n:
+            raise _common.invalid("slip", "expected distinct values between 0 and 1")
         if n < 2 or len(self.average) != n or len(self.pulsating) != n:
-            raise ModelError("slip, average and pulsating need the same number (>= 2) "
-                             "of values")
-        if any(not 0 <= s <= 1 for s in self.slip):
-            raise ModelError("slip values must be between 0 and 1")
-        if len(set(self.slip)) != n:
-            raise ModelError("slip values must be distinct")
+            raise _common.invalid("average", f"'slip', 'average' and 'pulsating' need the "
+                                  f"same number of values ({n}, at least 2)")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""
@@ -328,11 +326,13 @@ class VFDHarmonics:
         if int(self.pole_pairs) != self.pole_pairs or self.pole_pairs < 1:
             raise ModelError("pole_pairs must be a whole number >= 1")
         if self.pulse_number not in (6, 12, 18, 24):
-            raise ModelError(f"pulse_number must be 6, 12, 18 or 24, got {self.pulse_number}")
+            raise _common.invalid("pulse_number", f"expected 6, 12, 18 or 24, got "
+                                  f"{self.pulse_number}")
         if not self.amplitudes or any(a < 0 for a in self.amplitudes):
-            raise ModelError("amplitudes must be a non-empty list of values >= 0")
+            raise _common.invalid("amplitudes", "amplitudes must be a non-empty list of "
+                                  "values >= 0")
         if not 0 <= self.slip < 1:
-            raise ModelError("slip must be in [0, 1)")
+            raise _common.invalid("slip", f"must be in [0, 1), got {self.slip:g}")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""
@@ -469,9 +469,10 @@ class ShortCircuit(_TimeFunction):
                    **kw)
 
     def __post_init__(self):
-        if self.kind not in ("three-phase", "line-to-line"):
-            raise ModelError(f"kind must be 'three-phase' or 'line-to-line', got "
-                             f"{self.kind!r}")
+        kinds = ("three-phase", "line-to-line")
+        if self.kind not in kinds:
+            raise _common.invalid("kind", f"expected one of 'three-phase', 'line-to-line', "
+                                  f"got {self.kind!r}" + did_you_mean(self.kind, kinds))
         for k in ("x_subtransient", "base_torque", "line_frequency",
                   "armature_time_constant", "voltage"):
             if not getattr(self, k) > 0:

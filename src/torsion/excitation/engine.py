@@ -109,6 +109,25 @@ def firing_angles(firing_order, cycle: int, crank_angles_rad=None, bank=None,
     return tuple(float(x) for x in out)
 
 
+def cycle_length(cycle: int) -> float:
+    """The length of an engine's working cycle, rad of the crankshaft.
+
+    Parameters
+    ----------
+    cycle : int
+        2 (two-stroke) or 4 (four-stroke).
+
+    Returns
+    -------
+    float
+        ``2 pi`` or ``4 pi``.
+    """
+    if cycle not in (2, 4):
+        raise _common.invalid("cycle", f"expected 2 (two-stroke) or 4 (four-stroke), got "
+                              f"{cycle}")
+    return 2 * np.pi * (cycle // 2)
+
+
 @dataclass(frozen=True)
 class TangentialEffort:
     """Gas torque given as a table of tangential-pressure harmonics per order.
@@ -409,25 +428,29 @@ class EngineSource:
     def __post_init__(self):
         n = len(self.at)
         if n < 1:
-            raise ModelError("an engine needs at least one cylinder ('at')")
-        if self.cycle not in (2, 4):
-            raise ModelError(f"cycle must be 2 or 4 (strokes), got {self.cycle}")
+            raise _common.invalid("at", "an engine needs at least one cylinder ('at')")
+        cycle_length(self.cycle)
         if len(self.firing) != n:
-            raise ModelError(f"{len(self.firing)} firing angles for {n} cylinders")
-        if self.pressure_scale and len(self.pressure_scale) != n:
-            raise ModelError(f"pressure_scale has {len(self.pressure_scale)} values for "
-                             f"{n} cylinders")
-        if any(s < 0 for s in self.pressure_scale):
-            raise ModelError("pressure_scale values must not be negative")
+            raise _common.invalid("firing_angles", f"{len(self.firing)} firing angles for "
+                                  f"{n} cylinders")
+        if self.pressure_scale and (len(self.pressure_scale) != n
+                                    or any(s < 0 for s in self.pressure_scale)):
+            raise _common.invalid("pressure_scale", f"expected {n} factors >= 0 (one per "
+                                  "cylinder)")
         if self.timing_offset:
             if len(self.timing_offset) != n:
-                raise ModelError(f"timing_offset has {len(self.timing_offset)} values for "
-                                 f"{n} cylinders")
+                raise _common.invalid("timing_offset", f"timing_offset has "
+                                      f"{len(self.timing_offset)} values for {n} cylinders")
             if not isinstance(self.pressure, SyntheticPressure):
-                raise ModelError("timing_offset needs the synthetic pressure model")
+                raise _common.invalid("timing_offset", "needs the synthetic pressure model "
+                                      "([excitation.synthetic]); a card cannot be re-timed")
         for c in self.misfire:
             if not 1 <= c <= n:
-                raise ModelError(f"misfire names cylinder {c}; cylinders are 1..{n}")
+                raise _common.invalid("misfire", f"cylinder {c} does not exist (cylinders "
+                                      f"1..{n})")
+        if self.misfire and isinstance(self.pressure, TangentialEffort):
+            raise _common.invalid("misfire", "needs a pressure card or a synthetic model (a "
+                                  "tangential-effort table has no motored cycle)")
         for k in ("bore", "stroke"):
             if not getattr(self, k) > 0:
                 raise ModelError(f"{k} must be positive")
@@ -442,7 +465,7 @@ class EngineSource:
 
         from .pressure import PressureCard
 
-        period = 2 * np.pi * self.revolutions
+        period = cycle_length(self.cycle)
         p = self.pressure
         if isinstance(p, SyntheticPressure) and (p.crank, p.bore, p.period) != (
                 self.crank, self.bore, period):

@@ -65,8 +65,8 @@ class HarmonicSource:
             raise ModelError(f"harmonic source at {self.at!r}: amplitude must be >= 0, "
                              f"got {self.amplitude}")
         if self.speed_exponent and not (self.reference_speed and self.reference_speed > 0):
-            raise ModelError(f"harmonic source at {self.at!r}: speed_exponent needs a "
-                             "positive reference_speed")
+            raise _common.invalid("speed_exponent", "needs 'reference_speed' (the speed at "
+                                  "which 'amplitude' holds)")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""

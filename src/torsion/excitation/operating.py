@@ -47,18 +47,22 @@ class Operating:
     orders: tuple[float, ...] | None = None
 
     def __post_init__(self):
+        from ._common import invalid
+
         lo, hi = (float(x) for x in self.sweep)
         if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or hi <= lo:
-            raise ModelError(f"operating sweep must be 0 <= lo < hi, got {self.sweep}")
+            raise invalid("sweep", f"expected [low, high] with 0 <= low < high, got "
+                          f"{_rpm(self.sweep)}")
         object.__setattr__(self, "sweep", (lo, hi))
         if self.range is not None:
             a, b = (float(x) for x in self.range)
             if not (np.isfinite(a) and np.isfinite(b)) or a <= 0 or b < a:
-                raise ModelError(f"operating range must be 0 < lo <= hi, got {self.range}")
+                raise invalid("range", f"expected [low, high] with 0 < low <= high, got "
+                              f"{_rpm(self.range)}")
             object.__setattr__(self, "range", (a, b))
         if not np.isfinite(self.margin) or self.margin < 0:
-            raise ModelError(f"operating margin must be a percentage >= 0, got "
-                             f"{self.margin}")
+            raise invalid("margin", f"operating margin must be a percentage >= 0, got "
+                          f"{self.margin}")
         object.__setattr__(self, "margin", float(self.margin))
         if int(self.points) != self.points or self.points < 2:
             raise ModelError(f"operating points must be a whole number >= 2, got "
@@ -97,3 +101,8 @@ class Operating:
         from dataclasses import replace
 
         return replace(self, **changes)
+
+
+def _rpm(pair) -> str:
+    """A pair of speeds (rad/s) as text in rpm, for messages."""
+    return " to ".join(f"{float(x) * 30 / np.pi:g}" for x in pair) + " rpm"

@@ -14,12 +14,13 @@ keys are documented in ``docs/model-format-excitation.md``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from pathlib import Path
 
 from ..errors import ModelError, ModelFileError, did_you_mean
-from ..excitation.operating import DEFAULT_MARGIN, DEFAULT_POINTS, Operating
+from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
 from ..units import short, si_text
 from .tables import Table
@@ -83,9 +84,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
               keys=OPERATING_KEYS)
     sweep = t.quantity_list("sweep", "speed", length=2)
     rng = t.quantity_list("range", "speed", None, length=2)
-    margin = t.number("margin", DEFAULT_MARGIN, minimum=0.0)
-    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2,
-                      maximum=MAX_POINTS)
+    kw = _opt(t, margin=lambda t, k: t.number(k, minimum=0.0),
+              points=lambda t, k: t.number(k, integer=True, minimum=2, maximum=MAX_POINTS))
     orders = t.raw("orders", None)
     if orders is not None:
         if not isinstance(orders, list) or not orders or any(
@@ -98,17 +98,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
                           "orders")
         orders = tuple(float(o) for o in orders)
     t.finish()
-    if not 0 <= sweep[0] < sweep[1]:
-        raise t.error(f"expected [low, high] with 0 <= low < high, got {short(raw['sweep'])}",
-                      "sweep")
-    if rng is not None and not 0 < rng[0] <= rng[1]:
-        raise t.error(f"expected [low, high] with 0 < low <= high, got {short(raw['range'])}",
-                      "range")
-    try:
-        return Operating(tuple(sweep), None if rng is None else tuple(rng), margin, points,
-                         orders)
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
+    return _call(t, Operating, sweep=tuple(sweep), range=None if rng is None else tuple(rng),
+                 orders=orders, **kw)
 
 
 # --------------------------------------------------------------------- excitation
@@ -326,10 +317,8 @@ def write_operating(op: Operating) -> dict:
     if op.range is not None:
         d["range"] = [_si(op.range[0], "speed"), _si(op.range[1], "speed")]
     d["margin"] = op.margin
-    if op.points != DEFAULT_POINTS:
-        d["points"] = op.points
-    if op.orders is not None:
-        d["orders"] = list(op.orders)
+    _put(d, op, "points")
+    _put(d, op, "orders", list)
     return d
 
 
@@ -376,11 +365,56 @@ def _hz_text(f: float) -> str:
     return f"{float(f)!r} Hz"
 
 
-def _put(d: dict, key: str, value, default, text=None) -> None:
-    """Set ``d[key]`` unless ``value`` is the reader's default."""
-    if value is None or value == default:
+def _put(d: dict, obj, key: str, text=None, value=None) -> None:
+    """Set ``d[key]`` to the field ``key`` of ``obj`` unless it is the field's default.
+
+    The default is the dataclass's (an absent key reads back as it): defaults are
+    written once, in the class.
+    """
+    v = getattr(obj, key) if value is None else value
+    default = {f.name: f.default for f in dataclasses.fields(obj)}.get(key)
+    if v is None or (default is not dataclasses.MISSING and v == default):
         return
-    d[key] = text(value) if text is not None else value
+    d[key] = text(v) if text is not None else v
+
+
+def _opt(t: Table, **read) -> dict:
+    """Keyword arguments for the optional keys present in ``t``.
+
+    ``read`` maps a key to ``fn(t, key)`` that reads it.  An absent key is not passed,
+    so it keeps the class's default: defaults are written once, in the dataclass.
+    """
+    return {k: fn(t, k) for k, fn in read.items() if t.has(k)}
+
+
+def _angle(t: Table, key: str) -> float:
+    return t.quantity(key, "angle")
+
+
+def _name(t: Table, key: str) -> str:
+    return t.string(key)
+
+
+def _plain(t: Table, key: str) -> float:
+    return t.number(key)
+
+
+def _positive(t: Table, key: str) -> float:
+    return t.number(key, positive=True)
+
+
+def _of(kind: str, **limits):
+    """A reader of one quantity of ``kind`` (with ``minimum``/``positive``)."""
+    return lambda t, key: t.quantity(key, kind, **limits)
+
+
+def _text(kind: str):
+    """A writer of one SI quantity (or of a list of them) of ``kind``."""
+    def write(v):
+        if isinstance(v, tuple | list):
+            return [_si(x, kind) for x in v]
+        return _si(v, kind)
+    return write
 
 
 # ------------------------------------------------------------------------ readers
@@ -409,27 +443,18 @@ def _hz(t: Table, key: str) -> float:
 def _read_harmonic(t: Table, base: Path):
     from ..excitation.harmonic import HarmonicSource
 
-    at = t.string("at")
-    order = t.number("order", positive=True)
-    amp = t.quantity("amplitude", "torque", minimum=0.0)
-    phase = _rad(t, "phase")
-    name = t.string("name", "")
-    exp = t.number("speed_exponent", 0.0)
-    ref = t.quantity("reference_speed", "speed", None, positive=True)
-    if exp and ref is None:
-        raise t.error("needs 'reference_speed' (the speed at which 'amplitude' holds)",
-                      "speed_exponent")
-    return HarmonicSource(at=at, order=order, amplitude=amp, phase=phase, name=name,
-                          speed_exponent=exp, reference_speed=ref)
+    kw = _opt(t, phase=_angle, name=_name, speed_exponent=_plain,
+              reference_speed=lambda t, k: t.quantity(k, "speed", positive=True))
+    return HarmonicSource(at=t.string("at"), order=t.number("order", positive=True),
+                          amplitude=t.quantity("amplitude", "torque", minimum=0.0), **kw)
 
 
 def _write_harmonic(src) -> dict:
-    d = {"at": src.at, "order": src.order, "amplitude": _si(src.amplitude, "torque"),
-         "phase": _si(src.phase, "angle")}
-    _put(d, "name", src.name, "")
-    if src.speed_exponent:
-        d["speed_exponent"] = src.speed_exponent
-        d["reference_speed"] = _si(src.reference_speed, "speed")
+    d = {"at": src.at, "order": src.order, "amplitude": _si(src.amplitude, "torque")}
+    _put(d, src, "phase", _text("angle"))
+    _put(d, src, "name")
+    _put(d, src, "speed_exponent")
+    _put(d, src, "reference_speed", _text("speed"))
     return d
 
 
@@ -611,13 +636,12 @@ def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
 
 
 def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
-    from ..excitation.pressure import ATMOSPHERE, SyntheticPressure
+    from ..excitation.pressure import SyntheticPressure
 
     imep = s.quantity("imep", "pressure", None, positive=True)
     power = s.quantity("rated_power", "power", None, positive=True)
     speed = s.quantity("rated_speed", "speed", None, positive=True)
-    eta = s.number("mechanical_efficiency", None, positive=True)
-    rating = power is not None or speed is not None or eta is not None
+    rating = power is not None or speed is not None or s.has("mechanical_efficiency")
     if rating:
         if power is None or speed is None:
             raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
@@ -626,26 +650,20 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
         if imep is not None:
             raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
                           "not both", "imep")
-    kw = dict(
-        peak_pressure=s.quantity("peak_pressure", "pressure", None, positive=True),
-        inlet_pressure=s.quantity("inlet_pressure", "pressure", ATMOSPHERE, positive=True),
-        exhaust_pressure=s.quantity("exhaust_pressure", "pressure", None, positive=True),
-        compression_exponent=s.number("compression_exponent", 1.35),
-        expansion_exponent=s.number("expansion_exponent", 1.30),
-        combustion_start=s.quantity("combustion_start", "angle", math.radians(-10.0)),
-        combustion_duration=s.quantity("combustion_duration", "angle", math.radians(60.0)),
-        wiebe_a=s.number("wiebe_a", 6.908, positive=True),
-        wiebe_m=s.number("wiebe_m", 2.0, minimum=0.0),
-    )
+    p = _of("pressure", positive=True)
+    kw = _opt(s, peak_pressure=p, inlet_pressure=p, exhaust_pressure=p,
+              compression_exponent=_plain, expansion_exponent=_plain,
+              combustion_start=_angle, combustion_duration=_angle, wiebe_a=_positive,
+              wiebe_m=lambda t, k: t.number(k, minimum=0.0))
+    eta = _opt(s, mechanical_efficiency=_positive)
     cr = s.number("compression_ratio", positive=True)
     s.finish()
-    if (kw["peak_pressure"] is None) == (imep is None and not rating):
+    if ("peak_pressure" in kw) == (imep is not None or rating):
         raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
                       "('rated_power' with 'rated_speed')")
     if rating:
         p = _call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
-                  rated_power=power, rated_speed=speed, cylinders=cylinders,
-                  mechanical_efficiency=0.9 if eta is None else eta, **kw)
+                  rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
     else:
         p = _call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
     _call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
@@ -653,23 +671,17 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
 
 
 def _write_synthetic(p) -> dict:
-    from ..excitation.pressure import ATMOSPHERE
-
     d: dict = {"compression_ratio": p.compression_ratio}
-    if p.peak_pressure is not None:
-        d["peak_pressure"] = _si(p.peak_pressure, "pressure")
-    else:
-        d["imep"] = _si(p.imep, "pressure")
-    _put(d, "inlet_pressure", p.inlet_pressure, ATMOSPHERE, lambda v: _si(v, "pressure"))
-    _put(d, "exhaust_pressure", p.exhaust_pressure, None, lambda v: _si(v, "pressure"))
-    _put(d, "compression_exponent", p.compression_exponent, 1.35)
-    _put(d, "expansion_exponent", p.expansion_exponent, 1.30)
-    _put(d, "combustion_start", p.combustion_start, math.radians(-10.0),
-         lambda v: _si(v, "angle"))
-    _put(d, "combustion_duration", p.combustion_duration, math.radians(60.0),
-         lambda v: _si(v, "angle"))
-    _put(d, "wiebe_a", p.wiebe_a, 6.908)
-    _put(d, "wiebe_m", p.wiebe_m, 2.0)
+    _put(d, p, "peak_pressure", _text("pressure"))
+    _put(d, p, "imep", _text("pressure"))
+    for key in ("inlet_pressure", "exhaust_pressure"):
+        _put(d, p, key, _text("pressure"))
+    _put(d, p, "compression_exponent")
+    _put(d, p, "expansion_exponent")
+    _put(d, p, "combustion_start", _text("angle"))
+    _put(d, p, "combustion_duration", _text("angle"))
+    _put(d, p, "wiebe_a")
+    _put(d, p, "wiebe_m")
     return d
 
 
@@ -722,22 +734,24 @@ def _write_card(card, prefix: str = "card") -> dict:
 
 
 def _read_engine(t: Table, base: Path):
-    from ..excitation.engine import EngineSource, TangentialEffort
+    from ..excitation.engine import EngineSource, cycle_length
     from ..excitation.kinematics import SliderCrank
-    from ..excitation.pressure import ATMOSPHERE
 
-    name = t.string("name", "")
-    at = _strings(t, "at")
+    at = tuple(_strings(t, "at"))
     n = len(at)
     cycle = t.number("cycle", integer=True)
-    if cycle not in (2, 4):
-        raise t.error(f"expected 2 (two-stroke) or 4 (four-stroke), got {cycle}", "cycle")
+    period = _call(t, cycle_length, cycle)
     bore = t.quantity("bore", "length", positive=True)
     stroke = t.quantity("stroke", "length", positive=True)
     rod = t.quantity("rod", "length", positive=True)
-    offset = t.quantity("pin_offset", "length", 0.0)
-    mass = t.quantity("reciprocating_mass", "mass", 0.0, minimum=0.0)
-    crank = _call(t, SliderCrank, stroke / 2, rod, offset)
+    kw = _opt(t, name=_name, pin_offset=_of("length"),
+              reciprocating_mass=_of("mass", minimum=0.0),
+              crankcase_pressure=_of("pressure", minimum=0.0),
+              compression_ratio=_positive, max_order=_positive,
+              pressure_scale=lambda t, k: tuple(_numbers(t, k)),
+              misfire=lambda t, k: tuple(_numbers(t, k, integer=True)),
+              timing_offset=lambda t, k: tuple(t.quantity_list(k, "angle", length=n)))
+    crank = _call(t, SliderCrank, stroke / 2, rod, kw.get("pin_offset", 0.0))
     fo = _numbers(t, "firing_order", None, integer=True)
     fa = t.quantity_list("firing_angles", "angle", None, length=n)
     ca = t.quantity_list("crank_angles", "angle", None, length=n)
@@ -752,7 +766,6 @@ def _read_engine(t: Table, base: Path):
     if (bank is None) != (bank_angle is None):
         raise t.error("a V engine needs both 'bank' and 'bank_angle'",
                       "bank" if bank is None else "bank_angle")
-    period = 2 * math.pi * (cycle // 2)
     card = _card(t, base, period)
     syn = _sub(t, "synthetic")
     te = _sub(t, "tangential_effort")
@@ -769,60 +782,32 @@ def _read_engine(t: Table, base: Path):
         pressure = _synthetic(syn, crank, bore, period, n)
     else:
         pressure = _tangential(te, cycle)
-    scale = _numbers(t, "pressure_scale", None)
-    if scale is not None and (len(scale) != n or any(s < 0 for s in scale)):
-        raise t.error(f"expected {n} factors >= 0 (one per cylinder)", "pressure_scale")
-    misfire = _numbers(t, "misfire", None, integer=True) or []
-    for c in misfire:
-        if not 1 <= c <= n:
-            raise t.error(f"cylinder {c} does not exist (cylinders 1..{n})", "misfire")
-    if misfire and isinstance(pressure, TangentialEffort):
-        raise t.error("needs a pressure card or a synthetic model (a tangential-effort "
-                      "table has no motored cycle)", "misfire")
-    cr = t.number("compression_ratio", None, positive=True)
-    offset_t = t.quantity_list("timing_offset", "angle", None, length=n)
-    if offset_t is not None and syn is None:
-        raise t.error("needs the synthetic pressure model ([excitation.synthetic]); a "
-                      "card cannot be re-timed", "timing_offset")
-    kw = dict(
-        pressure=pressure, reciprocating_mass=mass, pin_offset=offset,
-        crankcase_pressure=t.quantity("crankcase_pressure", "pressure", ATMOSPHERE,
-                                      minimum=0.0),
-        pressure_scale=tuple(scale or ()), misfire=tuple(misfire),
-        timing_offset=tuple(offset_t or ()),
-        compression_ratio=cr,
-        max_order=t.number("max_order", 24.0, positive=True), name=name)
     if fo is not None:
-        kw.pop("pressure")
-        return _call(t, EngineSource.from_firing_order, tuple(at), cycle, bore, stroke,
-                     rod, fo, pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle,
-                     **kw)
-    return EngineSource(at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod,
-                        firing=tuple(fa), **kw)
+        return _call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
+                     pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
+    return _call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                 firing=tuple(fa), pressure=pressure, **kw)
 
 
 def _write_engine(e) -> dict:
     from ..excitation.engine import TangentialEffort
-    from ..excitation.pressure import ATMOSPHERE, PressureCard, SyntheticPressure
+    from ..excitation.pressure import PressureCard, SyntheticPressure
 
     d: dict = {}
-    _put(d, "name", e.name, "")
+    _put(d, e, "name")
     d.update({"at": list(e.at), "cycle": int(e.cycle), "bore": _si(e.bore, "length"),
               "stroke": _si(e.stroke, "length"), "rod": _si(e.rod, "length"),
-              "firing_angles": [_si(x, "angle") for x in e.firing]})
-    _put(d, "pin_offset", e.pin_offset, 0.0, lambda v: _si(v, "length"))
-    _put(d, "reciprocating_mass", e.reciprocating_mass, 0.0, lambda v: _si(v, "mass"))
-    _put(d, "crankcase_pressure", e.crankcase_pressure, ATMOSPHERE,
-         lambda v: _si(v, "pressure"))
-    _put(d, "pressure_scale", tuple(e.pressure_scale), (), list)
-    _put(d, "misfire", tuple(e.misfire), (), lambda v: [int(c) for c in v])
-    _put(d, "timing_offset", tuple(e.timing_offset), (),
-         lambda v: [_si(x, "angle") for x in v])
-    _put(d, "max_order", e.max_order, 24.0)
+              "firing_angles": _text("angle")(e.firing)})
+    _put(d, e, "pin_offset", _text("length"))
+    _put(d, e, "reciprocating_mass", _text("mass"))
+    _put(d, e, "crankcase_pressure", _text("pressure"))
+    _put(d, e, "pressure_scale", list)
+    _put(d, e, "misfire", lambda v: [int(c) for c in v])
+    _put(d, e, "timing_offset", _text("angle"))
+    _put(d, e, "max_order")
     p = e.pressure
-    if e.compression_ratio is not None and e.compression_ratio != getattr(
-            p, "compression_ratio", None):
-        d["compression_ratio"] = e.compression_ratio
+    if e.compression_ratio != getattr(p, "compression_ratio", None):
+        _put(d, e, "compression_ratio")
     if isinstance(p, PressureCard):
         d.update(_write_card(p))
     elif isinstance(p, SyntheticPressure):
@@ -851,11 +836,10 @@ def _read_propeller(t: Table, base: Path):
     if (tq is None) == (pw is None):
         raise t.error("give 'rated_torque' or 'rated_power' (with 'rated_speed')",
                       "rated_torque")
-    phases = t.quantity_list("phases", "angle", None, length=len(fr))
-    kw = dict(exponent=t.number("exponent", 2.0), phases=tuple(phases or ()),
-              name=t.string("name", ""))
+    kw = _opt(t, exponent=_plain, name=_name, phases=lambda t, k: tuple(
+        t.quantity_list(k, "angle", length=len(fr))))
     if tq is None:
-        return _call(t, PropellerSource.from_power, at, blades, tuple(fr), pw, sp, **kw)
+        return PropellerSource.from_power(at, blades, tuple(fr), pw, sp, **kw)
     return PropellerSource(at=at, blades=blades, fractions=tuple(fr), rated_torque=tq,
                            rated_speed=sp, **kw)
 
@@ -864,9 +848,9 @@ def _write_propeller(src) -> dict:
     d = {"at": src.at, "blades": int(src.blades), "fractions": list(src.fractions),
          "rated_torque": _si(src.rated_torque, "torque"),
          "rated_speed": _si(src.rated_speed, "speed")}
-    _put(d, "exponent", src.exponent, 2.0)
-    _put(d, "phases", tuple(src.phases), (), lambda v: [_si(x, "angle") for x in v])
-    _put(d, "name", src.name, "")
+    _put(d, src, "exponent")
+    _put(d, src, "phases", _text("angle"))
+    _put(d, src, "name")
     return d
 
 
@@ -881,16 +865,16 @@ def _read_ripple(t: Table, base: Path):
     amps = _amplitudes(t, "amplitudes", rated)
     if len(amps) != len(orders):
         raise t.error(f"expected {len(orders)} values (one per order)", "amplitudes")
-    phases = t.quantity_list("phases", "angle", None, length=len(orders))
-    return RippleSource(at=at, orders=tuple(orders), amplitudes=tuple(amps),
-                        phases=tuple(phases or ()), name=t.string("name", ""))
+    kw = _opt(t, name=_name, phases=lambda t, k: tuple(
+        t.quantity_list(k, "angle", length=len(orders))))
+    return RippleSource(at=at, orders=tuple(orders), amplitudes=tuple(amps), **kw)
 
 
 def _write_ripple(src) -> dict:
     d = {"at": src.at, "orders": list(src.orders),
-         "amplitudes": [_si(a, "torque") for a in src.amplitudes]}
-    _put(d, "phases", tuple(src.phases), (), lambda v: [_si(x, "angle") for x in v])
-    _put(d, "name", src.name, "")
+         "amplitudes": _text("torque")(src.amplitudes)}
+    _put(d, src, "phases", _text("angle"))
+    _put(d, src, "name")
     return d
 
 
@@ -901,50 +885,36 @@ def _read_vfd(t: Table, base: Path):
     pp = t.number("pole_pairs", integer=True, minimum=1)
     rated = t.quantity("rated_torque", "torque", None, positive=True)
     amps = _amplitudes(t, "amplitudes", rated)
-    pulse = t.number("pulse_number", 6, integer=True)
-    if pulse not in (6, 12, 18, 24):
-        raise t.error(f"expected 6, 12, 18 or 24, got {pulse}", "pulse_number")
-    slip = t.number("slip", 0.0, minimum=0.0)
-    if slip >= 1:
-        raise t.error("must be below 1", "slip")
-    lf = _hz(t, "line_frequency") if t.has("line_frequency") else None
-    return VFDHarmonics(at=at, pole_pairs=pp, amplitudes=tuple(amps), pulse_number=pulse,
-                        slip=slip, line_frequency=lf, name=t.string("name", ""))
+    kw = _opt(t, pulse_number=lambda t, k: t.number(k, integer=True),
+              slip=lambda t, k: t.number(k, minimum=0.0), line_frequency=_hz, name=_name)
+    return VFDHarmonics(at=at, pole_pairs=pp, amplitudes=tuple(amps), **kw)
 
 
 def _write_vfd(src) -> dict:
     d = {"at": src.at, "pole_pairs": int(src.pole_pairs),
-         "amplitudes": [_si(a, "torque") for a in src.amplitudes]}
-    _put(d, "pulse_number", int(src.pulse_number), 6)
-    _put(d, "slip", src.slip, 0.0)
-    _put(d, "line_frequency", src.line_frequency, None, _hz_text)
-    _put(d, "name", src.name, "")
+         "amplitudes": _text("torque")(src.amplitudes)}
+    _put(d, src, "pulse_number", int)
+    _put(d, src, "slip")
+    _put(d, src, "line_frequency", _hz_text)
+    _put(d, src, "name")
     return d
 
 
 def _read_cardan(t: Table, base: Path):
     from ..excitation.cardan import CardanSource
 
-    ang = t.quantity("angle", "angle")
-    if not 0 <= ang < math.pi / 2:
-        raise t.error(f"expected an angle in [0, 90) deg, got {math.degrees(ang):g} deg",
-                      "angle")
-    return CardanSource(at=t.string("at"), angle=ang,
-                        torque=t.quantity("torque", "torque", 0.0),
-                        driven_inertia=t.quantity("driven_inertia", "inertia", None,
-                                                  minimum=0.0),
-                        phase=t.quantity("phase", "angle", 0.0),
-                        max_order=t.number("max_order", 8.0, positive=True),
-                        name=t.string("name", ""))
+    kw = _opt(t, torque=_of("torque"), driven_inertia=_of("inertia", minimum=0.0),
+              phase=_angle, max_order=_positive, name=_name)
+    return CardanSource(at=t.string("at"), angle=t.quantity("angle", "angle"), **kw)
 
 
 def _write_cardan(src) -> dict:
     d = {"at": src.at, "angle": _si(src.angle, "angle")}
-    _put(d, "torque", src.torque, 0.0, lambda v: _si(v, "torque"))
-    _put(d, "driven_inertia", src.driven_inertia, None, lambda v: _si(v, "inertia"))
-    _put(d, "phase", src.phase, 0.0, lambda v: _si(v, "angle"))
-    _put(d, "max_order", src.max_order, 8.0)
-    _put(d, "name", src.name, "")
+    _put(d, src, "torque", _text("torque"))
+    _put(d, src, "driven_inertia", _text("inertia"))
+    _put(d, src, "phase", _text("angle"))
+    _put(d, src, "max_order")
+    _put(d, src, "name")
     return d
 
 
@@ -957,24 +927,19 @@ def _read_motor_startup(t: Table, base: Path):
     slip = _numbers(t, "slip")
     if slip is None:
         raise t.error("is missing (slip points, 1 = standstill)", "slip")
-    if any(not 0 <= s <= 1 for s in slip) or len(set(slip)) != len(slip):
-        raise t.error("expected distinct values between 0 and 1", "slip")
     rated = t.quantity("rated_torque", "torque", None, positive=True)
     avg = _amplitudes(t, "average", rated)
     pul = _amplitudes(t, "pulsating", rated)
-    if not len(avg) == len(pul) == len(slip):
-        raise t.error(f"'slip', 'average' and 'pulsating' need the same number of "
-                      f"values ({len(slip)})", "average")
     return MotorStartup(at=at, line_frequency=f, pole_pairs=pp, slip=tuple(slip),
-                        average=tuple(avg), pulsating=tuple(pul), name=t.string("name", ""))
+                        average=tuple(avg), pulsating=tuple(pul), **_opt(t, name=_name))
 
 
 def _write_motor_startup(src) -> dict:
     d = {"at": src.at, "line_frequency": _hz_text(src.line_frequency),
          "pole_pairs": int(src.pole_pairs), "slip": list(src.slip),
-         "average": [_si(a, "torque") for a in src.average],
-         "pulsating": [_si(a, "torque") for a in src.pulsating]}
-    _put(d, "name", src.name, "")
+         "average": _text("torque")(src.average),
+         "pulsating": _text("torque")(src.pulsating)}
+    _put(d, src, "name")
     return d
 
 
@@ -982,13 +947,12 @@ def _read_short_circuit(t: Table, base: Path):
     from ..excitation.electric import ShortCircuit
 
     at = t.string("at")
-    kind = t.string("kind", choices=("three-phase", "line-to-line"))
+    kind = t.string("kind")
     f = _hz(t, "line_frequency")
     base_t = t.quantity("base_torque", "torque", None, positive=True)
     s_rated = t.quantity("rated_apparent_power", "power", None, positive=True)
     pp = t.number("pole_pairs", None, integer=True, minimum=1)
-    kw = dict(voltage=t.number("voltage", 1.0, positive=True),
-              start=t.quantity("start", "time", 0.0, minimum=0.0), name=t.string("name", ""))
+    kw = _opt(t, voltage=_positive, start=_of("time", minimum=0.0), name=_name)
     xd = t.number("x_subtransient", positive=True)
     ta = t.quantity("armature_time_constant", "time", positive=True)
     if base_t is None:
@@ -996,7 +960,7 @@ def _read_short_circuit(t: Table, base: Path):
             raise t.error("give 'base_torque', or 'rated_apparent_power' and "
                           "'pole_pairs' (base torque = S / synchronous speed)",
                           "base_torque")
-        return _call(t, ShortCircuit.from_rating, at, kind, xd, s_rated, pp, f, ta, **kw)
+        return ShortCircuit.from_rating(at, kind, xd, s_rated, pp, f, ta, **kw)
     if s_rated is not None or pp is not None:
         raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
                       "not both", "base_torque")
@@ -1009,25 +973,21 @@ def _write_short_circuit(src) -> dict:
          "base_torque": _si(src.base_torque, "torque"),
          "line_frequency": _hz_text(src.line_frequency),
          "armature_time_constant": _si(src.armature_time_constant, "time")}
-    _put(d, "voltage", src.voltage, 1.0)
-    _put(d, "start", src.start, 0.0, lambda v: _si(v, "time"))
-    _put(d, "name", src.name, "")
+    _put(d, src, "voltage")
+    _put(d, src, "start", _text("time"))
+    _put(d, src, "name")
     return d
 
 
-_THROW_DEFAULTS = ("suction_pressure", "discharge_pressure", "exponent")
+#: The keys of a throw that the ``[[excitation]]`` table may give for every throw.
+_THROW_SHARED = ("suction_pressure", "discharge_pressure", "exponent")
 
 
 def _read_compressor(t: Table, base: Path):
     from ..excitation.compressor import CompressorSource, Throw
-    from ..excitation.pressure import ATMOSPHERE
 
-    defaults = {
-        "suction_pressure": t.quantity("suction_pressure", "pressure", None, positive=True),
-        "discharge_pressure": t.quantity("discharge_pressure", "pressure", None,
-                                         positive=True),
-        "exponent": t.number("exponent", None),
-    }
+    p = _of("pressure", positive=True)
+    shared = _opt(t, suction_pressure=p, discharge_pressure=p, exponent=_plain)
     raw = t.raw("throw")
     if isinstance(raw, dict):
         raise t.error("write each throw as [[excitation.throw]] (an array of tables)",
@@ -1037,55 +997,44 @@ def _read_compressor(t: Table, base: Path):
     throws = []
     for k, item in enumerate(raw):
         s = Table(item, "excitation.throw", k, t.file, t.line)
-        kw = {}
-        for key in _THROW_DEFAULTS:
-            v = (s.quantity(key, "pressure", None, positive=True) if key != "exponent"
-                 else s.number(key, None))
-            v = defaults[key] if v is None else v
-            if v is None:
+        kw = {**shared, **_opt(s, suction_pressure=p, discharge_pressure=p,
+                               exponent=_plain)}
+        for key in _THROW_SHARED:
+            if key not in kw:
                 raise s.error("is missing (here or in the [[excitation]] table)", key)
-            kw[key] = v
-        unloaded = _strings(s, "unloaded", None) or []
-        for u in unloaded:
-            if u not in ("head", "crank"):
-                raise s.error(f"expected 'head' or 'crank', got {short(u)}", "unloaded")
-        th = _call(
-            s, Throw,
-            at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),
-            bore=s.quantity("bore", "length", positive=True),
-            stroke=s.quantity("stroke", "length", positive=True),
-            rod=s.quantity("rod", "length", positive=True),
-            piston_rod=s.quantity("piston_rod", "length", 0.0, minimum=0.0),
-            action=s.string("action", "double", choices=("double", "head", "crank")),
-            clearance_head=s.number("clearance_head", 0.15, positive=True),
-            clearance_crank=s.number("clearance_crank", 0.15, positive=True),
-            unloaded=tuple(unloaded),
-            reciprocating_mass=s.quantity("reciprocating_mass", "mass", 0.0, minimum=0.0),
-            head_card=_card(s, base, 2 * math.pi, "head_card"),
-            crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
+        kw.update(_opt(s, piston_rod=_of("length", minimum=0.0),
+                       action=_name, clearance_head=_positive, clearance_crank=_positive,
+                       unloaded=lambda s, k: tuple(_strings(s, k)),
+                       reciprocating_mass=_of("mass", minimum=0.0)))
+        th = _call(s, Throw, at=s.string("at"),
+                   crank_angle=s.quantity("crank_angle", "angle", 0.0),  # a required field
+                   bore=s.quantity("bore", "length", positive=True),
+                   stroke=s.quantity("stroke", "length", positive=True),
+                   rod=s.quantity("rod", "length", positive=True),
+                   head_card=_card(s, base, 2 * math.pi, "head_card"),
+                   crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
         s.finish()
         throws.append(th)
-    return CompressorSource(throws=tuple(throws),
-                            crankcase_pressure=t.quantity("crankcase_pressure", "pressure",
-                                                          ATMOSPHERE, minimum=0.0),
-                            max_order=t.number("max_order", 24.0, positive=True),
-                            name=t.string("name", ""))
+    return CompressorSource(throws=tuple(throws), **_opt(
+        t, crankcase_pressure=_of("pressure", minimum=0.0), max_order=_positive,
+        name=_name))
 
 
 def _write_throw(th) -> dict:
     d = {"at": th.at}
-    _put(d, "crank_angle", th.crank_angle, 0.0, lambda v: _si(v, "angle"))
+    _put(d, th, "crank_angle", _text("angle"))
     d.update({"bore": _si(th.bore, "length"), "stroke": _si(th.stroke, "length"),
               "rod": _si(th.rod, "length")})
-    _put(d, "piston_rod", th.piston_rod, 0.0, lambda v: _si(v, "length"))
-    _put(d, "action", th.action, "double")
+    _put(d, th, "piston_rod", _text("length"))
+    _put(d, th, "action")
+    # the pressures are written on every throw (not as the compressor-level defaults)
     d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
               "discharge_pressure": _si(th.discharge_pressure, "pressure"),
               "exponent": th.exponent})
-    _put(d, "clearance_head", th.clearance_head, 0.15)
-    _put(d, "clearance_crank", th.clearance_crank, 0.15)
-    _put(d, "unloaded", tuple(th.unloaded), (), list)
-    _put(d, "reciprocating_mass", th.reciprocating_mass, 0.0, lambda v: _si(v, "mass"))
+    _put(d, th, "clearance_head")
+    _put(d, th, "clearance_crank")
+    _put(d, th, "unloaded", list)
+    _put(d, th, "reciprocating_mass", _text("mass"))
     if th.head_card is not None:
         d.update(_write_card(th.head_card, "head_card"))
     if th.crank_card is not None:
@@ -1094,19 +1043,16 @@ def _write_throw(th) -> dict:
 
 
 def _write_compressor(src) -> dict:
-    from ..excitation.pressure import ATMOSPHERE
-
     d: dict = {}
-    _put(d, "name", src.name, "")
-    _put(d, "crankcase_pressure", src.crankcase_pressure, ATMOSPHERE,
-         lambda v: _si(v, "pressure"))
-    _put(d, "max_order", src.max_order, 24.0)
+    _put(d, src, "name")
+    _put(d, src, "crankcase_pressure", _text("pressure"))
+    _put(d, src, "max_order")
     d["throw"] = [_write_throw(th) for th in src.throws]
     return d
 
 
 source_types()  # the built-in classes are registered
-for _name in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
+for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
               "motor_startup", "short_circuit"):
-    register_file_format(_name, globals()[f"_read_{_name}"], globals()[f"_write_{_name}"])
-del _name
+    register_file_format(_type, globals()[f"_read_{_type}"], globals()[f"_write_{_type}"])
+del _type
