@@ -786,15 +786,14 @@ _REFS = {"crank": ("front", "rear"), "coupling": ("from", "to"), "damper": ("att
 
 def _check_refs(component_tables: dict, names: dict) -> None:
     """Station names in component tables must exist (message at the component's table)."""
-    import difflib
+    from ..errors import did_you_mean
 
     for tab, keys in _REFS.items():
         for t in component_tables.get(tab, []):
             for key in keys:
                 v = t.data.get(key)
                 if isinstance(v, str) and v != GROUND and v not in names:
-                    hint = difflib.get_close_matches(v, list(names), n=1)
-                    more = f" (did you mean {hint[0]!r}?)" if hint else ""
+                    more = did_you_mean(v, names)
                     raise t.error(f"no inertia is called {short(v)}{more}", key)
 
 

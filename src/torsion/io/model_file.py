@@ -96,11 +96,10 @@ def example_path(name: str) -> Path:
     root = resources.files("torsion") / "data"
     p = root / f"{name}.toml"
     if not p.is_file():
-        import difflib
+        from ..errors import did_you_mean
 
         names = bundled_examples()
-        hint = difflib.get_close_matches(name, names, n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(name, names)
         raise ModelFileError(f"no bundled example called {name!r}{more}; "
                              f"bundled: {', '.join(names)}")
     return Path(str(p))
@@ -199,12 +198,11 @@ def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
 
 
 def _build(data: dict, source: str, lines) -> Model:
-    import difflib
+    from ..errors import did_you_mean
 
     for key in data:
         if key not in TOP_LEVEL:
-            hint = difflib.get_close_matches(key, list(TOP_LEVEL), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(key, TOP_LEVEL)
             raise ModelFileError(f"{source}: unknown table [{key}]{more}; valid tables: "
                                  + ", ".join(TOP_LEVEL))
     mt = data.get("model", {})

@@ -19,7 +19,7 @@ import difflib
 import math
 import re
 
-from ..errors import ModelFileError, UnitError
+from ..errors import ModelFileError, UnitError, did_you_mean
 from ..units import _RATE_KINDS, short, to_si
 
 REQUIRED = object()
@@ -49,8 +49,7 @@ def unknown_key_message(key, valid) -> str:
     str
     """
     valid = sorted(valid)
-    hint = difflib.get_close_matches(str(key), valid, n=1)
-    more = f" (did you mean {hint[0]!r}?)" if hint else ""
+    more = did_you_mean(key, valid)
     listed = ", ".join(valid)
     if len(listed) > _LIST_LIMIT:
         listed = listed[:_LIST_LIMIT].rsplit(", ", 1)[0] + ", ..."
@@ -225,8 +224,7 @@ class Table:
         if not isinstance(v, str) or not v.strip():
             raise self.error(f"expected a non-empty string, got {short(v)}", key)
         if choices is not None and v not in choices:
-            hint = difflib.get_close_matches(v, list(choices), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(v, choices)
             raise self.error(f"expected one of {', '.join(map(repr, choices))}, got {short(v)}"
                              + more, key)
         return v

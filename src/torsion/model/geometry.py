@@ -107,10 +107,9 @@ def material(name: str) -> Material:
     """
     key = name.strip().lower().replace(" ", "_").replace("-", "_")
     if key not in MATERIALS:
-        import difflib
+        from ..errors import did_you_mean
 
-        hint = difflib.get_close_matches(key, list(MATERIALS), n=1)
-        more = f" (did you mean {hint[0]!r}?)" if hint else ""
+        more = did_you_mean(key, MATERIALS)
         raise ModelError(f"unknown material {name!r}{more}; known: "
                          + ", ".join(sorted(MATERIALS)))
     g, rho, _ = MATERIALS[key]

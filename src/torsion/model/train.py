@@ -325,7 +325,6 @@ def _kind(c) -> str:
 
 
 def _suggest(word: str, choices) -> str:
-    import difflib
+    from ..errors import did_you_mean
 
-    close = difflib.get_close_matches(str(word), list(choices), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    return did_you_mean(word, choices)
