@@ -41,6 +41,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import ModelError, did_you_mean
+from ._common import invalid
 from .base import HarmonicLoad
 
 LAWS = ("constant", "quadratic", "table", "balance")
@@ -93,26 +94,29 @@ class Load:
                              + ", ".join(LAWS))
         if self.law == "balance":
             if self.torque is not None or self.speed is not None:
-                raise ModelError("law 'balance' takes no 'torque' or 'speed': it absorbs "
-                                 "whatever the drivers deliver")
+                raise invalid("torque" if self.torque is not None else "speed",
+                              "law 'balance' takes no torque or speed: it absorbs "
+                              "whatever mean torque the drivers deliver")
             return
         if self.torque is None:
-            raise ModelError(f"law {self.law!r} needs 'torque'")
+            raise invalid("torque", f"law {self.law!r} needs 'torque'")
         if self.law == "table":
             t = np.atleast_1d(np.asarray(self.torque, float))
             if self.speed is None:
-                raise ModelError("law 'table' needs 'speed' (the table's speeds)")
+                raise invalid("speed", "law 'table' needs 'speed' (the table's speeds)")
             s = np.atleast_1d(np.asarray(self.speed, float))
             if t.ndim != 1 or s.ndim != 1 or t.size < 2 or t.size != s.size:
-                raise ModelError(f"law 'table' needs 'torque' and 'speed' lists of the "
-                                 f"same length >= 2, got {t.size} and {s.size}")
+                raise invalid("torque", f"law 'table' needs 'torque' and 'speed' lists of "
+                              f"the same length >= 2, got {t.size} and {s.size}")
             if not (np.all(np.isfinite(t)) and np.all(np.isfinite(s))):
                 raise ModelError("the table's values must be finite")
             if np.any(np.diff(s) <= 0):
-                raise ModelError("the table's 'speed' must be strictly increasing")
-            if np.any(s < 0) or np.any(t < 0):
-                raise ModelError("the table's speeds and torques must not be negative "
-                                 "(a load torque resists the rotation)")
+                raise invalid("speed", "the speeds must be strictly increasing")
+            if np.any(s < 0):
+                raise invalid("speed", "the speeds must not be negative")
+            if np.any(t < 0):
+                raise invalid("torque", "the torques must not be negative (a load torque "
+                              "resists the rotation; give its size)")
             object.__setattr__(self, "torque", tuple(float(x) for x in t))
             object.__setattr__(self, "speed", tuple(float(x) for x in s))
             return

@@ -199,39 +199,24 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                 raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
                               "speed")
             speed = t.quantity_list("speed", "speed", length=len(torque))
-            if len(torque) < 2:
-                raise t.error("a table needs at least 2 points", "torque")
-            if any(b <= a for a, b in zip(speed, speed[1:], strict=False)):
-                raise t.error("the speeds must be strictly increasing", "speed")
-            if speed[0] < 0:
-                raise t.error("the speeds must not be negative", "speed")
-            if any(x < 0 for x in torque):
-                raise t.error("the torques must not be negative (a load torque resists "
-                              "the rotation; give its size)", "torque")
         elif law in ("constant", "quadratic"):
             torque = t.quantity("torque", "torque", minimum=0.0)
             if law == "quadratic":
                 speed = t.quantity("speed", "speed", positive=True)
         elif law == "balance":
-            for key in ("torque", "speed"):
-                if t.has(key):
-                    raise t.error("law 'balance' takes no torque or speed: it absorbs "
-                                  "whatever mean torque the drivers deliver", key)
+            torque = t.quantity("torque", "torque", None)
+            speed = t.quantity("speed", "speed", None)
             if balance is not None:
                 raise t.error(f"a second 'balance' load (the first is [[load]] "
                               f"#{balance + 1}): the split of the drivers' torque between "
                               "them is not defined; keep one", "law")
             balance = i
         t.finish()
-        try:
-            ld = Load(at=st, law=law, torque=None if torque is None else
-                      (tuple(torque) if isinstance(torque, list) else torque),
-                      speed=None if speed is None else
-                      (tuple(speed) if isinstance(speed, list) else speed),
-                      name=name, where=t.where())
-        except ModelError as exc:
-            raise t.error(str(exc)) from None
-        out.append(ld)
+        out.append(_call(t, Load, at=st, law=law, torque=None if torque is None else
+                         (tuple(torque) if isinstance(torque, list) else torque),
+                         speed=None if speed is None else
+                         (tuple(speed) if isinstance(speed, list) else speed),
+                         name=name, where=t.where()))
     return tuple(out)
 
 
@@ -418,10 +403,6 @@ def _text(kind: str):
 
 
 # ------------------------------------------------------------------------ readers
-def _rad(t: Table, key: str, default=0.0) -> float:
-    return t.quantity(key, "angle", default)
-
-
 _PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
 
 
