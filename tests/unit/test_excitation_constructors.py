@@ -250,3 +250,27 @@ def test_python_callers_are_not_told_about_command_line_options():
     with pytest.raises(AnalysisError) as e:
         run_response(dataclasses.replace(d, operating=None))
     assert "--" not in str(e.value) and "operating=" in str(e.value)
+
+
+def test_marine_engine_and_propeller_built_in_python_equal_the_file():
+    """tests/data/marine-7-5-2.toml: a two-stroke engine at a given IMEP on the
+    synthetic cycle, and a propeller at its rated torque."""
+    from torsion.excitation.pressure import SyntheticPressure
+
+    m = torsion.load_model(TESTS / "data" / "marine-7-5-2.toml")
+    engine = EngineSource.from_synthetic(
+        tuple(f"CYL{j}" for j in range(1, 7)), 2, 0.600, 2.400, 2.600,
+        compression_ratio=15, imep=20 * BAR, firing_order=(1, 5, 3, 4, 2, 6),
+        synthetic=dict(inlet_pressure=3.5 * BAR, combustion_start=-2 * DEG,
+                       combustion_duration=50 * DEG),
+        reciprocating_mass=5000.0, name="main engine")
+    prop = PropellerSource("PROPELLER", 4, (0.075, 0.02), 1296e3, 100 * RPM,
+                           name="propeller")
+    assert engine == m.excitations[0] and prop == m.excitations[1]
+    assert isinstance(engine.pressure, SyntheticPressure)
+    # two-stroke, even firing: 60 deg apart in the order 1-5-3-4-2-6
+    np.testing.assert_allclose(np.degrees(engine.firing), [0, 240, 120, 180, 60, 300],
+                               atol=1e-9)
+    _same_results(engine, m.excitations[0], m)
+    m2 = dataclasses.replace(m, excitations=(engine, prop))
+    assert torsion.dumps(m2) == torsion.dumps(m)

@@ -296,7 +296,8 @@ class EngineSource:
     the engine's crank, bore and cycle (so ``dataclasses.replace(engine, bore=...)``
     changes the cycle too), a card takes the engine's cycle length.  Derived inputs have
     constructors: :meth:`from_firing_order` (firing angles from the firing order and the
-    crank), :meth:`from_rating` (synthetic cycle with the IMEP of a rated power).
+    crank), :meth:`from_synthetic` (the synthetic cycle on the engine's geometry),
+    :meth:`from_rating` (that cycle at the IMEP of a rated power).
     """
 
     type: ClassVar[str] = "engine"
@@ -366,6 +367,52 @@ class EngineSource:
                    firing=fa, pressure=pressure, **kw)
 
     @classmethod
+    def from_synthetic(cls, at, cycle: int, bore: float, stroke: float, rod: float, *,
+                       compression_ratio: float, imep: float | None = None,
+                       peak_pressure: float | None = None, firing=None, firing_order=None,
+                       crank_angles=None, bank=None, bank_angle: float = 0.0,
+                       synthetic: dict | None = None, **kw) -> EngineSource:
+        """An engine on the synthetic cycle, made on the engine's own crank and bore.
+
+        Parameters
+        ----------
+        at : sequence of str
+            Station of each cylinder (cylinder 1 first).
+        cycle : int
+            2 or 4 (strokes).
+        bore, stroke, rod : float
+            m.
+        compression_ratio : float
+            Geometric compression ratio.
+        imep, peak_pressure : float, optional
+            The cycle's target, Pa: one of them (or use :meth:`from_rating`).
+        firing : sequence of float, optional
+            Firing angles, rad; or give ``firing_order``.
+        firing_order : sequence of int, optional
+            Cylinder numbers in firing sequence (:meth:`from_firing_order`).
+        crank_angles, bank, bank_angle : optional
+            As for :meth:`from_firing_order`.
+        synthetic : dict, optional
+            Other fields of the synthetic cycle
+            (:class:`~torsion.excitation.pressure.SyntheticPressure`:
+            ``inlet_pressure``, ``combustion_start`` ...).
+        **kw
+            The other fields of the engine (``reciprocating_mass``, ``pin_offset`` ...).
+
+        Returns
+        -------
+        EngineSource
+        """
+        from .pressure import SyntheticPressure
+
+        crank = SliderCrank(stroke / 2.0, rod, kw.get("pin_offset", 0.0))
+        pressure = SyntheticPressure(crank, bore, compression_ratio, cycle_length(cycle),
+                                     peak_pressure=peak_pressure, imep=imep,
+                                     **(synthetic or {}))
+        return cls._with_firing(at, cycle, bore, stroke, rod, pressure, firing,
+                                firing_order, crank_angles, bank, bank_angle, kw)
+
+    @classmethod
     def from_rating(cls, at, cycle: int, bore: float, stroke: float, rod: float, *,
                     rated_power: float, rated_speed: float, compression_ratio: float,
                     mechanical_efficiency: float = 0.9, firing=None, firing_order=None,
@@ -410,14 +457,20 @@ class EngineSource:
         """
         from .pressure import SyntheticPressure
 
+        crank = SliderCrank(stroke / 2.0, rod, kw.get("pin_offset", 0.0))
+        pressure = SyntheticPressure.from_rating(
+            crank, bore, compression_ratio, cycle_length(cycle),
+            rated_power=rated_power, rated_speed=rated_speed, cylinders=len(at),
+            mechanical_efficiency=mechanical_efficiency, **(synthetic or {}))
+        return cls._with_firing(at, cycle, bore, stroke, rod, pressure, firing,
+                                firing_order, crank_angles, bank, bank_angle, kw)
+
+    @classmethod
+    def _with_firing(cls, at, cycle, bore, stroke, rod, pressure, firing, firing_order,
+                     crank_angles, bank, bank_angle, kw) -> EngineSource:
         if (firing is None) == (firing_order is None):
             raise _common.invalid("firing_order", "give 'firing_order' (cylinder numbers) "
                                   "or 'firing_angles', one of them")
-        crank = SliderCrank(stroke / 2.0, rod, kw.get("pin_offset", 0.0))
-        pressure = SyntheticPressure.from_rating(
-            crank, bore, compression_ratio, 2 * np.pi * (cycle // 2),
-            rated_power=rated_power, rated_speed=rated_speed, cylinders=len(at),
-            mechanical_efficiency=mechanical_efficiency, **(synthetic or {}))
         if firing_order is not None:
             return cls.from_firing_order(at, cycle, bore, stroke, rod, firing_order,
                                          pressure, crank_angles=crank_angles, bank=bank,

@@ -301,9 +301,9 @@ def write_operating(op: Operating) -> dict:
     d: dict = {"sweep": [_si(op.sweep[0], "speed"), _si(op.sweep[1], "speed")]}
     if op.range is not None:
         d["range"] = [_si(op.range[0], "speed"), _si(op.range[1], "speed")]
-    d["margin"] = op.margin
+    d["margin"] = float(op.margin)
     _put(d, op, "points")
-    _put(d, op, "orders", list)
+    _put(d, op, "orders", _floats)
     return d
 
 
@@ -357,10 +357,16 @@ def _put(d: dict, obj, key: str, text=None, value=None) -> None:
     written once, in the class.
     """
     v = getattr(obj, key) if value is None else value
-    default = {f.name: f.default for f in dataclasses.fields(obj)}.get(key)
-    if v is None or (default is not dataclasses.MISSING and v == default):
+    field = {f.name: f for f in dataclasses.fields(obj)}[key]
+    if v is None or (field.default is not dataclasses.MISSING and v == field.default):
         return
+    if text is None and str(field.type).startswith("float") and isinstance(v, int | float):
+        v = float(v)  # a float field given as an int (15) is written as 15.0
     d[key] = text(v) if text is not None else v
+
+
+def _floats(values) -> list[float]:
+    return [float(x) for x in values]
 
 
 def _opt(t: Table, **read) -> dict:
@@ -431,7 +437,7 @@ def _read_harmonic(t: Table, base: Path):
 
 
 def _write_harmonic(src) -> dict:
-    d = {"at": src.at, "order": src.order, "amplitude": _si(src.amplitude, "torque")}
+    d = {"at": src.at, "order": float(src.order), "amplitude": _si(src.amplitude, "torque")}
     _put(d, src, "phase", _text("angle"))
     _put(d, src, "name")
     _put(d, src, "speed_exponent")
@@ -652,7 +658,7 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
 
 
 def _write_synthetic(p) -> dict:
-    d: dict = {"compression_ratio": p.compression_ratio}
+    d: dict = {"compression_ratio": float(p.compression_ratio)}
     _put(d, p, "peak_pressure", _text("pressure"))
     _put(d, p, "imep", _text("pressure"))
     for key in ("inlet_pressure", "exhaust_pressure"):
@@ -698,7 +704,7 @@ def _tangential(s: Table, cycle: int):
 
 
 def _write_tangential(te, cycle: int) -> dict:
-    d: dict = {"orders": list(te.orders),
+    d: dict = {"orders": _floats(te.orders),
                "coefficients": [_si(c, "pressure") for c in te.coefficients]}
     if te.imep is not None:
         d["imep"] = _si(te.imep, "pressure")
@@ -782,7 +788,7 @@ def _write_engine(e) -> dict:
     _put(d, e, "pin_offset", _text("length"))
     _put(d, e, "reciprocating_mass", _text("mass"))
     _put(d, e, "crankcase_pressure", _text("pressure"))
-    _put(d, e, "pressure_scale", list)
+    _put(d, e, "pressure_scale", _floats)
     _put(d, e, "misfire", lambda v: [int(c) for c in v])
     _put(d, e, "timing_offset", _text("angle"))
     _put(d, e, "max_order")
@@ -826,7 +832,7 @@ def _read_propeller(t: Table, base: Path):
 
 
 def _write_propeller(src) -> dict:
-    d = {"at": src.at, "blades": int(src.blades), "fractions": list(src.fractions),
+    d = {"at": src.at, "blades": int(src.blades), "fractions": _floats(src.fractions),
          "rated_torque": _si(src.rated_torque, "torque"),
          "rated_speed": _si(src.rated_speed, "speed")}
     _put(d, src, "exponent")
@@ -852,7 +858,7 @@ def _read_ripple(t: Table, base: Path):
 
 
 def _write_ripple(src) -> dict:
-    d = {"at": src.at, "orders": list(src.orders),
+    d = {"at": src.at, "orders": _floats(src.orders),
          "amplitudes": _text("torque")(src.amplitudes)}
     _put(d, src, "phases", _text("angle"))
     _put(d, src, "name")
@@ -917,7 +923,7 @@ def _read_motor_startup(t: Table, base: Path):
 
 def _write_motor_startup(src) -> dict:
     d = {"at": src.at, "line_frequency": _hz_text(src.line_frequency),
-         "pole_pairs": int(src.pole_pairs), "slip": list(src.slip),
+         "pole_pairs": int(src.pole_pairs), "slip": _floats(src.slip),
          "average": _text("torque")(src.average),
          "pulsating": _text("torque")(src.pulsating)}
     _put(d, src, "name")
@@ -950,7 +956,7 @@ def _read_short_circuit(t: Table, base: Path):
 
 
 def _write_short_circuit(src) -> dict:
-    d = {"at": src.at, "kind": src.kind, "x_subtransient": src.x_subtransient,
+    d = {"at": src.at, "kind": src.kind, "x_subtransient": float(src.x_subtransient),
          "base_torque": _si(src.base_torque, "torque"),
          "line_frequency": _hz_text(src.line_frequency),
          "armature_time_constant": _si(src.armature_time_constant, "time")}
@@ -1011,7 +1017,7 @@ def _write_throw(th) -> dict:
     # the pressures are written on every throw (not as the compressor-level defaults)
     d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
               "discharge_pressure": _si(th.discharge_pressure, "pressure"),
-              "exponent": th.exponent})
+              "exponent": float(th.exponent)})
     _put(d, th, "clearance_head")
     _put(d, th, "clearance_crank")
     _put(d, th, "unloaded", list)
