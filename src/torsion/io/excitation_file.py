@@ -1,27 +1,30 @@
-"""Reading the ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
+"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
 
-Called from :func:`torsion.io.model_file._build`.  Each excitation ``type`` has a reader
-here that turns one table into a source object of :mod:`torsion.excitation`; unknown
-types and keys are errors with a did-you-mean.  Cylinder-pressure cards given as CSV
-files are read relative to the model file's directory (numbers only; nothing is
-executed).  Every source keeps the table as written (``spec``) so that
-:func:`write_sections` saves it back unchanged.  The keys are documented in
-``docs/model-format-excitation.md``.
+Called from :func:`torsion.io.model_file._build` and :func:`torsion.io.model_file.dumps`.
+This module only translates: each excitation ``type`` has a reader that turns one
+table into a constructor call of its class in :mod:`torsion.excitation` (the derived
+inputs -- IMEP from a rating, firing angles from a firing order, amplitudes relative
+to a rated torque -- are the classes' ``from_*`` constructors) and a writer that turns
+a source's fields back into a table, in SI.  Both are entries of the one registry of
+source types (:mod:`torsion.excitation.registry`).  Unknown types and keys are errors
+with a did-you-mean.  Cylinder-pressure cards given as CSV files are read relative to
+the model file's directory (numbers only; nothing is executed) and saved inline.  The
+keys are documented in ``docs/model-format-excitation.md``.
 """
 
 from __future__ import annotations
 
-import copy
-import difflib
+import dataclasses
 import math
+import re
 from pathlib import Path
 
-from ..errors import ModelError, ModelFileError
-from ..excitation.operating import DEFAULT_MARGIN, DEFAULT_POINTS, Operating
-from ..units import short
+from ..errors import ModelError, ModelFileError, did_you_mean
+from ..excitation.operating import Operating
+from ..excitation.registry import register_file_format, source_entry, source_types
+from ..units import short, si_text
 from .tables import Table
 
-_READERS: dict = {}
 REQUIRED_LIST = object()
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
@@ -55,25 +58,6 @@ EXCITATION_KEYS = frozenset((
 ))
 
 
-def reader(type_name: str):
-    """Decorator: register the model-file reader of an excitation type.
-
-    Parameters
-    ----------
-    type_name : str
-        The ``type`` value in ``[[excitation]]``.
-
-    Returns
-    -------
-    callable
-        The decorator.
-    """
-    def deco(fn):
-        _READERS[type_name] = fn
-        return fn
-    return deco
-
-
 # ---------------------------------------------------------------------- operating
 def read_operating(data: dict, source: str, lines) -> Operating | None:
     """The ``[operating]`` table as an :class:`~torsion.excitation.Operating`, or None.
@@ -100,9 +84,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
               keys=OPERATING_KEYS)
     sweep = t.quantity_list("sweep", "speed", length=2)
     rng = t.quantity_list("range", "speed", None, length=2)
-    margin = t.number("margin", DEFAULT_MARGIN, minimum=0.0)
-    points = t.number("points", DEFAULT_POINTS, integer=True, minimum=2,
-                      maximum=MAX_POINTS)
+    kw = _opt(t, margin=lambda t, k: t.number(k, minimum=0.0),
+              points=lambda t, k: t.number(k, integer=True, minimum=2, maximum=MAX_POINTS))
     orders = t.raw("orders", None)
     if orders is not None:
         if not isinstance(orders, list) or not orders or any(
@@ -115,17 +98,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
                           "orders")
         orders = tuple(float(o) for o in orders)
     t.finish()
-    if not 0 <= sweep[0] < sweep[1]:
-        raise t.error(f"expected [low, high] with 0 <= low < high, got {short(raw['sweep'])}",
-                      "sweep")
-    if rng is not None and not 0 < rng[0] <= rng[1]:
-        raise t.error(f"expected [low, high] with 0 < low <= high, got {short(raw['range'])}",
-                      "range")
-    try:
-        return Operating(tuple(sweep), None if rng is None else tuple(rng), margin, points,
-                         orders, spec=copy.deepcopy(raw))
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
+    return _call(t, Operating, sweep=tuple(sweep), range=None if rng is None else tuple(rng),
+                 orders=orders, **kw)
 
 
 # --------------------------------------------------------------------- excitation
@@ -159,23 +133,14 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
         t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
                   keys=EXCITATION_KEYS)
         kind = t.string("type")
-        fn = _READERS.get(kind)
-        if fn is None:
-            from ..excitation.registry import source_types
-
-            known = sorted(set(_READERS) | set(source_types()))
-            hint = difflib.get_close_matches(kind, known, n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise t.error(f"unknown excitation type {kind!r}{more}; known types: "
-                          + ", ".join(known), "type")
         try:
-            src = fn(t, base)
-        except ModelFileError:
-            raise
+            read = source_entry(kind).read
         except ModelError as exc:
-            raise t.error(str(exc)) from None
+            raise t.error(str(exc), "type") from None
+        if read is None:
+            raise t.error(f"excitation type {kind!r} has no model-file reader", "type")
+        src = _call(t, read, t, base)
         t.finish()
-        object.__setattr__(src, "spec", copy.deepcopy(item))
         out.append(src)
     return tuple(out)
 
@@ -203,8 +168,6 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     tuple of Load
         In file order.
     """
-    import difflib
-
     from ..excitation.load import LAWS, Load
 
     v = data.get("load", [])
@@ -222,8 +185,7 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                   keys=LOAD_KEYS)
         st = t.string("at")
         if st not in names:
-            hint = difflib.get_close_matches(st, sorted(names), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(st, sorted(names))
             raise t.error(f"no inertia is called {st!r}{more}", "at")
         law = t.string("law", choices=LAWS)
         name = t.string("name", "")
@@ -237,39 +199,24 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                 raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
                               "speed")
             speed = t.quantity_list("speed", "speed", length=len(torque))
-            if len(torque) < 2:
-                raise t.error("a table needs at least 2 points", "torque")
-            if any(b <= a for a, b in zip(speed, speed[1:], strict=False)):
-                raise t.error("the speeds must be strictly increasing", "speed")
-            if speed[0] < 0:
-                raise t.error("the speeds must not be negative", "speed")
-            if any(x < 0 for x in torque):
-                raise t.error("the torques must not be negative (a load torque resists "
-                              "the rotation; give its size)", "torque")
         elif law in ("constant", "quadratic"):
             torque = t.quantity("torque", "torque", minimum=0.0)
             if law == "quadratic":
                 speed = t.quantity("speed", "speed", positive=True)
         elif law == "balance":
-            for key in ("torque", "speed"):
-                if t.has(key):
-                    raise t.error("law 'balance' takes no torque or speed: it absorbs "
-                                  "whatever mean torque the drivers deliver", key)
+            torque = t.quantity("torque", "torque", None)
+            speed = t.quantity("speed", "speed", None)
             if balance is not None:
                 raise t.error(f"a second 'balance' load (the first is [[load]] "
                               f"#{balance + 1}): the split of the drivers' torque between "
                               "them is not defined; keep one", "law")
             balance = i
         t.finish()
-        try:
-            ld = Load(at=st, law=law, torque=None if torque is None else
-                      (tuple(torque) if isinstance(torque, list) else torque),
-                      speed=None if speed is None else
-                      (tuple(speed) if isinstance(speed, list) else speed),
-                      name=name, spec=copy.deepcopy(item), where=t.where())
-        except ModelError as exc:
-            raise t.error(str(exc)) from None
-        out.append(ld)
+        out.append(_call(t, Load, at=st, law=law, torque=None if torque is None else
+                         (tuple(torque) if isinstance(torque, list) else torque),
+                         speed=None if speed is None else
+                         (tuple(speed) if isinstance(speed, list) else speed),
+                         name=name, where=t.where()))
     return tuple(out)
 
 
@@ -292,8 +239,7 @@ def check_stations(excitations, train, source: str, lines) -> None:
     for i, src in enumerate(excitations):
         for st in src.station_names():
             if st not in names:
-                hint = difflib.get_close_matches(st, sorted(names), n=1)
-                more = f" (did you mean {hint[0]!r}?)" if hint else ""
+                more = did_you_mean(st, sorted(names))
                 loc = source + (f":{at[i]}" if i < len(at) else "")
                 label = getattr(src, "name", "") or src.type
                 raise ModelFileError(f"{loc}: [[excitation]] #{i + 1} {label!r}, key "
@@ -301,7 +247,7 @@ def check_stations(excitations, train, source: str, lines) -> None:
 
 
 def write_sections(model) -> dict:
-    """The ``operating`` and ``excitation`` entries for :func:`torsion.io.dumps`.
+    """The ``operating``, ``excitation`` and ``load`` entries for :func:`torsion.io.dumps`.
 
     Parameters
     ----------
@@ -311,76 +257,192 @@ def write_sections(model) -> dict:
     Returns
     -------
     dict
-        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the keys
-        present), each
-        table as the user wrote it when the model came from a file, else built from
-        the object's fields in SI.
+        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the entries
+        present): each table made from the object's fields, values as quantity strings
+        in SI that read back to the same floats, so that a model read from a file, or
+        built or edited in Python, saves and reloads equal.
+
+    Raises
+    ------
+    ModelError
+        For a source whose type has no model-file writer.
     """
     doc: dict = {}
     op = getattr(model, "operating", None)
     if op is not None:
-        if op.spec is not None:
-            doc["operating"] = copy.deepcopy(op.spec)
-        else:
-            d: dict = {"sweep": [f"{op.sweep[0]!r} rad/s", f"{op.sweep[1]!r} rad/s"]}
-            if op.range is not None:
-                d["range"] = [f"{op.range[0]!r} rad/s", f"{op.range[1]!r} rad/s"]
-            d["margin"] = op.margin
-            if op.points != DEFAULT_POINTS:
-                d["points"] = op.points
-            if op.orders is not None:
-                d["orders"] = list(op.orders)
-            doc["operating"] = d
+        doc["operating"] = write_operating(op)
     ex = []
     for src in getattr(model, "excitations", ()) or ():
-        spec = getattr(src, "spec", None)
-        if spec is None:
-            to_spec = getattr(src, "to_spec", None)
-            if to_spec is None:
-                raise ModelError(f"cannot save the {src.type!r} source built in Python: "
-                                 "give it a spec (the model-file table) or write the "
-                                 "[[excitation]] table by hand")
-            spec = to_spec()
-        ex.append(copy.deepcopy(spec))
+        write = source_entry(src.type).write
+        if write is None:
+            raise ModelError(f"cannot save the {src.type!r} source: its type has no "
+                             "model-file writer")
+        ex.append({"type": src.type, **write(src)})
     if ex:
         doc["excitation"] = ex
-    lds = [copy.deepcopy(ld.spec) if ld.spec is not None else ld.to_spec()
-           for ld in getattr(model, "loads", ()) or ()]
+    lds = [write_load(ld) for ld in getattr(model, "loads", ()) or ()]
     if lds:
         doc["load"] = lds
     return doc
 
 
+def write_operating(op: Operating) -> dict:
+    """The ``[operating]`` table of an :class:`~torsion.excitation.Operating`.
+
+    Parameters
+    ----------
+    op : Operating
+        The operating conditions.
+
+    Returns
+    -------
+    dict
+    """
+    d: dict = {"sweep": [_si(op.sweep[0], "speed"), _si(op.sweep[1], "speed")]}
+    if op.range is not None:
+        d["range"] = [_si(op.range[0], "speed"), _si(op.range[1], "speed")]
+    d["margin"] = float(op.margin)
+    _put(d, op, "points")
+    _put(d, op, "orders", _floats)
+    return d
+
+
+def write_load(ld) -> dict:
+    """The ``[[load]]`` table of a :class:`~torsion.excitation.load.Load`.
+
+    Parameters
+    ----------
+    ld : Load
+        The load.
+
+    Returns
+    -------
+    dict
+    """
+    d: dict = {"at": ld.at, "law": ld.law}
+    if ld.law == "table":
+        d["torque"] = [_si(x, "torque") for x in ld.torque]
+        d["speed"] = [_si(x, "speed") for x in ld.speed]
+    elif ld.law != "balance":
+        d["torque"] = _si(ld.torque, "torque")
+        if ld.law == "quadratic":
+            d["speed"] = _si(ld.speed, "speed")
+    if ld.name:
+        d["name"] = ld.name
+    return d
+
+
+def _call(t: Table, fn, *args, **kw):
+    """``fn(*args, **kw)``, a ModelError from it placed in ``t`` (at its key if known)."""
+    try:
+        return fn(*args, **kw)
+    except ModelFileError:
+        raise
+    except ModelError as exc:
+        raise t.error(str(exc), getattr(exc, "key", None)) from None
+
+
+def _si(value: float, kind: str) -> str:
+    return si_text(value, kind)
+
+
+def _hz_text(f: float) -> str:
+    return f"{float(f)!r} Hz"
+
+
+def _put(d: dict, obj, key: str, text=None, value=None) -> None:
+    """Set ``d[key]`` to the field ``key`` of ``obj`` unless it is the field's default.
+
+    The default is the dataclass's (an absent key reads back as it): defaults are
+    written once, in the class.
+    """
+    v = getattr(obj, key) if value is None else value
+    field = {f.name: f for f in dataclasses.fields(obj)}[key]
+    if v is None or (field.default is not dataclasses.MISSING and v == field.default):
+        return
+    if text is None and str(field.type).startswith("float") and isinstance(v, int | float):
+        v = float(v)  # a float field given as an int (15) is written as 15.0
+    d[key] = text(v) if text is not None else v
+
+
+def _floats(values) -> list[float]:
+    return [float(x) for x in values]
+
+
+def _opt(t: Table, **read) -> dict:
+    """Keyword arguments for the optional keys present in ``t``.
+
+    ``read`` maps a key to ``fn(t, key)`` that reads it.  An absent key is not passed,
+    so it keeps the class's default: defaults are written once, in the dataclass.
+    """
+    return {k: fn(t, k) for k, fn in read.items() if t.has(k)}
+
+
+def _angle(t: Table, key: str) -> float:
+    return t.quantity(key, "angle")
+
+
+def _name(t: Table, key: str) -> str:
+    return t.string(key)
+
+
+def _plain(t: Table, key: str) -> float:
+    return t.number(key)
+
+
+def _positive(t: Table, key: str) -> float:
+    return t.number(key, positive=True)
+
+
+def _of(kind: str, **limits):
+    """A reader of one quantity of ``kind`` (with ``minimum``/``positive``)."""
+    return lambda t, key: t.quantity(key, kind, **limits)
+
+
+def _text(kind: str):
+    """A writer of one SI quantity (or of a list of them) of ``kind``."""
+    def write(v):
+        if isinstance(v, tuple | list):
+            return [_si(x, kind) for x in v]
+        return _si(v, kind)
+    return write
+
+
 # ------------------------------------------------------------------------ readers
-def _rad(t: Table, key: str, default=0.0) -> float:
-    return t.quantity(key, "angle", default)
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
 
 
 def _hz(t: Table, key: str) -> float:
-    """A supply frequency in Hz; a bare number is refused (it would be rad/s)."""
+    """A supply frequency in Hz; a bare number is refused (it would be rad/s).
+
+    A value written in plain ``Hz`` is taken as that number exactly (not through rad/s
+    and back), so that a saved frequency reads back equal.
+    """
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
         raise t.error(f"write the unit, e.g. \"{v:g} Hz\": a bare number would be read "
                       "as rad/s", key)
-    return t.quantity(key, "frequency", positive=True) / (2 * math.pi)
+    f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
+    m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
+    return float(m.group(1)) if m else f
 
 
-@reader("harmonic")
-def _harmonic(t: Table, base: Path):
+def _read_harmonic(t: Table, base: Path):
     from ..excitation.harmonic import HarmonicSource
 
-    at = t.string("at")
-    order = t.number("order", positive=True)
-    amp = t.quantity("amplitude", "torque", minimum=0.0)
-    phase = _rad(t, "phase")
-    name = t.string("name", "")
-    exp = t.number("speed_exponent", 0.0)
-    ref = t.quantity("reference_speed", "speed", None, positive=True)
-    if exp and ref is None:
-        raise t.error("needs 'reference_speed' (the speed at which 'amplitude' holds)",
-                      "speed_exponent")
-    return HarmonicSource(at=at, order=order, amplitude=amp, phase=phase, name=name,
-                          speed_exponent=exp, reference_speed=ref)
+    kw = _opt(t, phase=_angle, name=_name, speed_exponent=_plain,
+              reference_speed=lambda t, k: t.quantity(k, "speed", positive=True))
+    return HarmonicSource(at=t.string("at"), order=t.number("order", positive=True),
+                          amplitude=t.quantity("amplitude", "torque", minimum=0.0), **kw)
+
+
+def _write_harmonic(src) -> dict:
+    d = {"at": src.at, "order": float(src.order), "amplitude": _si(src.amplitude, "torque")}
+    _put(d, src, "phase", _text("angle"))
+    _put(d, src, "name")
+    _put(d, src, "speed_exponent")
+    _put(d, src, "reference_speed", _text("speed"))
+    return d
 
 
 # ------------------------------------------------------------- shared helpers
@@ -510,101 +572,6 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
         raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
 
 
-def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
-    from ..excitation.pressure import ATMOSPHERE, SyntheticPressure
-
-    imep = s.quantity("imep", "pressure", None, positive=True)
-    power = s.quantity("rated_power", "power", None, positive=True)
-    speed = s.quantity("rated_speed", "speed", None, positive=True)
-    eta = s.number("mechanical_efficiency", None, positive=True)
-    if power is not None or speed is not None or eta is not None:
-        if power is None or speed is None:
-            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
-                          "rating) to derive the IMEP", "rated_power" if power is None
-                          else "rated_speed")
-        if imep is not None:
-            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
-                          "not both", "imep")
-        eta = 0.9 if eta is None else eta
-        if eta > 1:
-            raise s.error(f"must be a fraction <= 1, got {eta:g}", "mechanical_efficiency")
-        revs = period / (2 * math.pi)
-        vd = math.pi * bore**2 / 4 * float(crank.displacement(math.pi))
-        # BMEP = work per cycle / swept volume of all cylinders; IMEP = BMEP / eta_m
-        imep = power / speed * 2 * math.pi * revs / (vd * cylinders) / eta
-    kw = dict(
-        compression_ratio=s.number("compression_ratio", positive=True),
-        peak_pressure=s.quantity("peak_pressure", "pressure", None, positive=True),
-        imep=imep,
-        inlet_pressure=s.quantity("inlet_pressure", "pressure", ATMOSPHERE, positive=True),
-        exhaust_pressure=s.quantity("exhaust_pressure", "pressure", None, positive=True),
-        compression_exponent=s.number("compression_exponent", 1.35),
-        expansion_exponent=s.number("expansion_exponent", 1.30),
-        combustion_start=s.quantity("combustion_start", "angle", math.radians(-10.0)),
-        combustion_duration=s.quantity("combustion_duration", "angle", math.radians(60.0)),
-        wiebe_a=s.number("wiebe_a", 6.908, positive=True),
-        wiebe_m=s.number("wiebe_m", 2.0, minimum=0.0),
-    )
-    s.finish()
-    if (kw["peak_pressure"] is None) == (kw["imep"] is None):
-        raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
-                      "('rated_power' with 'rated_speed')")
-    try:
-        p = SyntheticPressure(crank, bore, period=period, **kw)
-        p.heat()  # an unreachable peak pressure or IMEP is refused here, with its place
-    except ModelError as exc:
-        raise s.error(str(exc)) from None
-    return p
-
-
-def _tangential(s: Table, cycle: int):
-    import numpy as np
-
-    from ..excitation.engine import TangentialEffort
-
-    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
-    if orders is REQUIRED_LIST:
-        raise s.error("is missing", "orders")
-    imep = s.quantity("imep", "pressure", None, positive=True)
-    pts = s.quantity_list("imep_points", "pressure", None)
-    rel = s.raw("relative", False)
-    if not isinstance(rel, bool):
-        raise s.error(f"expected true or false, got {short(rel)}", "relative")
-    raw = s.raw("coefficients")
-    if not isinstance(raw, list) or len(raw) != len(orders):
-        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
-                      "coefficients")
-    ptm = None
-    if imep is not None:
-        ptm = imep / math.pi if cycle == 2 else imep / (2 * math.pi)
-    coeffs = []
-    for k, c in enumerate(raw):
-        where = f"{s.where('coefficients')}[{k}]"
-        if pts is not None:
-            if not isinstance(c, list) or len(c) != len(pts):
-                raise s.error(f"entry {k + 1}: expected {len(pts)} values (one per "
-                              "imep_points)", "coefficients")
-            vals = [_coef(x, rel, where, s) for x in c]
-            if imep is None:
-                raise s.error("needs 'imep' to interpolate between 'imep_points'",
-                              "imep_points")
-            if not (min(pts) <= imep <= max(pts)):
-                raise s.error(f"imep {imep / 1e5:g} bar is outside imep_points; "
-                              "torsion does not extrapolate", "imep")
-            o = np.argsort(pts)
-            coeffs.append(float(np.interp(imep, np.asarray(pts)[o], np.asarray(vals)[o])))
-        else:
-            coeffs.append(_coef(c, rel, where, s))
-    if rel:
-        if ptm is None:
-            raise s.error("relative coefficients need 'imep' (the mean tangential "
-                          "pressure is imep/pi two-stroke, imep/(2 pi) four-stroke)",
-                          "relative")
-        coeffs = [c * ptm for c in coeffs]
-    phases = s.quantity_list("phases", "angle", None, length=len(orders))
-    s.finish()
-    return TangentialEffort(tuple(orders), tuple(coeffs), tuple(phases or ()),
-                            ptm or 0.0)
 
 
 def _coef(x, rel: bool, where: str, s: Table) -> float:
@@ -621,27 +588,157 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
         raise ModelFileError(str(exc)) from None
 
 
-@reader("engine")
-def _engine(t: Table, base: Path):
-    from ..excitation.engine import EngineSource, firing_angles
-    from ..excitation.kinematics import SliderCrank
-    from ..excitation.pressure import ATMOSPHERE
 
-    name = t.string("name", "")
-    at = _strings(t, "at")
+
+def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
+    """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
+    from ..excitation._common import of_rated
+    from ..units import to_si
+
+    v = t.raw(key)
+    if not isinstance(v, list) or not v:
+        raise t.error(f"expected a non-empty list, got {short(v)}", key)
+    out = []
+    for k, x in enumerate(v):
+        where = f"{t.where(key)}[{k}]"
+        if isinstance(x, bool):
+            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
+        if isinstance(x, int | float):
+            if rated is None:
+                raise t.error("plain numbers are fractions of 'rated_torque', which is "
+                              "not given; write torques with units (\"120 N*m\") or add "
+                              "'rated_torque'", key)
+            out.append(of_rated([x], rated)[0])
+        else:
+            try:
+                out.append(to_si(x, "torque", where))
+            except ModelError as exc:
+                raise ModelFileError(str(exc)) from None
+        if not math.isfinite(out[-1]) or out[-1] < 0:
+            raise t.error(f"entry {k + 1} must be >= 0", key)
+    return out
+
+
+
+
+
+def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
+    from ..excitation.pressure import SyntheticPressure
+
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    power = s.quantity("rated_power", "power", None, positive=True)
+    speed = s.quantity("rated_speed", "speed", None, positive=True)
+    rating = power is not None or speed is not None or s.has("mechanical_efficiency")
+    if rating:
+        if power is None or speed is None:
+            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
+                          "rating) to derive the IMEP", "rated_power" if power is None
+                          else "rated_speed")
+        if imep is not None:
+            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
+                          "not both", "imep")
+    p = _of("pressure", positive=True)
+    kw = _opt(s, peak_pressure=p, inlet_pressure=p, exhaust_pressure=p,
+              compression_exponent=_plain, expansion_exponent=_plain,
+              combustion_start=_angle, combustion_duration=_angle, wiebe_a=_positive,
+              wiebe_m=lambda t, k: t.number(k, minimum=0.0))
+    eta = _opt(s, mechanical_efficiency=_positive)
+    cr = s.number("compression_ratio", positive=True)
+    s.finish()
+    if ("peak_pressure" in kw) == (imep is not None or rating):
+        raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
+                      "('rated_power' with 'rated_speed')")
+    if rating:
+        p = _call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
+                  rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
+    else:
+        p = _call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
+    _call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
+    return p
+
+
+def _write_synthetic(p) -> dict:
+    d: dict = {"compression_ratio": float(p.compression_ratio)}
+    _put(d, p, "peak_pressure", _text("pressure"))
+    _put(d, p, "imep", _text("pressure"))
+    for key in ("inlet_pressure", "exhaust_pressure"):
+        _put(d, p, key, _text("pressure"))
+    _put(d, p, "compression_exponent")
+    _put(d, p, "expansion_exponent")
+    _put(d, p, "combustion_start", _text("angle"))
+    _put(d, p, "combustion_duration", _text("angle"))
+    _put(d, p, "wiebe_a")
+    _put(d, p, "wiebe_m")
+    return d
+
+
+def _tangential(s: Table, cycle: int):
+    from ..excitation.engine import TangentialEffort
+
+    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
+    if orders is REQUIRED_LIST:
+        raise s.error("is missing", "orders")
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    pts = s.quantity_list("imep_points", "pressure", None)
+    rel = s.raw("relative", False)
+    if not isinstance(rel, bool):
+        raise s.error(f"expected true or false, got {short(rel)}", "relative")
+    raw = s.raw("coefficients")
+    if not isinstance(raw, list) or len(raw) != len(orders):
+        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
+                      "coefficients")
+    coeffs = []
+    for k, c in enumerate(raw):
+        where = f"{s.where('coefficients')}[{k}]"
+        if pts is not None:
+            if not isinstance(c, list) or len(c) != len(pts):
+                raise s.error(f"entry {k + 1}: expected {len(pts)} values (one per "
+                              "imep_points)", "coefficients")
+            coeffs.append([_coef(x, rel, where, s) for x in c])
+        else:
+            coeffs.append(_coef(c, rel, where, s))
+    phases = s.quantity_list("phases", "angle", None, length=len(orders))
+    s.finish()
+    return _call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
+                 imep_points=pts, relative=rel, phases=phases)
+
+
+def _write_tangential(te, cycle: int) -> dict:
+    d: dict = {"orders": _floats(te.orders),
+               "coefficients": [_si(c, "pressure") for c in te.coefficients]}
+    if te.imep is not None:
+        d["imep"] = _si(te.imep, "pressure")
+    elif te.mean:  # built in Python with a mean and no IMEP: the IMEP that gives it
+        d["imep"] = _si(te.mean * (math.pi if cycle == 2 else 2 * math.pi), "pressure")
+    if te.phases:
+        d["phases"] = [_si(x, "angle") for x in te.phases]
+    return d
+
+
+def _write_card(card, prefix: str = "card") -> dict:
+    return {f"{prefix}_angle": [_si(x, "angle") for x in card.angle],
+            f"{prefix}_pressure": [_si(x, "pressure") for x in card.pressure]}
+
+
+def _read_engine(t: Table, base: Path):
+    from ..excitation.engine import EngineSource, cycle_length
+    from ..excitation.kinematics import SliderCrank
+
+    at = tuple(_strings(t, "at"))
     n = len(at)
     cycle = t.number("cycle", integer=True)
-    if cycle not in (2, 4):
-        raise t.error(f"expected 2 (two-stroke) or 4 (four-stroke), got {cycle}", "cycle")
+    period = _call(t, cycle_length, cycle)
     bore = t.quantity("bore", "length", positive=True)
     stroke = t.quantity("stroke", "length", positive=True)
     rod = t.quantity("rod", "length", positive=True)
-    offset = t.quantity("pin_offset", "length", 0.0)
-    mass = t.quantity("reciprocating_mass", "mass", 0.0, minimum=0.0)
-    try:
-        crank = SliderCrank(stroke / 2, rod, offset)
-    except ModelError as exc:
-        raise t.error(str(exc), "rod") from None
+    kw = _opt(t, name=_name, pin_offset=_of("length"),
+              reciprocating_mass=_of("mass", minimum=0.0),
+              crankcase_pressure=_of("pressure", minimum=0.0),
+              compression_ratio=_positive, max_order=_positive,
+              pressure_scale=lambda t, k: tuple(_numbers(t, k)),
+              misfire=lambda t, k: tuple(_numbers(t, k, integer=True)),
+              timing_offset=lambda t, k: tuple(t.quantity_list(k, "angle", length=n)))
+    crank = _call(t, SliderCrank, stroke / 2, rod, kw.get("pin_offset", 0.0))
     fo = _numbers(t, "firing_order", None, integer=True)
     fa = t.quantity_list("firing_angles", "angle", None, length=n)
     ca = t.quantity_list("crank_angles", "angle", None, length=n)
@@ -656,16 +753,6 @@ def _engine(t: Table, base: Path):
     if (bank is None) != (bank_angle is None):
         raise t.error("a V engine needs both 'bank' and 'bank_angle'",
                       "bank" if bank is None else "bank_angle")
-    if bank is not None and ca is None:
-        raise t.error("needs 'crank_angles' (the throw angles) with 'bank'", "bank")
-    if fo is not None:
-        if len(fo) != n:
-            raise t.error(f"lists {len(fo)} cylinders, 'at' has {n}", "firing_order")
-        try:
-            fa = firing_angles(fo, cycle, ca, bank, bank_angle or 0.0)
-        except ModelError as exc:
-            raise t.error(str(exc), "firing_order") from None
-    period = 2 * math.pi * (cycle // 2)
     card = _card(t, base, period)
     syn = _sub(t, "synthetic")
     te = _sub(t, "tangential_effort")
@@ -682,63 +769,46 @@ def _engine(t: Table, base: Path):
         pressure = _synthetic(syn, crank, bore, period, n)
     else:
         pressure = _tangential(te, cycle)
-    scale = _numbers(t, "pressure_scale", None)
-    if scale is not None and (len(scale) != n or any(s < 0 for s in scale)):
-        raise t.error(f"expected {n} factors >= 0 (one per cylinder)", "pressure_scale")
-    misfire = _numbers(t, "misfire", None, integer=True) or []
-    for c in misfire:
-        if not 1 <= c <= n:
-            raise t.error(f"cylinder {c} does not exist (cylinders 1..{n})", "misfire")
-    if misfire and te is not None:
-        raise t.error("needs a pressure card or a synthetic model (a tangential-effort "
-                      "table has no motored cycle)", "misfire")
-    cr = t.number("compression_ratio", None, positive=True)
-    offset_t = t.quantity_list("timing_offset", "angle", None, length=n)
-    if offset_t is not None and syn is None:
-        raise t.error("needs the synthetic pressure model ([excitation.synthetic]); a "
-                      "card cannot be re-timed", "timing_offset")
-    return EngineSource(
-        at=tuple(at), cycle=cycle, bore=bore, stroke=stroke, rod=rod, firing=tuple(fa),
-        pressure=pressure, reciprocating_mass=mass, pin_offset=offset,
-        crankcase_pressure=t.quantity("crankcase_pressure", "pressure", ATMOSPHERE,
-                                      minimum=0.0),
-        pressure_scale=tuple(scale or ()), misfire=tuple(misfire),
-        timing_offset=tuple(offset_t or ()),
-        compression_ratio=cr if cr is not None else getattr(pressure,
-                                                            "compression_ratio", None),
-        max_order=t.number("max_order", 24.0, positive=True), name=name)
+    if fo is not None:
+        return _call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
+                     pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
+    return _call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                 firing=tuple(fa), pressure=pressure, **kw)
 
 
-def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
-    """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
-    from ..units import to_si
+def _write_engine(e) -> dict:
+    from ..excitation.engine import TangentialEffort
+    from ..excitation.pressure import PressureCard, SyntheticPressure
 
-    v = t.raw(key)
-    if not isinstance(v, list) or not v:
-        raise t.error(f"expected a non-empty list, got {short(v)}", key)
-    out = []
-    for k, x in enumerate(v):
-        where = f"{t.where(key)}[{k}]"
-        if isinstance(x, bool):
-            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
-        if isinstance(x, int | float):
-            if rated is None:
-                raise t.error("plain numbers are fractions of 'rated_torque', which is "
-                              "not given; write torques with units (\"120 N*m\") or add "
-                              "'rated_torque'", key)
-            out.append(float(x) * rated)
-        else:
-            try:
-                out.append(to_si(x, "torque", where))
-            except ModelError as exc:
-                raise ModelFileError(str(exc)) from None
-        if not math.isfinite(out[-1]) or out[-1] < 0:
-            raise t.error(f"entry {k + 1} must be >= 0", key)
-    return out
+    d: dict = {}
+    _put(d, e, "name")
+    d.update({"at": list(e.at), "cycle": int(e.cycle), "bore": _si(e.bore, "length"),
+              "stroke": _si(e.stroke, "length"), "rod": _si(e.rod, "length"),
+              "firing_angles": _text("angle")(e.firing)})
+    _put(d, e, "pin_offset", _text("length"))
+    _put(d, e, "reciprocating_mass", _text("mass"))
+    _put(d, e, "crankcase_pressure", _text("pressure"))
+    _put(d, e, "pressure_scale", _floats)
+    _put(d, e, "misfire", lambda v: [int(c) for c in v])
+    _put(d, e, "timing_offset", _text("angle"))
+    _put(d, e, "max_order")
+    p = e.pressure
+    if e.compression_ratio != getattr(p, "compression_ratio", None):
+        _put(d, e, "compression_ratio")
+    if isinstance(p, PressureCard):
+        d.update(_write_card(p))
+    elif isinstance(p, SyntheticPressure):
+        d["synthetic"] = _write_synthetic(p)
+    elif isinstance(p, TangentialEffort):
+        d["tangential_effort"] = _write_tangential(p, e.cycle)
+    else:
+        raise ModelError(f"cannot save the engine's pressure model "
+                         f"({type(p).__name__}): not a card, synthetic or "
+                         "tangential-effort model")
+    return d
 
 
-@reader("propeller")
-def _propeller(t: Table, base: Path):
+def _read_propeller(t: Table, base: Path):
     from ..excitation.propeller import PropellerSource
 
     at = t.string("at")
@@ -753,16 +823,25 @@ def _propeller(t: Table, base: Path):
     if (tq is None) == (pw is None):
         raise t.error("give 'rated_torque' or 'rated_power' (with 'rated_speed')",
                       "rated_torque")
+    kw = _opt(t, exponent=_plain, name=_name, phases=lambda t, k: tuple(
+        t.quantity_list(k, "angle", length=len(fr))))
     if tq is None:
-        tq = pw / sp
-    phases = t.quantity_list("phases", "angle", None, length=len(fr))
+        return PropellerSource.from_power(at, blades, tuple(fr), pw, sp, **kw)
     return PropellerSource(at=at, blades=blades, fractions=tuple(fr), rated_torque=tq,
-                           rated_speed=sp, exponent=t.number("exponent", 2.0),
-                           phases=tuple(phases or ()), name=t.string("name", ""))
+                           rated_speed=sp, **kw)
 
 
-@reader("ripple")
-def _ripple(t: Table, base: Path):
+def _write_propeller(src) -> dict:
+    d = {"at": src.at, "blades": int(src.blades), "fractions": _floats(src.fractions),
+         "rated_torque": _si(src.rated_torque, "torque"),
+         "rated_speed": _si(src.rated_speed, "speed")}
+    _put(d, src, "exponent")
+    _put(d, src, "phases", _text("angle"))
+    _put(d, src, "name")
+    return d
+
+
+def _read_ripple(t: Table, base: Path):
     from ..excitation.propeller import RippleSource
 
     at = t.string("at")
@@ -773,50 +852,60 @@ def _ripple(t: Table, base: Path):
     amps = _amplitudes(t, "amplitudes", rated)
     if len(amps) != len(orders):
         raise t.error(f"expected {len(orders)} values (one per order)", "amplitudes")
-    phases = t.quantity_list("phases", "angle", None, length=len(orders))
-    return RippleSource(at=at, orders=tuple(orders), amplitudes=tuple(amps),
-                        phases=tuple(phases or ()), name=t.string("name", ""))
+    kw = _opt(t, name=_name, phases=lambda t, k: tuple(
+        t.quantity_list(k, "angle", length=len(orders))))
+    return RippleSource(at=at, orders=tuple(orders), amplitudes=tuple(amps), **kw)
 
 
-@reader("vfd")
-def _vfd(t: Table, base: Path):
+def _write_ripple(src) -> dict:
+    d = {"at": src.at, "orders": _floats(src.orders),
+         "amplitudes": _text("torque")(src.amplitudes)}
+    _put(d, src, "phases", _text("angle"))
+    _put(d, src, "name")
+    return d
+
+
+def _read_vfd(t: Table, base: Path):
     from ..excitation.electric import VFDHarmonics
 
     at = t.string("at")
     pp = t.number("pole_pairs", integer=True, minimum=1)
     rated = t.quantity("rated_torque", "torque", None, positive=True)
     amps = _amplitudes(t, "amplitudes", rated)
-    pulse = t.number("pulse_number", 6, integer=True)
-    if pulse not in (6, 12, 18, 24):
-        raise t.error(f"expected 6, 12, 18 or 24, got {pulse}", "pulse_number")
-    slip = t.number("slip", 0.0, minimum=0.0)
-    if slip >= 1:
-        raise t.error("must be below 1", "slip")
-    lf = _hz(t, "line_frequency") if t.has("line_frequency") else None
-    return VFDHarmonics(at=at, pole_pairs=pp, amplitudes=tuple(amps), pulse_number=pulse,
-                        slip=slip, line_frequency=lf,
-                        name=t.string("name", ""))
+    kw = _opt(t, pulse_number=lambda t, k: t.number(k, integer=True),
+              slip=lambda t, k: t.number(k, minimum=0.0), line_frequency=_hz, name=_name)
+    return VFDHarmonics(at=at, pole_pairs=pp, amplitudes=tuple(amps), **kw)
 
 
-@reader("cardan")
-def _cardan(t: Table, base: Path):
+def _write_vfd(src) -> dict:
+    d = {"at": src.at, "pole_pairs": int(src.pole_pairs),
+         "amplitudes": _text("torque")(src.amplitudes)}
+    _put(d, src, "pulse_number", int)
+    _put(d, src, "slip")
+    _put(d, src, "line_frequency", _hz_text)
+    _put(d, src, "name")
+    return d
+
+
+def _read_cardan(t: Table, base: Path):
     from ..excitation.cardan import CardanSource
 
-    ang = t.quantity("angle", "angle")
-    if not 0 <= ang < math.pi / 2:
-        raise t.error(f"expected an angle in [0, 90) deg, got {math.degrees(ang):g} deg",
-                      "angle")
-    return CardanSource(at=t.string("at"), angle=ang,
-                        torque=t.quantity("torque", "torque", 0.0),
-                        driven_inertia=t.quantity("driven_inertia", "inertia", None,
-                                                  minimum=0.0),
-                        phase=t.quantity("phase", "angle", 0.0),
-                        max_order=t.number("max_order", 8.0, positive=True),
-                        name=t.string("name", ""))
+    kw = _opt(t, torque=_of("torque"), driven_inertia=_of("inertia", minimum=0.0),
+              phase=_angle, max_order=_positive, name=_name)
+    return CardanSource(at=t.string("at"), angle=t.quantity("angle", "angle"), **kw)
 
 
-@reader("motor_startup")
-def _motor_startup(t: Table, base: Path):
+def _write_cardan(src) -> dict:
+    d = {"at": src.at, "angle": _si(src.angle, "angle")}
+    _put(d, src, "torque", _text("torque"))
+    _put(d, src, "driven_inertia", _text("inertia"))
+    _put(d, src, "phase", _text("angle"))
+    _put(d, src, "max_order")
+    _put(d, src, "name")
+    return d
+
+
+def _read_motor_startup(t: Table, base: Path):
     from ..excitation.electric import MotorStartup
 
     at = t.string("at")
@@ -825,61 +914,67 @@ def _motor_startup(t: Table, base: Path):
     slip = _numbers(t, "slip")
     if slip is None:
         raise t.error("is missing (slip points, 1 = standstill)", "slip")
-    if any(not 0 <= s <= 1 for s in slip) or len(set(slip)) != len(slip):
-        raise t.error("expected distinct values between 0 and 1", "slip")
     rated = t.quantity("rated_torque", "torque", None, positive=True)
     avg = _amplitudes(t, "average", rated)
     pul = _amplitudes(t, "pulsating", rated)
-    if not len(avg) == len(pul) == len(slip):
-        raise t.error(f"'slip', 'average' and 'pulsating' need the same number of "
-                      f"values ({len(slip)})", "average")
     return MotorStartup(at=at, line_frequency=f, pole_pairs=pp, slip=tuple(slip),
-                        average=tuple(avg), pulsating=tuple(pul), name=t.string("name", ""))
+                        average=tuple(avg), pulsating=tuple(pul), **_opt(t, name=_name))
 
 
-@reader("short_circuit")
-def _short_circuit(t: Table, base: Path):
+def _write_motor_startup(src) -> dict:
+    d = {"at": src.at, "line_frequency": _hz_text(src.line_frequency),
+         "pole_pairs": int(src.pole_pairs), "slip": _floats(src.slip),
+         "average": _text("torque")(src.average),
+         "pulsating": _text("torque")(src.pulsating)}
+    _put(d, src, "name")
+    return d
+
+
+def _read_short_circuit(t: Table, base: Path):
     from ..excitation.electric import ShortCircuit
 
     at = t.string("at")
-    kind = t.string("kind", choices=("three-phase", "line-to-line"))
+    kind = t.string("kind")
     f = _hz(t, "line_frequency")
     base_t = t.quantity("base_torque", "torque", None, positive=True)
     s_rated = t.quantity("rated_apparent_power", "power", None, positive=True)
     pp = t.number("pole_pairs", None, integer=True, minimum=1)
+    kw = _opt(t, voltage=_positive, start=_of("time", minimum=0.0), name=_name)
+    xd = t.number("x_subtransient", positive=True)
+    ta = t.quantity("armature_time_constant", "time", positive=True)
     if base_t is None:
         if s_rated is None or pp is None:
             raise t.error("give 'base_torque', or 'rated_apparent_power' and "
                           "'pole_pairs' (base torque = S / synchronous speed)",
                           "base_torque")
-        base_t = s_rated / (2 * math.pi * f / pp)
-    elif s_rated is not None or pp is not None:
+        return ShortCircuit.from_rating(at, kind, xd, s_rated, pp, f, ta, **kw)
+    if s_rated is not None or pp is not None:
         raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
                       "not both", "base_torque")
-    return ShortCircuit(at=at, kind=kind,
-                        x_subtransient=t.number("x_subtransient", positive=True),
-                        base_torque=base_t, line_frequency=f,
-                        armature_time_constant=t.quantity("armature_time_constant", "time",
-                                                          positive=True),
-                        voltage=t.number("voltage", 1.0, positive=True),
-                        start=t.quantity("start", "time", 0.0, minimum=0.0),
-                        name=t.string("name", ""))
+    return ShortCircuit(at=at, kind=kind, x_subtransient=xd, base_torque=base_t,
+                        line_frequency=f, armature_time_constant=ta, **kw)
 
 
-_THROW_DEFAULTS = ("suction_pressure", "discharge_pressure", "exponent")
+def _write_short_circuit(src) -> dict:
+    d = {"at": src.at, "kind": src.kind, "x_subtransient": float(src.x_subtransient),
+         "base_torque": _si(src.base_torque, "torque"),
+         "line_frequency": _hz_text(src.line_frequency),
+         "armature_time_constant": _si(src.armature_time_constant, "time")}
+    _put(d, src, "voltage")
+    _put(d, src, "start", _text("time"))
+    _put(d, src, "name")
+    return d
 
 
-@reader("compressor")
-def _compressor(t: Table, base: Path):
+#: The keys of a throw that the ``[[excitation]]`` table may give for every throw.
+_THROW_SHARED = ("suction_pressure", "discharge_pressure", "exponent")
+
+
+def _read_compressor(t: Table, base: Path):
     from ..excitation.compressor import CompressorSource, Throw
-    from ..excitation.pressure import ATMOSPHERE
 
-    defaults = {
-        "suction_pressure": t.quantity("suction_pressure", "pressure", None, positive=True),
-        "discharge_pressure": t.quantity("discharge_pressure", "pressure", None,
-                                         positive=True),
-        "exponent": t.number("exponent", None),
-    }
+    p = _of("pressure", positive=True)
+    shared = _opt(t, suction_pressure=p, discharge_pressure=p, exponent=_plain)
     raw = t.raw("throw")
     if isinstance(raw, dict):
         raise t.error("write each throw as [[excitation.throw]] (an array of tables)",
@@ -889,41 +984,62 @@ def _compressor(t: Table, base: Path):
     throws = []
     for k, item in enumerate(raw):
         s = Table(item, "excitation.throw", k, t.file, t.line)
-        kw = {}
-        for key in _THROW_DEFAULTS:
-            v = (s.quantity(key, "pressure", None, positive=True) if key != "exponent"
-                 else s.number(key, None))
-            v = defaults[key] if v is None else v
-            if v is None:
+        kw = {**shared, **_opt(s, suction_pressure=p, discharge_pressure=p,
+                               exponent=_plain)}
+        for key in _THROW_SHARED:
+            if key not in kw:
                 raise s.error("is missing (here or in the [[excitation]] table)", key)
-            kw[key] = v
-        unloaded = _strings(s, "unloaded", None) or []
-        for u in unloaded:
-            if u not in ("head", "crank"):
-                raise s.error(f"expected 'head' or 'crank', got {short(u)}", "unloaded")
-        try:
-            th = Throw(
-                at=s.string("at"), crank_angle=s.quantity("crank_angle", "angle", 0.0),
-                bore=s.quantity("bore", "length", positive=True),
-                stroke=s.quantity("stroke", "length", positive=True),
-                rod=s.quantity("rod", "length", positive=True),
-                piston_rod=s.quantity("piston_rod", "length", 0.0, minimum=0.0),
-                action=s.string("action", "double", choices=("double", "head", "crank")),
-                clearance_head=s.number("clearance_head", 0.15, positive=True),
-                clearance_crank=s.number("clearance_crank", 0.15, positive=True),
-                unloaded=tuple(unloaded),
-                reciprocating_mass=s.quantity("reciprocating_mass", "mass", 0.0,
-                                              minimum=0.0),
-                head_card=_card(s, base, 2 * math.pi, "head_card"),
-                crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
-        except ModelError as exc:
-            if isinstance(exc, ModelFileError):
-                raise
-            raise s.error(str(exc)) from None
+        kw.update(_opt(s, piston_rod=_of("length", minimum=0.0),
+                       action=_name, clearance_head=_positive, clearance_crank=_positive,
+                       unloaded=lambda s, k: tuple(_strings(s, k)),
+                       reciprocating_mass=_of("mass", minimum=0.0)))
+        th = _call(s, Throw, at=s.string("at"),
+                   crank_angle=s.quantity("crank_angle", "angle", 0.0),  # a required field
+                   bore=s.quantity("bore", "length", positive=True),
+                   stroke=s.quantity("stroke", "length", positive=True),
+                   rod=s.quantity("rod", "length", positive=True),
+                   head_card=_card(s, base, 2 * math.pi, "head_card"),
+                   crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
         s.finish()
         throws.append(th)
-    return CompressorSource(throws=tuple(throws),
-                            crankcase_pressure=t.quantity("crankcase_pressure", "pressure",
-                                                          ATMOSPHERE, minimum=0.0),
-                            max_order=t.number("max_order", 24.0, positive=True),
-                            name=t.string("name", ""))
+    return CompressorSource(throws=tuple(throws), **_opt(
+        t, crankcase_pressure=_of("pressure", minimum=0.0), max_order=_positive,
+        name=_name))
+
+
+def _write_throw(th) -> dict:
+    d = {"at": th.at}
+    _put(d, th, "crank_angle", _text("angle"))
+    d.update({"bore": _si(th.bore, "length"), "stroke": _si(th.stroke, "length"),
+              "rod": _si(th.rod, "length")})
+    _put(d, th, "piston_rod", _text("length"))
+    _put(d, th, "action")
+    # the pressures are written on every throw (not as the compressor-level defaults)
+    d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
+              "discharge_pressure": _si(th.discharge_pressure, "pressure"),
+              "exponent": float(th.exponent)})
+    _put(d, th, "clearance_head")
+    _put(d, th, "clearance_crank")
+    _put(d, th, "unloaded", list)
+    _put(d, th, "reciprocating_mass", _text("mass"))
+    if th.head_card is not None:
+        d.update(_write_card(th.head_card, "head_card"))
+    if th.crank_card is not None:
+        d.update(_write_card(th.crank_card, "crank_card"))
+    return d
+
+
+def _write_compressor(src) -> dict:
+    d: dict = {}
+    _put(d, src, "name")
+    _put(d, src, "crankcase_pressure", _text("pressure"))
+    _put(d, src, "max_order")
+    d["throw"] = [_write_throw(th) for th in src.throws]
+    return d
+
+
+source_types()  # the built-in classes are registered
+for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
+              "motor_startup", "short_circuit"):
+    register_file_format(_type, globals()[f"_read_{_type}"], globals()[f"_write_{_type}"])
+del _type
