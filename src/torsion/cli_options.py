@@ -127,12 +127,12 @@ def campbell_text(result) -> str:
         out.append(f"operating range {lo:g} to {hi:g} rpm; required margin "
                    f"{result.required_margin:g} %")
     out.append("")
-    out.append(f"{'order':>6} {'mode':>4} {'speed rpm':>11} {'f Hz':>10} {'in range':>8} "
+    out.append(f"{'order':>8} {'mode':>4} {'speed rpm':>11} {'f Hz':>10} {'in range':>8} "
                f"{'rel. strength':>13}")
     for c in result.crossings:
         rs = "-" if c.relative_strength is None else f"{c.relative_strength:.3f}"
         inside = "yes" if c.in_operating_range else "no"
-        out.append(f"{c.order:>6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
+        out.append(f"{c.order:>8.6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
                    f"{c.frequency / (2 * np.pi):>10.4g} {inside:>8} {rs:>13}"
                    + ("" if c.in_sweep else "  (past the sweep, in the margin band)"))
     sg = result.significance
@@ -145,13 +145,18 @@ def campbell_text(result) -> str:
                    f"{sg['threshold']:g}")
     if result.margins:
         out.append("")
-        out.append(f"{'mode':>4} {'order':>6} {'N_c rpm':>10} {'margin %':>9} "
+        out.append(f"{'mode':>4} {'order':>8} {'N_c rpm':>10} {'margin %':>9} "
                    f"{'side':>7} {'result':>7}  significant")
         for m in result.margins:
-            out.append(f"{m.mode:>4} {m.order:>6g} {m.critical_speed / RPM:>10.2f} "
-                       f"{m.margin_percent:>9.2f} {m.side:>7} "
-                       f"{'pass' if m.passed else 'FAIL':>7}  "
+            res = "pass" if m.passed else "FAIL"
+            if not m.significant:
+                res = f"({res.lower()})"        # listed, sets no verdict
+            out.append(f"{m.mode:>4} {m.order:>8.6g} {m.critical_speed / RPM:>10.2f} "
+                       f"{m.margin_percent:>9.2f} {m.side:>7} {res:>7}  "
                        f"{'yes' if m.significant else 'no'}")
+        if not all(m.significant for m in result.margins):
+            out.append("(in parentheses: not significant; the margin is listed and sets "
+                       "no verdict)")
         out.append("")
         out.append("verdict: " + ("PASS" if result.passed else "FAIL")
                    + " (significant orders only)")
