@@ -1,6 +1,10 @@
 """The Campbell text table marks margins that set no verdict (issue 9, item 5)."""
 
+from pathlib import Path
+
 from torsion.cli import main
+
+F6 = Path(__file__).resolve().parents[1] / "data" / "F6_orders_typed_rounded.toml"
 
 
 def test_not_significant_margins_do_not_read_as_failures(capsys):
@@ -18,7 +22,7 @@ def test_not_significant_margins_do_not_read_as_failures(capsys):
 
 
 def test_order_column_holds_a_typed_fraction(capsys):
-    assert main(["campbell", "tests/data/F6_orders_typed_rounded.toml"]) == 0
+    assert main(["campbell", str(F6)]) == 0
     out = capsys.readouterr().out
     row = next(ln for ln in out.splitlines() if ln.strip().startswith("2  3.33333"))
     assert row.split()[2] == "1679.89"
