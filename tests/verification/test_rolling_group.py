@@ -20,7 +20,7 @@ import pytest
 
 from torsion.analysis.forced import harmonic_response
 from torsion.assembly.system import assemble
-from torsion.criteria import AngleLimit, angle_parts, assess
+from torsion.criteria import angle_parts, assess
 from torsion.excitation.base import HarmonicLoad
 from torsion.io.model_file import dumps, loads
 

@@ -16,22 +16,29 @@ amplitude of 1 (``strength_n_m``).  An identical-cylinder minor order whose phas
 cancel along a node-free crank has a small strength; a misfire raises it.
 
 Significance.  A crossing is judged by the vibratory torque it would cause at
-resonance, in the single-mode approximation with the same dynamic magnifier
-``Q = 1 / (2 zeta)`` in every mode (its common factor cancels)::
+resonance in each element, in the single-mode approximation with the same dynamic
+magnifier ``Q = 1 / (2 zeta)`` in every mode (its common factor cancels)::
 
-    torque = max_e |k_e (phi_a - phi_b)_e| * |phi^T T_n| / (w_r^2 phi^T J phi)
+    torque_e = |k_e (phi_a - phi_b)_e| * |phi^T T_n| / (w_r^2 phi^T J phi)
 
-(largest elastic torque over the elements ``e``, any scaling of ``phi``).
-``relative_strength`` is it over the largest of the *train's* crossings -- every
-order the sources make against every mode (up to 20) -- whose critical speed lies
-from standstill to the top of the margin band ``N_max (1 + margin)`` (to the top of
-the sweep without an operating range).  That reference set does not depend on where
-the sweep starts, nor on the orders or mode count shown; a crossing above the band can
-have a relative strength over 1.  A crossing is *significant* when its relative
-strength is at least ``significance`` (default 0.02) and its modal excitation is above
-:data:`EXCITATION_FLOOR` (1e-9) times the largest source harmonic at its speed, so a
-mode the sources cannot excite is never significant; always, when no source gives a
-strength (orders given by hand, or a typed order no source makes).
+(any scaling of ``phi``; ``resonant_torque_n_m_per_q`` is its largest over the
+elements).  Each element's *reference* is its largest torque over the *train's*
+crossings -- every order the sources make against every mode (up to 20) -- whose
+critical speed lies from standstill to the top of the margin band ``N_max (1 +
+margin)`` (to the top of the sweep without an operating range).
+``relative_strength`` is the largest, over the elements, of the crossing's torque
+over that element's reference, and ``element`` names the element.  So a soft
+coupling's large resonant torque cannot mask a stiff crank's resonance: each shaft
+is compared with the most that shaft sees.  Elements whose reference, referred to the
+reference shaft (times the speed ratio, as power), is below :data:`ELEMENT_FLOOR`
+(1e-3) of the largest element's are not used: no crossing loads them, and their
+ratios would be round-off over round-off.  The reference set does not depend on where
+the sweep starts, nor on the orders or mode count shown; a crossing above the band
+can have a relative strength over 1.  A crossing is *significant* when its relative
+strength is at least ``significance`` (default 0.02) and its modal excitation is
+above :data:`EXCITATION_FLOOR` (1e-9) times the largest source harmonic at its speed,
+so a mode the sources cannot excite is never significant; always, when no source
+gives a strength (orders given by hand, or a typed order no source makes).
 
 Separation margin (API 684 and API 617/618 practice).  With the operating
 range ``[N_min, N_max]`` (reference shaft, rpm) and a critical speed ``N_c``::
@@ -55,6 +62,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import AnalysisError
+from ..model.parts import GROUND
 from ..units import RPM
 
 #: Orders whose largest station amplitude is below this fraction of the largest one
@@ -68,6 +76,11 @@ SIGNIFICANCE = 0.02
 #: harmonic (any order, any station, at its speed) is numerically zero: never
 #: significant.
 EXCITATION_FLOOR = 1e-9
+
+#: Elements whose largest resonant torque over the reference set is below this
+#: fraction of the largest of all elements are not used to judge significance: no
+#: crossing loads them, so their ratios would be round-off over round-off.
+ELEMENT_FLOOR = 1e-3
 
 
 @dataclass(frozen=True)
@@ -89,9 +102,10 @@ class Crossing:
     strength : float or None
         ``|sum_s T_s phi_s|`` with ``max |phi| = 1``, N*m (None without sources).
     relative_strength : float or None
-        Resonant response measure of the crossing over the largest of the train's
-        crossings from standstill to the top of the margin band (see the module
-        notes); may exceed 1 for a crossing above that band.
+        Largest, over the elements, of the crossing's resonant torque in an element
+        over that element's largest in the train's crossings from standstill to the
+        top of the margin band (see the module notes); may exceed 1 for a crossing
+        above that band.
     significant : bool
         ``relative_strength >= significance`` and the excitation above
         :data:`EXCITATION_FLOOR` (always True without sources).
@@ -101,6 +115,10 @@ class Crossing:
         Resonant vibratory torque per unit dynamic magnifier (the largest elastic
         torque of the single-mode response with ``Q = 1``), N*m; multiply by the
         mode's ``Q = 1 / (2 zeta)`` for the resonant estimate (None without sources).
+    element : str or None
+        The element that sets ``relative_strength``: where the crossing's resonant
+        torque is the largest fraction of that element's own reference (None without
+        sources).
     """
 
     order: float
@@ -113,6 +131,7 @@ class Crossing:
     significant: bool = True
     in_sweep: bool = True
     torque: float | None = None
+    element: str | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready dict (rpm and Hz)."""
@@ -125,7 +144,7 @@ class Crossing:
                 else float(self.relative_strength),
                 "significant": bool(self.significant), "in_sweep": bool(self.in_sweep),
                 "resonant_torque_n_m_per_q": None if self.torque is None
-                else float(self.torque)}
+                else float(self.torque), "element": self.element}
 
 
 @dataclass(frozen=True)
@@ -209,9 +228,13 @@ class CampbellResult:
     line_crossings : tuple of dict
         ``{"source", "mode", "speed_rpm", "frequency_hz"}``.
     significance : dict
-        ``threshold``, ``excitation_floor``, ``interval_rpm`` (the speeds whose
-        crossings set the reference) and ``reference`` (``mode``, ``order``,
-        ``speed_rpm`` of the strongest crossing, or None).
+        ``threshold``, ``excitation_floor``, ``element_floor``, ``interval_rpm`` (the
+        speeds whose crossings set the references), ``reference`` (``mode``,
+        ``order``, ``speed_rpm``, ``resonant_torque_n_m_per_q`` and ``element`` of the
+        crossing with the largest torque in any element, or None) and
+        ``element_references`` (for each element named by a crossing: ``mode``,
+        ``order``, ``speed_rpm`` of the crossing that loads it most, and that torque
+        ``resonant_torque_n_m_per_q``).
     order_matching : tuple of dict
         For typed orders of a model with sources: ``{"typed", "order",
         "nearest_source_order"}``, ``order`` None when no source order is within
@@ -484,30 +507,54 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     torques = [None] * len(raw)
     rel = [None] * len(raw)
     sig = [True] * len(raw)
+    names = [None] * len(raw)
     info = {"threshold": float(significance), "excitation_floor": EXCITATION_FLOOR,
-            "interval_rpm": [0.0, float(ref_top / RPM)], "reference": None}
+            "element_floor": ELEMENT_FLOOR,
+            "interval_rpm": [0.0, float(ref_top / RPM)], "reference": None,
+            "element_references": {}}
     if src_all.size and raw:
         items = [(n, m, sp, fr) for n, m, sp, fr, _ in raw] + ref
-        st, torque, floor = _modal_excitation(model, system, modes, items, src_all.size)
-        e_ref = float(np.max(torque[len(raw):])) if ref else 0.0
+        st, torque, floor, gain = _modal_excitation(model, system, modes, items,
+                                                    src_all.size)
+        # per-element resonant torque per unit Q: torque_{c,e} = gain_c * K[e, m_c]
+        kt = np.abs(modes.element_stiffness[:, None] * modes.twist)  # (n_el, n_modes)
+        ref_mode = np.array([it[1] for it in ref], dtype=int)
+        ref_gain = gain[len(raw):]
+        at = {s_: i for i, s_ in enumerate(system.stations)}
+        n_e = np.array([system.speed_ratio[at[e.to if e.from_ == GROUND else e.from_]]
+                        for e in system.elements])
+        best, load_em, e_ref, r_mode, e_mode = _per_element(kt, ref_mode, ref_gain,
+                                                            speed=n_e)
         if ref:
             j = len(raw) + int(np.argmax(torque[len(raw):]))
+            e_top = int(np.argmax(kt[:, items[j][1]]))
             info["reference"] = {"mode": items[j][1] + 1, "order": items[j][0],
                                  "speed_rpm": items[j][2] / RPM,
-                                 "resonant_torque_n_m_per_q": e_ref}
-        for i, (n, _m, _sp, _fr, _) in enumerate(raw):
+                                 "resonant_torque_n_m_per_q": float(torque[j]),
+                                 "element": modes.elements[e_top]}
+        used = set()
+        for i, (n, m, _sp, _fr, _) in enumerate(raw):
             if n in unmatched:  # no source makes it: checked like a hand-given order
                 continue
             strengths[i] = float(st[i])
             torques[i] = float(torque[i])
-            rel[i] = float(torque[i] / e_ref) if e_ref > 0 else 0.0
+            rel[i] = float(gain[i] * r_mode[m]) if r_mode[m] > 0 else 0.0
+            if r_mode[m] > 0:
+                names[i] = modes.elements[int(e_mode[m])]
+                used.add(int(e_mode[m]))
             sig[i] = bool(st[i] > floor[i] and rel[i] >= significance)
+        for e in sorted(used):
+            mm = int(np.argmax(load_em[e]))
+            j = len(raw) + int(best[mm])
+            info["element_references"][modes.elements[e]] = {
+                "mode": mm + 1, "order": items[j][0], "speed_rpm": items[j][2] / RPM,
+                "resonant_torque_n_m_per_q": float(e_ref[e])}
     crossings = []
-    for (n, m, sp, fr, in_sweep), s_, r_, g_, t_ in zip(raw, strengths, rel, sig, torques,
-                                                         strict=True):
+    for (n, m, sp, fr, in_sweep), s_, r_, g_, t_, e_ in zip(raw, strengths, rel, sig,
+                                                             torques, names, strict=True):
         inside = rng is not None and rng[0] - 1e-9 <= sp <= rng[1] + 1e-9
         crossings.append(Crossing(n, m + 1, sp, fr, bool(inside), s_, r_, g_, in_sweep,
-                                  t_))
+                                  t_, e_))
     margins = []
     if rng is not None:
         for c in crossings:
@@ -521,13 +568,70 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
                           strength, lines, lcross, info, tuple(matching))
 
 
+def _per_element(kt, ref_mode, ref_gain, element_floor=None, speed=None):
+    """Per-element references of the significance measure.
+
+    Element ``e`` carries ``gain_c * kt[e, m_c]`` at crossing ``c`` (N*m per unit
+    Q).  Its reference is the largest of that over the reference set; elements
+    whose reference, referred to the reference shaft (times the element's speed
+    ratio ``speed``, i.e. as power), is below ``element_floor`` times the largest
+    element's (or zero) are not used.  The relative strength of a crossing of mode
+    ``m`` with gain ``g`` is then ``g * r_mode[m]``, set by element ``e_mode[m]``.
+
+    Parameters
+    ----------
+    kt : numpy.ndarray, shape (n_elements, n_modes)
+        ``|k_e dphi_e|`` of every mode shape, N*m per rad.
+    ref_mode : numpy.ndarray of int
+        Mode index of each reference crossing.
+    ref_gain : numpy.ndarray
+        Modal gain ``|phi^T T| / (w^2 phi^T J phi)`` of each reference crossing.
+    element_floor : float, optional
+        Default :data:`ELEMENT_FLOOR`.
+    speed : numpy.ndarray, optional
+        Speed of each element's shaft over the reference shaft's (default 1).
+
+    Returns
+    -------
+    (best, load, e_ref, r_mode, e_mode) : tuple of numpy.ndarray
+        Index (into the reference set) of each mode's strongest reference crossing
+        (-1: none); each element's torque at it, shape ``kt.shape``; each element's
+        reference; per mode the largest ratio ``kt[e, m] / e_ref[e]`` over the usable
+        elements (0 if none) and the element that gives it (of equal ratios, the one
+        with the largest ``kt``).
+    """
+    floor_ = ELEMENT_FLOOR if element_floor is None else element_floor
+    n_el, n_modes = kt.shape
+    best = np.full(n_modes, -1)
+    for j in np.argsort(ref_gain, kind="stable"):  # the largest last: it stays
+        best[ref_mode[j]] = j
+    a_mode = np.zeros(n_modes)
+    has = best >= 0
+    a_mode[has] = ref_gain[best[has]]
+    load = kt * a_mode[None, :]
+    e_ref = load.max(axis=1, initial=0.0)
+    power = e_ref * (1.0 if speed is None else np.abs(speed))
+    top = float(power.max(initial=0.0))
+    usable = (power >= floor_ * top) & (e_ref > 0)
+    ratio = np.where(usable[:, None], kt / np.where(usable, e_ref, 1.0)[:, None], 0.0)
+    r_mode = ratio.max(axis=0, initial=0.0)
+    # one mode in the reference set gives every element the same ratio: then name the
+    # element that the crossing loads most
+    tie = usable[:, None] & (ratio >= r_mode[None, :] * (1 - 1e-9))
+    e_mode = (np.argmax(np.where(tie, kt, -1.0), axis=0) if n_el
+              else np.zeros(n_modes, dtype=int))
+    return best, load, e_ref, r_mode, e_mode
+
+
 def _modal_excitation(model, system, modes, items, n_orders):
     """Modal excitation of crossings ``(order, mode index, speed, frequency)``.
 
-    Returns ``(strength, torque, floor)``: ``|phi^T T_n|`` with ``max |phi| = 1`` (N*m);
-    the resonant vibratory torque at a unit dynamic magnifier,
+    Returns ``(strength, torque, floor, gain)``: ``|phi^T T_n|`` with ``max |phi| = 1``
+    (N*m); the resonant vibratory torque at a unit dynamic magnifier,
     ``max_e |k_e dphi_e| |phi^T T_n| / (w^2 phi^T J phi)`` (N*m, free of the shape's
-    scaling); and the absolute floor ``EXCITATION_FLOOR * max |T|`` at that speed.
+    scaling); the absolute floor ``EXCITATION_FLOOR * max |T|`` at that speed; and the
+    modal gain ``|phi^T T_n| / (w^2 phi^T J phi)`` (rad per unit shape, for the shape
+    ``modes.shapes``), so that element ``e`` carries ``gain * |k_e dphi_e|``.
     The load is evaluated in chunks of speeds so that a long train with many orders
     does not hold every order at every speed at once.
     """
@@ -539,7 +643,7 @@ def _modal_excitation(model, system, modes, items, n_orders):
     k_twist = np.max(np.abs(modes.element_stiffness[:, None] * modes.twist), axis=0,
                      initial=0.0)
     n = len(items)
-    strength, torque, floor = np.zeros(n), np.zeros(n), np.zeros(n)
+    strength, torque, floor, gain = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     speeds = np.array([it[2] for it in items])
     order_of = np.array([it[0] for it in items])
     mode_of = np.array([it[1] for it in items], dtype=int)
@@ -558,9 +662,10 @@ def _modal_excitation(model, system, modes, items, n_orders):
         f = np.where(hit, f, 0.0)
         strength[a:b] = f / scale[mode_of[a:b]]
         mo = mode_of[a:b]
-        torque[a:b] = f * k_twist[mo] / (freq_of[a:b] ** 2 * modes.modal_inertia[mo])
+        gain[a:b] = f / (freq_of[a:b] ** 2 * modes.modal_inertia[mo])
+        torque[a:b] = gain[a:b] * k_twist[mo]
         floor[a:b] = EXCITATION_FLOOR * np.abs(load.torque).reshape(b - a, -1).max(axis=1)
-    return strength, torque, floor
+    return strength, torque, floor, gain
 
 
 def _crossings(grid, f, n):
