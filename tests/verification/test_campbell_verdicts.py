@@ -551,3 +551,39 @@ def test_element_floor_compares_torques_referred_to_one_shaft():
     assert c.element == "hs" and c.relative_strength == pytest.approx(1.0, rel=1e-12)
     assert c.significant and big.passed is False
     assert c.torque / big.significance["reference"]["resonant_torque_n_m_per_q"] < 0.02
+
+
+CAR = HERE.parent / "data" / "car-i4-dmf.toml"
+
+
+def test_car_dmf_mode_does_not_mask_the_crank_mode():
+    """The car (I4, rubber damper, DMF, 3rd gear, range 1000-6000 rpm, margin 5 %):
+    the train's largest resonant torque is the DMF mode's order 2 at 219 rpm (cranking),
+    1750 N*m per unit Q in the half-shafts; mode 5 (crank, 610.6 Hz) meets order 6 at
+    N_c = 60 f_5 / 6 = 6105.6 rpm, 1.76 % above the range, with 22 N*m in crank 2-3:
+    0.013 of the train's largest (old rule: not significant, PASS), 0.64 of the most
+    that shaft sees (per element: significant, FAIL)."""
+    m = torsion.load_model(CAR)
+    r = campbell(m)
+    (c,) = [x for x in r.crossings if (x.mode, x.order) == (5, 6.0)]
+    f5 = r.frequencies[0, 4]
+    assert c.speed == pytest.approx(f5 / 6, rel=1e-12)
+    assert c.speed / RPM == pytest.approx(6105.6, abs=0.1)
+    ref = r.significance["reference"]
+    assert (ref["mode"], ref["order"]) == (1, 2.0)
+    assert c.torque / ref["resonant_torque_n_m_per_q"] < 0.02      # masked before
+    e = r.significance["element_references"][c.element]
+    assert c.element.startswith("crank") and (e["mode"], e["order"]) == (1, 2.0)
+    # the crossing's torque in its element from the mode shape: the single-mode
+    # response scales every element's |k dphi| of mode 5 by one gain, so
+    # torque_e = torque * |k dphi|_e / max |k dphi|; over the element's reference
+    modes = torsion.natural_modes(torsion.assemble(m.train))
+    kt = np.abs(modes.element_stiffness * modes.twist[:, 4])
+    t_e = c.torque * kt[modes.elements.index(c.element)] / kt.max()
+    assert c.relative_strength == pytest.approx(
+        t_e / e["resonant_torque_n_m_per_q"], rel=1e-9)
+    assert c.relative_strength > 0.5 and c.significant
+    (g,) = [x for x in r.margins if (x.mode, x.order) == (5, 6.0)]
+    assert g.margin_percent == pytest.approx((c.speed / RPM - 6000) / 60, rel=1e-9)
+    assert g.margin_percent == pytest.approx(1.76, abs=0.01)
+    assert g.significant and not g.passed and r.passed is False
