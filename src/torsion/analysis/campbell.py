@@ -77,9 +77,10 @@ SIGNIFICANCE = 0.02
 #: significant.
 EXCITATION_FLOOR = 1e-9
 
-#: Elements whose largest resonant torque over the reference set is below this
-#: fraction of the largest of all elements are not used to judge significance: no
-#: crossing loads them, so their ratios would be round-off over round-off.
+#: Elements whose largest resonant torque over the reference set, referred to the
+#: reference shaft (times their speed ratio), is below this fraction of the largest
+#: element's are not used to judge significance: no crossing loads them, so their
+#: ratios would be round-off over round-off.
 ELEMENT_FLOOR = 1e-3
 
 
