@@ -138,11 +138,13 @@ def campbell_text(result) -> str:
     sg = result.significance
     if sg.get("reference"):
         ref = sg["reference"]
-        out.append(f"rel. strength: resonant vibratory torque over the largest of the "
-                   f"crossings from {sg['interval_rpm'][0]:g} to "
-                   f"{sg['interval_rpm'][1]:g} rpm (mode {ref['mode']}, order "
-                   f"{ref['order']:g} at {ref['speed_rpm']:.1f} rpm); significant from "
-                   f"{sg['threshold']:g}")
+        out.append(f"rel. strength: each crossing's resonant torque in an element over the "
+                   f"most that element carries in any crossing from "
+                   f"{sg['interval_rpm'][0]:g} to {sg['interval_rpm'][1]:g} rpm, largest "
+                   f"over the elements (the train's largest: mode {ref['mode']}, order "
+                   f"{ref['order']:g} at {ref['speed_rpm']:.1f} rpm"
+                   + (f", in {ref['element']}" if ref.get("element") else "")
+                   + f"); significant from {sg['threshold']:g}")
     if result.margins:
         out.append("")
         out.append(f"{'mode':>4} {'order':>8} {'N_c rpm':>10} {'margin %':>9} "
