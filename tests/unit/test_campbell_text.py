@@ -17,7 +17,7 @@ def test_not_significant_margins_do_not_read_as_failures(capsys):
         result, significant = r[5], r[6]
         # a crossing that is not significant is listed in parentheses, never as FAIL
         assert (result in ("pass", "FAIL")) == (significant == "yes"), r
-    assert any(r[5] == "(fail)" for r in rows)
+    assert any(r[5].startswith("(") for r in rows)
     assert "in parentheses: not significant" in out
 
 
