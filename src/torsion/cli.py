@@ -40,6 +40,22 @@ _NOT_FINITE = ("the results are not finite (nan or inf): the model's values are 
 
 
 # ---------------------------------------------------------------------- commands
+#: Models with more stations than this are "large" for ``torsion modes``: by default
+#: only the lowest :data:`LARGE_MODEL_COUNT` modes, and no per-station JSON entries
+#: unless ``--shapes`` asks for them (all modes of a 2,000-station chain with every
+#: per-station entry are about 0.7 GB of JSON).
+LARGE_MODEL_STATIONS = 100
+LARGE_MODEL_COUNT = 20
+#: Above this many coordinates ``torsion modes`` gives the modal approximation of the
+#: damping ratios instead of solving the dense complex eigenproblem (O(n^3): about
+#: 0.3 s at 200 coordinates, 5 s at 500).
+LARGE_MODEL_QZ_DOFS = 200
+#: Text output: nodes listed per mode, and modes per mode-shape table, without --shapes.
+_TEXT_NODES = 8
+_TEXT_SHAPE_MODES = 8
+_TEXT_SHAPE_STATIONS = 30
+
+
 def cmd_modes(args) -> int:
     """``torsion modes``: natural frequencies, mode shapes and nodes.
 
@@ -57,38 +73,103 @@ def cmd_modes(args) -> int:
     from .assembly.system import assemble
 
     model = _load(args.model)
-    system = assemble(model.train)
+    system = assemble(model.train, model.damping)
+    large = len(system.stations) > LARGE_MODEL_STATIONS
+    want_shapes = bool(getattr(args, "shapes", False))
+    total = system.reduced_graph[0].n_nodes - system.rigid_body_count
+    count = args.count
+    if count is None and large:
+        count = min(LARGE_MODEL_COUNT, max(total, 1))
+    # Complex modes (dense QZ, O(n^3) time and 64 n^2 bytes) only where they are quick;
+    # above, the damping ratios are the modal approximation and "method" says so.
+    damped = None if system.n_dofs <= LARGE_MODEL_QZ_DOFS else False
     method = getattr(args, "method", "eigen")
     if method != "eigen":
         from .analysis import methods
 
-        result = methods.modes_by(method, system, count=args.count)
+        result = methods.modes_by(method, system, count=count, damped=damped)
     else:
-        result = natural_modes(system, count=args.count)
+        result = natural_modes(system, count=count, damped=damped)
     if args.plot:
         from .plot._mpl import save
 
         save(result.plot(), args.plot)
     if args.json:
-        _emit_json(result.to_dict())
+        d = result.to_dict(shapes=want_shapes or not large)
+        d["elastic_modes_total"] = int(total)
+        d["shapes_included"] = bool(want_shapes or not large)
+        _emit_json(d)
         return 0
-    print(f"Natural frequencies of {result.model!r} ({result.method}); "
-          f"{result.rigid_body_modes} rigid-body mode(s) not listed")
-    print(f"{'mode':>4} {'f Hz':>12} {'omega rad/s':>13} {'1x rpm':>11} {'zeta':>8}  nodes")
-    for i in range(len(result)):
-        nodes = ", ".join(f"{n.element} @ {n.fraction:.3f}" if n.element
-                          else f"at {n.station}" for n in result.nodes[i]) or "-"
-        print(f"{i + 1:>4} {result.frequency_hz[i]:>12.6g} {result.omega[i]:>13.6g} "
-              f"{result.frequency_rpm[i]:>11.6g} {result.damping_ratio[i]:>8.4g}  {nodes}")
-    if len(result.stations) <= 30 and len(result):
-        shown = min(len(result), 8)
-        print("\nMode shapes (reference station = 1)")
-        print(f"{'station':<20}" + "".join(f"{'mode ' + str(i + 1):>11}" for i in range(shown)))
-        for s, row in zip(result.stations, result.shapes, strict=True):
-            print(f"{s:<20}" + "".join(f"{v:>11.4g}" for v in row[:shown]))
+    print(modes_text(result, total=total, shapes=want_shapes))
     if args.plot:
         print(f"\nplot written to {args.plot}")
     return 0
+
+
+def modes_text(result, *, total: int | None = None, shapes: bool = False) -> str:
+    """The text of ``torsion modes``: the frequency table and the mode-shape table.
+
+    Parameters
+    ----------
+    result : ModeResult
+        The modes.
+    total : int, optional
+        Number of elastic modes of the model (to say how many are not listed).
+    shapes : bool, optional
+        Print every station and every listed mode in the mode-shape table, and every
+        node (default: at most 30 stations and 8 modes, 8 nodes per mode, saying what is
+        left out).
+
+    Returns
+    -------
+    str
+    """
+    import numpy as np
+
+    n_modes, n_st = len(result), len(result.stations)
+    rb = result.rigid_body_modes
+    head = f"Natural frequencies of {result.model!r} ({result.method})"
+    if rb:
+        head += f"; {rb} rigid-body mode(s) not listed"
+    lines = [head]
+    if total is not None and total > n_modes:
+        lines.append(f"lowest {n_modes} of {total} elastic modes (--count N for more)")
+    lines.append(f"{'mode':>4} {'f Hz':>12} {'omega rad/s':>13} {'1x rpm':>11} "
+                 f"{'zeta':>8}  nodes")
+    for i in range(n_modes):
+        nd = result.nodes[i]
+        show = nd if shapes else nd[:_TEXT_NODES]
+        nodes = ", ".join(f"{n.element} @ {n.fraction:.3f}" if n.element
+                          else f"at {n.station}" for n in show) or "-"
+        if len(show) < len(nd):
+            nodes += f", ... ({len(nd) - len(show)} more; --shapes for all)"
+        lines.append(f"{i + 1:>4} {result.frequency_hz[i]:>12.6g} {result.omega[i]:>13.6g} "
+                     f"{result.frequency_rpm[i]:>11.6g} {result.damping_ratio[i]:>8.4g}  "
+                     f"{nodes}")
+    if not n_modes:
+        return "\n".join(lines)
+    if n_st > _TEXT_SHAPE_STATIONS and not shapes:
+        lines.append(f"\n(mode-shape table of {n_st} stations not printed: --shapes prints "
+                     "it, --json gives the numbers, --plot draws them)")
+        return "\n".join(lines)
+    shown = n_modes if shapes else min(n_modes, _TEXT_SHAPE_MODES)
+    lines.append("\nMode shapes (reference station = 1)")
+    width = max(20, max(len(s) for s in result.stations) + 2)
+    lines.append(f"{'station':<{width}}"
+                 + "".join(f"{'mode ' + str(i + 1):>11}" for i in range(shown)))
+    from .analysis.modal import NODE_THRESHOLD
+
+    # amplitudes the node rule takes as standing still print as 0, not as rounding noise
+    big = np.max(np.abs(result.shapes[:, :shown]), axis=0)
+    table = np.where(np.abs(result.shapes[:, :shown]) <= NODE_THRESHOLD * big, 0.0,
+                     result.shapes[:, :shown])
+    for s, row in zip(result.stations, table, strict=True):
+        lines.append(f"{s:<{width}}" + "".join(f"{v:>11.4g}" for v in row))
+    if shown < n_modes:
+        lines.append(f"(showing modes 1-{shown} of {n_modes}; --shapes for all)")
+    if np.any(table == 0):
+        lines.append("(0: at most 1e-6 of the mode's largest amplitude, standing still)")
+    return "\n".join(lines)
 
 
 def cmd_mass_elastic(args) -> int:
@@ -130,7 +211,9 @@ def cmd_holzer(args) -> int:
     from .units import to_si
 
     system = assemble(_load(args.model).train)
-    modes = holzer_modes(system)
+    # Only the frequencies are used: no complex modes; the lowest few of a large model.
+    count = LARGE_MODEL_COUNT if len(system.stations) > LARGE_MODEL_STATIONS else None
+    modes = holzer_modes(system, count=count, damped=False)
     if args.omega is None:
         w = float(modes.omega[0])
     else:
@@ -197,12 +280,16 @@ def cmd_campbell(args) -> int:
     """
     from .analysis.campbell import campbell
     from .assembly.system import assemble
-    from .excitation.cli_options import operating_from_options
+    from .cli_options import operating_from_options
 
     model = _load(args.model)
     system = assemble(model.train)
     op = operating_from_options(model.operating, args.sweep, args.range, args.margin,
                                 args.orders)
+    if op is None:
+        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
+                           "[operating] sweep = [\"0 rpm\", \"... rpm\"] to the model or "
+                           "give --sweep LO:HI (rpm)")
     kw = {} if args.significance is None else {"significance": args.significance}
     result = campbell(model, system, op, count=args.count, **kw)
     if args.plot:
@@ -212,7 +299,7 @@ def cmd_campbell(args) -> int:
     if args.json:
         _emit_json(result.to_dict())
         return 0
-    from .excitation.cli_options import campbell_text
+    from .cli_options import campbell_text
 
     print(campbell_text(result))
     if args.plot:
@@ -236,15 +323,36 @@ def cmd_response(args) -> int:
     from .analysis.response_run import counted_from_rpm, response_text, run_response, verdicts
 
     model = _load(args.model)
-    result = run_response(model, sweep=args.sweep, orders=args.orders, points=args.points,
-                          method=args.method)
+    from .cli_options import operating_from_options
+
+    op = operating_from_options(model.operating, args.sweep, None, None, args.orders)
+    if op is None:
+        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
+                           "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
+    try:
+        result = run_response(model, operating=op, points=args.points, method=args.method)
+    except TorsionError as exc:
+        if args.orders and str(exc).startswith("orders: "):  # the orders typed here
+            raise type(exc)("option --orders: " + str(exc)[len("orders: "):]) from None
+        raise
     written = []
     if args.csv:
         written += [str(p) for p in result.to_csv(args.csv)]
     if args.plot:
-        from .plot.response import save_response_plots
+        from .plot.response import save_response_plots_described
 
-        written += [str(p) for p in save_response_plots(result, args.plot)]
+        for p, q, item, why in save_response_plots_described(
+                result, args.plot, stations=args.station or (),
+                elements=args.element or ()):
+            what = {"angle": "angle of", "torque": "torque in", "stress": "stress in",
+                    "gear_torque": "mesh torque of"}[q]
+            hint = {"angle": "--station", "gear_torque": "--element"}.get(q, "--element")
+            note = ("chosen" if why == "chosen"
+                    else f"{why}; {hint} NAME to choose")
+            written.append(f"{p} ({what} {item!r}: {note})")
+    elif args.station or args.element:
+        raise TorsionError("--station and --element choose what --plot draws: give "
+                           "--plot DIR with them")
     if args.json:
         d = result.to_dict()
         d["verdicts"] = verdicts(model, result, "sweep" if args.all_speeds else None)
@@ -302,8 +410,13 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--json", action="store_true", help="one JSON object on stdout")
     m.add_argument("--plot", metavar="FILE", help="write a mode-shape plot (png, svg, pdf)")
     m.add_argument("--count", type=_positive_int, metavar="N",
-                   help="number of lowest elastic modes (default: all, or 20 for large "
-                        "models)")
+                   help=f"number of lowest elastic modes (default: all, or the lowest "
+                        f"{LARGE_MODEL_COUNT} for models of more than "
+                        f"{LARGE_MODEL_STATIONS} stations)")
+    m.add_argument("--shapes", action="store_true",
+                   help="text: the whole mode-shape table and every node; JSON: the "
+                        "shapes, energies and sensitivities also for models of more than "
+                        f"{LARGE_MODEL_STATIONS} stations")
     m.add_argument("--method", choices=["eigen", "holzer", "tmm"], default="eigen",
                    help="eigen-analysis (default), Holzer's method or transfer matrices")
     m.set_defaults(func=cmd_modes)
@@ -358,6 +471,13 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("--json", action="store_true", help="one JSON object on stdout")
     rs.add_argument("--csv", metavar="DIR", help="write CSV tables into DIR")
     rs.add_argument("--plot", metavar="DIR", help="write response plots (png) into DIR")
+    rs.add_argument("--station", action="append", metavar="NAME",
+                    help="with --plot: draw the angle of this station (repeatable; "
+                         "default: the station with the largest synthesised angle)")
+    rs.add_argument("--element", action="append", metavar="NAME",
+                    help="with --plot: draw the torque (and stress) of this shaft or mesh, "
+                         "or the mesh torque of this gear (repeatable; default: the one "
+                         "with the largest synthesised amplitude of each quantity)")
     rs.add_argument("--sweep", metavar="LO:HI", help="speeds analysed, rpm (overrides "
                                                      "[operating] sweep)")
     rs.add_argument("--orders", metavar="N,N,...", help="orders kept (default: all the "

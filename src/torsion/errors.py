@@ -33,30 +33,29 @@ class AnalysisError(TorsionError, RuntimeError):
 
 
 def did_you_mean(word, choices, cutoff: float = 0.6) -> str:
-    """``" (did you mean 'x'?)"`` for the closest of ``choices``, or ``""``.
-
-    The one suggestion snippet of every "unknown name" message.
+    """The did-you-mean tail of a message: ``" (did you mean 'x'?)"`` or ``""``.
 
     Parameters
     ----------
     word : object
         What was given (compared as a string).
     choices : iterable of str
-        The valid names.
+        The valid values.
     cutoff : float, optional
-        Similarity needed (:func:`difflib.get_close_matches`).
+        Similarity a suggestion needs (:func:`difflib.get_close_matches`).
 
     Returns
     -------
     str
+        The closest valid value in the message's wording, or an empty string.
 
     Examples
     --------
-    >>> did_you_mean("stifness", ["stiffness", "damping"])
-    " (did you mean 'stiffness'?)"
+    >>> did_you_mean("enigne", ["engine", "harmonic"])
+    " (did you mean 'engine'?)"
     """
     import difflib
 
-    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1,
-                                      cutoff=cutoff)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    hint = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1,
+                                     cutoff=cutoff)
+    return f" (did you mean {hint[0]!r}?)" if hint else ""

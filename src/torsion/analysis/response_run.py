@@ -10,23 +10,22 @@ from ..units import RPM
 from .forced import ResponseResult, harmonic_response
 
 
-def run_response(model, *, sweep: str | None = None, orders: str | None = None,
-                 points: int | None = None, method: str = "direct") -> ResponseResult:
+def run_response(model, *, operating=None, points: int | None = None,
+                 method: str = "direct") -> ResponseResult:
     """Evaluate the model's excitation and loads over its speed grid and solve the response.
 
     Parameters
     ----------
     model : Model
-        With ``operating`` (or ``sweep`` given) and periodic ``excitations``.
-    sweep : str, optional
-        ``"LO:HI"`` in rpm, overriding ``[operating] sweep``.
-    orders : str, optional
-        Comma-separated orders to keep (overriding ``[operating] orders``).  A typed
-        order is the source order within 0.1 % of it
-        (:func:`torsion.excitation.evaluation.match_orders`, so ``3.333`` is 10/3); an
+        With ``operating`` (or ``operating`` given) and periodic ``excitations``.
+    operating : Operating, optional
+        Speeds and orders analysed, replacing the model's ``[operating]`` (e.g.
+        ``model.operating.replace(sweep=(lo, hi))``, rad/s).  Its ``orders`` are kept
+        (a typed order is the source order within 0.1 % of it,
+        :func:`torsion.excitation.evaluation.match_orders`, so ``3.333`` is 10/3); an
         order no source produces is refused with the nearest one.
     points : int, optional
-        Number of speeds, overriding ``[operating] points``.
+        Number of speeds, overriding the operating ``points``.
     method : str, optional
         ``"direct"`` or ``"modal"``.
 
@@ -36,23 +35,24 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     """
     from ..assembly.system import assemble
     from ..excitation import evaluate
-    from ..excitation.cli_options import operating_from_options
 
-    op = operating_from_options(model.operating, sweep, None, None, orders)
+    op = operating if operating is not None else model.operating
     if op is None:
         raise AnalysisError(f"{model.source or model.name}: no speeds to analyse: add "
-                            "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
+                            "[operating] sweep = [\"LO rpm\", \"HI rpm\"] to the model "
+                            "or pass operating=Operating(sweep=(lo, hi)) (rad/s)")
     if points is not None:
         op = op.replace(points=points)
     if not model.excitations:
         raise AnalysisError(f"{model.source or model.name}: the model has no "
                             "[[excitation]], so there is nothing to respond to")
-    system = assemble(model.train)
+    system = assemble(model.train, model.damping)
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
-        where = ("option --orders" if orders is not None else
-                 f"{model.source or model.name}: [operating] orders")
+        from_file = model.operating is not None and op.orders == model.operating.orders
+        where = (f"{model.source or model.name}: [operating] orders" if from_file
+                 else "orders")
         load = _select_orders(load, np.asarray(op.orders, float), where)
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "
@@ -219,12 +219,21 @@ def response_text(result: ResponseResult, from_rpm: float | None = None,
     heat = np.nansum(result.heat, axis=1)
     lines.append(f"{'element':<20}{'torque N m':>12}{'at rpm':>10}{'stress MPa':>12}"
                  f"{'heat W':>10}")
+    no_stress = []
     for j, n in enumerate(result.elements):
         v, at = worst(tq[:, j])
         s, _ = worst(st[:, j])
         h, _ = worst(heat[:, j])
-        lines.append(f"{n:<20}{v:>12.4g}{at:>10.5g}"
-                     f"{(s / 1e6 if np.isfinite(s) else float('nan')):>12.4g}{h:>10.4g}")
+        if np.isfinite(s):
+            stress = f"{s / 1e6:>12.4g}"
+        else:   # no diameter (or a mesh): no stress, not a number that is not one
+            stress = f"{'-':>12}"
+            no_stress.append(n)
+        lines.append(f"{n:<20}{v:>12.4g}{at:>10.5g}{stress}{h:>10.4g}")
+    if no_stress:
+        lines.append("(stress '-': no shaft 'diameter' to compute it from: "
+                     + ", ".join(no_stress[:6]) + (", ..." if len(no_stress) > 6 else "")
+                     + ")")
     if result.gears:
         g = result.synthesis("gear_torque").amplitude
         lines.append(f"{'gear mesh':<20}{'torque N m':>12}{'at rpm':>10}")

@@ -23,7 +23,7 @@ cancel for equal angles and correct phasing) need the user's judgement.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -95,8 +95,6 @@ class CardanSource:
         Highest order kept (default 8).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "cardan"
@@ -109,12 +107,11 @@ class CardanSource:
     phase: float = 0.0
     max_order: float = 8.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not 0 <= self.angle < np.pi / 2:
-            raise ModelError(f"Cardan joint angle must be in [0, 90) deg, got "
-                             f"{np.degrees(self.angle):g} deg")
+            raise _common.invalid("angle", f"expected an angle in [0, 90) deg, got "
+                                  f"{np.degrees(self.angle):g} deg")
         if self.driven_inertia is not None and self.driven_inertia < 0:
             raise ModelError("driven_inertia must not be negative")
 

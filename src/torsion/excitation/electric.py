@@ -42,12 +42,12 @@ analysis.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from . import _common
 from .base import HarmonicLoad
 from .registry import register
@@ -97,8 +97,6 @@ class MotorStartup(_TimeFunction):
         Pulsating torque amplitude (0-peak) at those slips, N*m.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "motor_startup"
@@ -111,7 +109,37 @@ class MotorStartup(_TimeFunction):
     average: tuple
     pulsating: tuple
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rated(cls, at: str, line_frequency: float, pole_pairs: int, slip, average,
+                   pulsating, rated_torque: float, **kw) -> MotorStartup:
+        """A start-up curve whose torques are fractions of the rated torque.
+
+        Parameters
+        ----------
+        at : str
+            Motor rotor station.
+        line_frequency : float
+            Hz.
+        pole_pairs : int
+            Pole pairs.
+        slip : sequence of float
+            Slip points (1 = standstill).
+        average, pulsating : sequence of float
+            Average and pulsating torque at those slips, fractions of ``rated_torque``.
+        rated_torque : float
+            N*m (> 0).
+        **kw
+            ``name``.
+
+        Returns
+        -------
+        MotorStartup
+            Torques ``fraction * rated_torque``, N*m.
+        """
+        return cls(at, line_frequency, pole_pairs, tuple(slip),
+                   _common.of_rated(average, rated_torque),
+                   _common.of_rated(pulsating, rated_torque), **kw)
 
     def __post_init__(self):
         if not self.line_frequency > 0:
@@ -119,13 +147,11 @@ class MotorStartup(_TimeFunction):
         if int(self.pole_pairs) != self.pole_pairs or self.pole_pairs < 1:
             raise ModelError("pole_pairs must be a whole number >= 1")
         n = len(self.slip)
+        if any(not 0 <= s <= 1 for s in self.slip) or len(set(self.slip)) != n:
+            raise _common.invalid("slip", "expected distinct values between 0 and 1")
         if n < 2 or len(self.average) != n or len(self.pulsating) != n:
-            raise ModelError("slip, average and pulsating need the same number (>= 2) "
-                             "of values")
-        if any(not 0 <= s <= 1 for s in self.slip):
-            raise ModelError("slip values must be between 0 and 1")
-        if len(set(self.slip)) != n:
-            raise ModelError("slip values must be distinct")
+            raise _common.invalid("average", f"'slip', 'average' and 'pulsating' need the "
+                                  f"same number of values ({n}, at least 2)")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""
@@ -258,8 +284,6 @@ class VFDHarmonics:
         of the first ``len(amplitudes)`` k) to the Campbell diagram (LCI drives).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "vfd"
@@ -272,17 +296,43 @@ class VFDHarmonics:
     slip: float = 0.0
     line_frequency: float | None = None
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rated(cls, at: str, pole_pairs: int, fractions, rated_torque: float,
+                   **kw) -> VFDHarmonics:
+        """Drive pulsations whose amplitudes are fractions of the rated torque.
+
+        Parameters
+        ----------
+        at : str
+            Motor rotor station.
+        pole_pairs : int
+            Pole pairs.
+        fractions : sequence of float
+            Amplitude for k = 1, 2 ... as fractions of ``rated_torque``.
+        rated_torque : float
+            N*m (> 0).
+        **kw
+            ``pulse_number``, ``slip``, ``line_frequency``, ``name``.
+
+        Returns
+        -------
+        VFDHarmonics
+            Amplitudes ``fraction * rated_torque``, N*m.
+        """
+        return cls(at, pole_pairs, _common.of_rated(fractions, rated_torque), **kw)
 
     def __post_init__(self):
         if int(self.pole_pairs) != self.pole_pairs or self.pole_pairs < 1:
             raise ModelError("pole_pairs must be a whole number >= 1")
         if self.pulse_number not in (6, 12, 18, 24):
-            raise ModelError(f"pulse_number must be 6, 12, 18 or 24, got {self.pulse_number}")
+            raise _common.invalid("pulse_number", f"expected 6, 12, 18 or 24, got "
+                                  f"{self.pulse_number}")
         if not self.amplitudes or any(a < 0 for a in self.amplitudes):
-            raise ModelError("amplitudes must be a non-empty list of values >= 0")
+            raise _common.invalid("amplitudes", "amplitudes must be a non-empty list of "
+                                  "values >= 0")
         if not 0 <= self.slip < 1:
-            raise ModelError("slip must be in [0, 1)")
+            raise _common.invalid("slip", f"must be in [0, 1), got {self.slip:g}")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this source acts on."""
@@ -363,8 +413,6 @@ class ShortCircuit(_TimeFunction):
         Time of the fault, s.
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     """
 
     type: ClassVar[str] = "short_circuit"
@@ -379,12 +427,52 @@ class ShortCircuit(_TimeFunction):
     voltage: float = 1.0
     start: float = 0.0
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def from_rating(cls, at: str, kind: str, x_subtransient: float,
+                    rated_apparent_power: float, pole_pairs: int, line_frequency: float,
+                    armature_time_constant: float, **kw) -> ShortCircuit:
+        """A short circuit whose base torque follows from the machine's rating.
+
+        Parameters
+        ----------
+        at : str
+            Rotor station.
+        kind : str
+            ``"three-phase"`` or ``"line-to-line"``.
+        x_subtransient : float
+            ``X''_d``, per unit.
+        rated_apparent_power : float
+            ``S``, V*A (W) (> 0).
+        pole_pairs : int
+            Pole pairs ``p``.
+        line_frequency : float
+            Hz.
+        armature_time_constant : float
+            s.
+        **kw
+            ``voltage``, ``start``, ``name``.
+
+        Returns
+        -------
+        ShortCircuit
+            With ``base_torque = S / Omega_sync``, ``Omega_sync = 2 pi f / p``.
+        """
+        if not rated_apparent_power > 0:
+            raise _common.invalid("rated_apparent_power", "must be positive")
+        if int(pole_pairs) != pole_pairs or pole_pairs < 1:
+            raise _common.invalid("pole_pairs", "pole_pairs must be a whole number >= 1")
+        if not line_frequency > 0:
+            raise _common.invalid("line_frequency", "line_frequency must be positive")
+        base = rated_apparent_power / (2 * np.pi * line_frequency / pole_pairs)
+        return cls(at, kind, x_subtransient, base, line_frequency, armature_time_constant,
+                   **kw)
 
     def __post_init__(self):
-        if self.kind not in ("three-phase", "line-to-line"):
-            raise ModelError(f"kind must be 'three-phase' or 'line-to-line', got "
-                             f"{self.kind!r}")
+        kinds = ("three-phase", "line-to-line")
+        if self.kind not in kinds:
+            raise _common.invalid("kind", f"expected one of 'three-phase', 'line-to-line', "
+                                  f"got {self.kind!r}" + did_you_mean(self.kind, kinds))
         for k in ("x_subtransient", "base_torque", "line_frequency",
                   "armature_time_constant", "voltage"):
             if not getattr(self, k) > 0:

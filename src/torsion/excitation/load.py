@@ -40,7 +40,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
+from ._common import invalid
 from .base import HarmonicLoad
 
 LAWS = ("constant", "quadratic", "table", "balance")
@@ -65,8 +66,6 @@ class Load:
         the table's speeds (``table``, strictly increasing, >= 0).
     name : str, optional
         Label.
-    spec : dict, optional
-        The model-file table as written (kept for saving; not compared).
     where : str, optional
         Its place in the model file, for messages (not compared).
 
@@ -84,41 +83,40 @@ class Load:
     torque: float | tuple | None = None
     speed: float | tuple | None = None
     name: str = ""
-    spec: dict | None = field(default=None, compare=False, repr=False)
     where: str = field(default="", compare=False, repr=False)
 
     def __post_init__(self):
         if not isinstance(self.at, str) or not self.at:
             raise ModelError(f"a load needs 'at' (a station name), got {self.at!r}")
         if self.law not in LAWS:
-            import difflib
-
-            hint = difflib.get_close_matches(str(self.law), LAWS, n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
+            more = did_you_mean(self.law, LAWS)
             raise ModelError(f"unknown load law {self.law!r}{more}; laws: "
                              + ", ".join(LAWS))
         if self.law == "balance":
             if self.torque is not None or self.speed is not None:
-                raise ModelError("law 'balance' takes no 'torque' or 'speed': it absorbs "
-                                 "whatever the drivers deliver")
+                raise invalid("torque" if self.torque is not None else "speed",
+                              "law 'balance' takes no torque or speed: it absorbs "
+                              "whatever mean torque the drivers deliver")
             return
         if self.torque is None:
-            raise ModelError(f"law {self.law!r} needs 'torque'")
+            raise invalid("torque", f"law {self.law!r} needs 'torque'")
         if self.law == "table":
             t = np.atleast_1d(np.asarray(self.torque, float))
             if self.speed is None:
-                raise ModelError("law 'table' needs 'speed' (the table's speeds)")
+                raise invalid("speed", "law 'table' needs 'speed' (the table's speeds)")
             s = np.atleast_1d(np.asarray(self.speed, float))
             if t.ndim != 1 or s.ndim != 1 or t.size < 2 or t.size != s.size:
-                raise ModelError(f"law 'table' needs 'torque' and 'speed' lists of the "
-                                 f"same length >= 2, got {t.size} and {s.size}")
+                raise invalid("torque", f"law 'table' needs 'torque' and 'speed' lists of "
+                              f"the same length >= 2, got {t.size} and {s.size}")
             if not (np.all(np.isfinite(t)) and np.all(np.isfinite(s))):
                 raise ModelError("the table's values must be finite")
             if np.any(np.diff(s) <= 0):
-                raise ModelError("the table's 'speed' must be strictly increasing")
-            if np.any(s < 0) or np.any(t < 0):
-                raise ModelError("the table's speeds and torques must not be negative "
-                                 "(a load torque resists the rotation)")
+                raise invalid("speed", "the speeds must be strictly increasing")
+            if np.any(s < 0):
+                raise invalid("speed", "the speeds must not be negative")
+            if np.any(t < 0):
+                raise invalid("torque", "the torques must not be negative (a load torque "
+                              "resists the rotation; give its size)")
             object.__setattr__(self, "torque", tuple(float(x) for x in t))
             object.__setattr__(self, "speed", tuple(float(x) for x in s))
             return
@@ -178,20 +176,6 @@ class Load:
             return np.interp(w, s, np.asarray(self.torque))
         raise ModelError("a 'balance' load has no torque of its own: it absorbs the net "
                          "mean torque of the drivers (see load_means)")
-
-    def to_spec(self) -> dict:
-        """The model-file table of this load (SI values), for saving."""
-        d: dict = {"at": self.at, "law": self.law}
-        if self.law == "table":
-            d["torque"] = [f"{t!r} N*m" for t in self.torque]
-            d["speed"] = [f"{s!r} rad/s" for s in self.speed]
-        elif self.law != "balance":
-            d["torque"] = f"{self.torque!r} N*m"
-            if self.law == "quadratic":
-                d["speed"] = f"{self.speed!r} rad/s"
-        if self.name:
-            d["name"] = self.name
-        return d
 
 
 _RPM = 2 * np.pi / 60

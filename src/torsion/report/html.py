@@ -66,10 +66,14 @@ def figure_html(fig, alt: str) -> str:
     from ..plot._mpl import pyplot
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
+    # Laid out at 100 px per inch of the figure (8 in -> 800 px, as on screen), drawn at
+    # 150 dpi so that a printed page or a high-density screen shows sharp lines and text.
+    width = round(fig.get_figwidth() * 100)
+    fig.savefig(buf, format="png", dpi=150)
     pyplot().close(fig)
     data = base64.b64encode(buf.getvalue()).decode("ascii")
-    return f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}">'
+    return (f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" '
+            f'width="{width}">')
 
 
 def table_html(header: list[str], rows: list[list], left: int = 1) -> str:
@@ -109,7 +113,7 @@ def model_sections(model: Model) -> list[Section]:
     list of Section
     """
     train = model.train
-    system = assemble(train)
+    system = assemble(train, model.damping)
     me = mass_elastic(system)
     summary = table_html(["item", "value"], [
         ["model", train.name], ["description", train.description or "-"],
@@ -141,10 +145,15 @@ def model_sections(model: Model) -> list[Section]:
         Section("summary", "Model summary", summary),
         Section("mass-elastic", "Mass-elastic data (SI)", inert + conn),
         Section("modes", "Natural frequencies and mode shapes",
-                f"<p>{modes.rigid_body_modes} rigid-body mode(s) not listed; method "
+                f"<p>{_rigid_text(modes.rigid_body_modes)}method "
                 f"{html.escape(modes.method)}.</p>" + mtab
                 + figure_html(fig, "mode shapes")),
     ]
+
+
+def _rigid_text(n: int) -> str:
+    """The rigid-body note of the modes section (nothing for a grounded train)."""
+    return f"{n} rigid-body mode(s) not listed; " if n else ""
 
 
 def build_report(model: Model, extra: list[Section] | None = None, response=None,

@@ -1,15 +1,18 @@
-"""Command-line options of ``torsion campbell`` (rpm and percent) and its text output.
+"""Option strings of the command line (rpm, percent, order lists) and the campbell text.
 
-Kept out of :mod:`torsion.cli` so that the CLI stays a thin layer.
+The parsing of ``--sweep``/``--range``/``--margin``/``--orders`` and the text table of
+``torsion campbell``: command-line concerns, kept next to :mod:`torsion.cli` (which
+stays a thin layer) and out of the core, whose functions take typed values (an
+:class:`~torsion.excitation.Operating`, speeds in rad/s).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..errors import ModelError
-from ..units import RPM, check_magnitude
-from .operating import DEFAULT_MARGIN, Operating
+from .errors import ModelError
+from .excitation.operating import DEFAULT_MARGIN, Operating
+from .units import RPM, check_magnitude
 
 
 def _rpm_pair(text: str, option: str, allow_single: bool) -> tuple[float, float]:
@@ -124,31 +127,38 @@ def campbell_text(result) -> str:
         out.append(f"operating range {lo:g} to {hi:g} rpm; required margin "
                    f"{result.required_margin:g} %")
     out.append("")
-    out.append(f"{'order':>6} {'mode':>4} {'speed rpm':>11} {'f Hz':>10} {'in range':>8} "
+    out.append(f"{'order':>8} {'mode':>4} {'speed rpm':>11} {'f Hz':>10} {'in range':>8} "
                f"{'rel. strength':>13}")
     for c in result.crossings:
         rs = "-" if c.relative_strength is None else f"{c.relative_strength:.3f}"
         inside = "yes" if c.in_operating_range else "no"
-        out.append(f"{c.order:>6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
+        out.append(f"{c.order:>8.6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
                    f"{c.frequency / (2 * np.pi):>10.4g} {inside:>8} {rs:>13}"
                    + ("" if c.in_sweep else "  (past the sweep, in the margin band)"))
     sg = result.significance
     if sg.get("reference"):
         ref = sg["reference"]
-        out.append(f"rel. strength: resonant vibratory torque over the largest of the "
-                   f"crossings from {sg['interval_rpm'][0]:g} to "
-                   f"{sg['interval_rpm'][1]:g} rpm (mode {ref['mode']}, order "
-                   f"{ref['order']:g} at {ref['speed_rpm']:.1f} rpm); significant from "
-                   f"{sg['threshold']:g}")
+        out.append(f"rel. strength: each crossing's resonant torque in an element over the "
+                   f"most that element carries in any crossing from "
+                   f"{sg['interval_rpm'][0]:g} to {sg['interval_rpm'][1]:g} rpm, largest "
+                   f"over the elements (the train's largest: mode {ref['mode']}, order "
+                   f"{ref['order']:g} at {ref['speed_rpm']:.1f} rpm"
+                   + (f", in {ref['element']}" if ref.get("element") else "")
+                   + f"); significant from {sg['threshold']:g}")
     if result.margins:
         out.append("")
-        out.append(f"{'mode':>4} {'order':>6} {'N_c rpm':>10} {'margin %':>9} "
+        out.append(f"{'mode':>4} {'order':>8} {'N_c rpm':>10} {'margin %':>9} "
                    f"{'side':>7} {'result':>7}  significant")
         for m in result.margins:
-            out.append(f"{m.mode:>4} {m.order:>6g} {m.critical_speed / RPM:>10.2f} "
-                       f"{m.margin_percent:>9.2f} {m.side:>7} "
-                       f"{'pass' if m.passed else 'FAIL':>7}  "
+            res = "pass" if m.passed else "FAIL"
+            if not m.significant:
+                res = f"({res.lower()})"        # listed, sets no verdict
+            out.append(f"{m.mode:>4} {m.order:>8.6g} {m.critical_speed / RPM:>10.2f} "
+                       f"{m.margin_percent:>9.2f} {m.side:>7} {res:>7}  "
                        f"{'yes' if m.significant else 'no'}")
+        if not all(m.significant for m in result.margins):
+            out.append("(in parentheses: not significant; the margin is listed and sets "
+                       "no verdict)")
         out.append("")
         out.append("verdict: " + ("PASS" if result.passed else "FAIL")
                    + " (significant orders only)")
