@@ -11,6 +11,13 @@ Quick use::
     >>> modes = torsion.natural_modes(torsion.assemble(model.train))
     >>> round(float(modes.frequency_hz[0]), 2)
     16.27
+
+or, assembling once and computing each result once (what the report and the
+commands use)::
+
+    >>> analysis = torsion.Analysis(model)
+    >>> analysis.modes() is analysis.modes()
+    True
 """
 
 from .analysis import (
@@ -23,6 +30,7 @@ from .analysis import (
 )
 from .analysis.campbell import CampbellResult, campbell
 from .analysis.forced import ResponseResult, frequency_response, harmonic_response
+from .analysis.pipeline import Analysis
 from .assembly import System, assemble
 from .criteria import Verdicts, assess
 from .errors import AnalysisError, ModelError, ModelFileError, TopologyError, TorsionError
@@ -42,3 +50,4 @@ __all__ = [
 ]
 __all__ += ["ResponseResult", "frequency_response", "harmonic_response"]
 __all__ += ["Verdicts", "assess"]  # acceptance criteria (issue 5)
+__all__ += ["Analysis"]  # one analysis pipeline (issue 10)

@@ -69,11 +69,10 @@ def cmd_modes(args) -> int:
     int
         Exit code (0).
     """
-    from .analysis.modal import natural_modes
-    from .assembly.system import assemble
+    from .analysis.pipeline import Analysis
 
-    model = _load(args.model)
-    system = assemble(model.train)
+    analysis = Analysis(_load(args.model))
+    system = analysis.system
     large = len(system.stations) > LARGE_MODEL_STATIONS
     want_shapes = bool(getattr(args, "shapes", False))
     total = system.reduced_graph[0].n_nodes - system.rigid_body_count
@@ -83,13 +82,7 @@ def cmd_modes(args) -> int:
     # Complex modes (dense QZ, O(n^3) time and 64 n^2 bytes) only where they are quick;
     # above, the damping ratios are the modal approximation and "method" says so.
     damped = None if system.n_dofs <= LARGE_MODEL_QZ_DOFS else False
-    method = getattr(args, "method", "eigen")
-    if method != "eigen":
-        from .analysis import methods
-
-        result = methods.modes_by(method, system, count=count, damped=damped)
-    else:
-        result = natural_modes(system, count=count, damped=damped)
+    result = analysis.modes(count, method=getattr(args, "method", "eigen"), damped=damped)
     if args.plot:
         from .plot._mpl import save
 
@@ -185,10 +178,9 @@ def cmd_mass_elastic(args) -> int:
     int
         Exit code (0).
     """
-    from .analysis.mass_elastic import mass_elastic
-    from .assembly.system import assemble
+    from .analysis.pipeline import Analysis
 
-    table = mass_elastic(assemble(_load(args.model).train))
+    table = Analysis(_load(args.model)).mass_elastic()
     if args.json:
         _emit_json(table.to_dict())
     else:
@@ -206,14 +198,15 @@ def cmd_holzer(args) -> int:
     """
     import numpy as np
 
-    from .analysis.holzer import holzer_modes, holzer_table, residual_curve
-    from .assembly.system import assemble
+    from .analysis.holzer import holzer_table, residual_curve
+    from .analysis.pipeline import Analysis
     from .units import to_si
 
-    system = assemble(_load(args.model).train)
+    analysis = Analysis(_load(args.model))
+    system = analysis.system
     # Only the frequencies are used: no complex modes; the lowest few of a large model.
     count = LARGE_MODEL_COUNT if len(system.stations) > LARGE_MODEL_STATIONS else None
-    modes = holzer_modes(system, count=count, damped=False)
+    modes = analysis.modes(count, method="holzer", damped=False)
     if args.omega is None:
         w = float(modes.omega[0])
     else:
@@ -254,13 +247,14 @@ def cmd_report(args) -> int:
     int
         Exit code (0).
     """
+    from .analysis.pipeline import Analysis
     from .report.html import write_report
 
-    model = _load(args.model)
+    analysis = Analysis(_load(args.model), speeds="sweep" if args.all_speeds else None)
     out = Path(args.output)
     if out.parent and not out.parent.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
-    write_report(model, out, speeds="sweep" if args.all_speeds else None)
+    write_report(analysis, out)
     print(f"report written to {out}")
     return 0
 
@@ -278,16 +272,14 @@ def cmd_campbell(args) -> int:
     int
         Exit code (0).
     """
-    from .analysis.campbell import campbell
-    from .assembly.system import assemble
+    from .analysis.pipeline import Analysis
     from .excitation.cli_options import operating_from_options
 
     model = _load(args.model)
-    system = assemble(model.train)
     op = operating_from_options(model.operating, args.sweep, args.range, args.margin,
                                 args.orders)
     kw = {} if args.significance is None else {"significance": args.significance}
-    result = campbell(model, system, op, count=args.count, **kw)
+    result = Analysis(model, operating=op).campbell(count=args.count, **kw)
     if args.plot:
         from .plot._mpl import save
 
@@ -316,11 +308,18 @@ def cmd_response(args) -> int:
     int
         Exit code (0).
     """
-    from .analysis.response_run import counted_from_rpm, response_text, run_response, verdicts
+    from .analysis.pipeline import Analysis
+    from .analysis.response_run import counted_from_rpm, response_text
+    from .excitation.cli_options import operating_from_options
 
     model = _load(args.model)
-    result = run_response(model, sweep=args.sweep, orders=args.orders, points=args.points,
-                          method=args.method)
+    analysis = Analysis(model, method=args.method,
+                        speeds="sweep" if args.all_speeds else None)
+    op = operating_from_options(model.operating, args.sweep, None, None, args.orders)
+    if op is not None and args.points is not None:
+        op = op.replace(points=args.points)
+    where = "option --orders" if args.orders is not None else None
+    result = analysis.response(op, orders_where=where)
     written = []
     if args.csv:
         written += [str(p) for p in result.to_csv(args.csv)]
@@ -341,7 +340,8 @@ def cmd_response(args) -> int:
                            "--plot DIR with them")
     if args.json:
         d = result.to_dict()
-        d["verdicts"] = verdicts(model, result, "sweep" if args.all_speeds else None)
+        d["verdicts"] = [v.to_dict() if hasattr(v, "to_dict") else v
+                         for v in analysis.verdicts(result)]
         _emit_json(d)
         return 0
     print(response_text(result, counted_from_rpm(model, args.all_speeds), model.train))

@@ -34,31 +34,65 @@ def run_response(model, *, sweep: str | None = None, orders: str | None = None,
     -------
     ResponseResult
     """
-    from ..assembly.system import assemble
-    from ..excitation import evaluate
     from ..excitation.cli_options import operating_from_options
 
     op = operating_from_options(model.operating, sweep, None, None, orders)
+    if op is not None and points is not None:
+        op = op.replace(points=points)
+    return response_over(model, op, method=method,
+                         orders_where="option --orders" if orders is not None else None)
+
+
+def response_over(model, operating, *, system=None, damping=None, method: str = "direct",
+                  orders_where: str | None = None) -> ResponseResult:
+    """The forced response of a model over the speeds and orders of ``operating``.
+
+    :func:`run_response` with typed values (what :class:`torsion.Analysis` calls).
+
+    Parameters
+    ----------
+    model : Model
+        With periodic ``excitations``.
+    operating : Operating or None
+        Speeds (``speed_grid()``) and, when ``orders`` is set, the orders kept; None:
+        an error (no speeds to analyse).
+    system : System, optional
+        ``assemble(model.train)`` (built if not given).
+    damping : object, optional
+        System-level damping (default ``model.damping``).
+    method : str, optional
+        ``"direct"`` or ``"modal"``.
+    orders_where : str, optional
+        Where ``operating.orders`` came from, for the error naming an order no source
+        produces (default: the model's ``[operating] orders``).
+
+    Returns
+    -------
+    ResponseResult
+    """
+    from ..assembly.system import assemble
+    from ..excitation import evaluate
+
+    op = operating
     if op is None:
         raise AnalysisError(f"{model.source or model.name}: no speeds to analyse: add "
                             "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
-    if points is not None:
-        op = op.replace(points=points)
     if not model.excitations:
         raise AnalysisError(f"{model.source or model.name}: the model has no "
                             "[[excitation]], so there is nothing to respond to")
-    system = assemble(model.train)
+    if system is None:
+        system = assemble(model.train)
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
-        where = ("option --orders" if orders is not None else
-                 f"{model.source or model.name}: [operating] orders")
+        where = orders_where or f"{model.source or model.name}: [operating] orders"
         load = _select_orders(load, np.asarray(op.orders, float), where)
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "
                             "periodic order")
-    result = harmonic_response(system, load, damping=model.damping, method=method,
-                               model=model.name)
+    result = harmonic_response(system, load,
+                               damping=model.damping if damping is None else damping,
+                               method=method, model=model.name)
     _check_finite(result, model)
     return result
 

@@ -94,6 +94,39 @@ def rigid_body_modes(system) -> np.ndarray:
     return R
 
 
+def system_of(response, train, system=None):
+    """The assembled system of ``train``, kept with ``response`` (assembled once).
+
+    The checks of every angle and twist limit of a response share it.
+
+    Parameters
+    ----------
+    response : ResponseResult
+        A forced response of the train (its cache keeps the system; an object without
+        one, e.g. an array-only stand-in, keeps nothing).
+    train : Train
+        The model's train.
+    system : System, optional
+        ``assemble(train)`` when the caller has it already (kept for later calls);
+        default: the one kept, else assembled.
+
+    Returns
+    -------
+    System
+    """
+    key = ("criteria.system", id(train))
+    memo = getattr(response, "_memo", None)
+    if memo is not None and key in memo and memo[key].train is train:
+        return memo[key]
+    if system is None:
+        from ..assembly.system import assemble
+
+        system = assemble(train)
+    if memo is not None:
+        memo[key] = system
+    return system
+
+
 def angle_parts(response, train) -> tuple[np.ndarray, np.ndarray]:
     """Rolling (rigid-body) and vibratory parts of every station angle of a response.
 
@@ -115,9 +148,7 @@ def angle_parts(response, train) -> tuple[np.ndarray, np.ndarray]:
     memo = getattr(response, "_memo", None)
     if memo is not None and key in memo:
         return memo[key]
-    from ..assembly.system import assemble
-
-    system = assemble(train)
+    system = system_of(response, train)
     theta = np.asarray(response.angle)
     names = list(response.stations)
     pos = {n: i for i, n in enumerate(system.stations)}
@@ -160,9 +191,7 @@ def twist_between(response, train, a: str, b: str) -> np.ndarray:
         is referred to ``a``'s rotation through the speed ratio, so a rigid rotation of
         a geared train gives no twist.
     """
-    from ..assembly.system import assemble
-
-    system = assemble(train)
+    system = system_of(response, train)
     ia = index_of(response.stations, a, "station")
     ib = index_of(response.stations, b, "station")
     rho = np.asarray(system.speed_ratio, dtype=float)

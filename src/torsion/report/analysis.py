@@ -11,48 +11,45 @@ import html
 
 import numpy as np
 
+from ..analysis.pipeline import Analysis, analysis_of
 from ..errors import AnalysisError
 from ..model.model import Model
 from ..units import RPM
-from .html import Section, figure_html, table_html
-
-_NOTE = '<p class="note">{}</p>'
-
-
-def _note(text: str) -> str:
-    return _NOTE.format(html.escape(text))
+from .elements import Section, figure_html, table_html
+from .elements import note as _note
 
 
 # ----------------------------------------------------------------- computations
-def forced_response(model: Model):
+def forced_response(model: Model | Analysis):
     """The forced response of ``model`` over its operating sweep.
 
     Parameters
     ----------
-    model : Model
-        A model with ``[operating]`` and ``[[excitation]]``.
+    model : Model or Analysis
+        A model with ``[operating]`` and ``[[excitation]]`` (or its analysis, which
+        computes the response once: :meth:`torsion.Analysis.response`).
 
     Returns
     -------
     (ResponseResult or None, str)
         The response, or None and the reason there is none.
     """
+    analysis = analysis_of(model)
+    model = analysis.model
     if not model.excitations:
         return None, ("The model has no [[excitation]], so no forced response, stresses "
                       "or verdicts were computed.")
     if model.operating is None:
         return None, ("The model has no [operating] sweep, so no forced response, stresses "
                       "or verdicts were computed.")
-    from ..analysis.response_run import run_response
-    from ..assembly.system import assemble
     from ..excitation import evaluate
 
-    probe = evaluate(model, assemble(model.train), model.operating.speed_grid()[:1])
+    probe = evaluate(model, analysis.system, model.operating.speed_grid()[:1])
     if np.asarray(probe.orders).size == 0:
         return None, ("The model's excitation has no periodic orders, so no forced "
                       "response was computed.")
     try:
-        return run_response(model), ""
+        return analysis.response(), ""
     except AnalysisError as exc:
         return None, f"No forced response: {exc}"
 
@@ -80,13 +77,13 @@ def campbell_placeholder(model: Model) -> Section:
     return Section("campbell", "Campbell diagram", _note(why))
 
 
-def response_section(model: Model, response, all_speeds: bool = False) -> Section:
+def response_section(model: Model | Analysis, response, all_speeds: bool = False) -> Section:
     """Response curves per order and synthesised: angles, torques and stresses.
 
     Parameters
     ----------
-    model : Model
-        The model (its angle limits choose the stations shown).
+    model : Model or Analysis
+        The model (its angle limits choose the stations shown), or its analysis.
     response : ResponseResult or None
         The forced response (None: a note).
     all_speeds : bool, optional
@@ -97,6 +94,8 @@ def response_section(model: Model, response, all_speeds: bool = False) -> Sectio
     Section
     """
     title = "Forced response (per order and synthesised)"
+    analysis = analysis_of(model)
+    model = analysis.model
     if response is None:
         return Section("response", title, _note("No forced response."))
     speeds = np.asarray(response.speeds_rpm)
@@ -104,7 +103,7 @@ def response_section(model: Model, response, all_speeds: bool = False) -> Sectio
     parts = []
     stations = _stations_to_show(model, response)
     ang = response.synthesis("angle").amplitude
-    vib = _vibratory_synthesis(model, response)
+    vib = _vibratory_synthesis(analysis, response)
     for s in stations:
         i = list(response.stations).index(s)
         extra = None if vib is None else (vib[:, i], "synthesised, vibratory (no rolling)")
@@ -176,16 +175,16 @@ def _judged_from(model, speeds, all_speeds: bool = False):
         else None
 
 
-def _vibratory_synthesis(model, response):
+def _vibratory_synthesis(analysis, response):
     """Synthesised vibratory angle of every station, or None (no rigid-body mode)."""
-    from ..criteria.angle import angle_parts, rigid_body_modes, synthesised_angles
+    from ..criteria.angle import angle_parts, rigid_body_modes, synthesised_angles, system_of
 
+    train = analysis.model.train
     try:
-        from ..assembly.system import assemble
-
-        if rigid_body_modes(assemble(model.train)).shape[1] == 0:
+        if rigid_body_modes(analysis.system).shape[1] == 0:
             return None
-        vib = angle_parts(response, model.train)[1]
+        system_of(response, train, analysis.system)
+        vib = angle_parts(response, train)[1]
     except AnalysisError:
         return None
     return synthesised_angles(response, vib)
@@ -231,13 +230,14 @@ def _scale_to(ax, speeds, per_order, synth, factor, low, extra=None) -> None:
     ax.axvspan(float(np.min(speeds)), low, color="0.85", alpha=0.6, lw=0, zorder=0)
 
 
-def assessed(model: Model, response, all_speeds: bool = False, campbell=None):
+def assessed(model: Model | Analysis, response, all_speeds: bool = False, campbell=None):
     """Every check of the model: Campbell margins and limits (``torsion.criteria.assess``).
 
     Parameters
     ----------
-    model : Model
-        The model.
+    model : Model or Analysis
+        The model (or its analysis: :meth:`torsion.Analysis.verdicts`, the Campbell
+        result computed once).
     response : ResponseResult or None
         Its forced response (None: only the separation margins).
     all_speeds : bool, optional
@@ -249,10 +249,13 @@ def assessed(model: Model, response, all_speeds: bool = False, campbell=None):
     -------
     Verdicts
     """
+    speeds = "sweep" if all_speeds else None
+    if isinstance(model, Analysis) and campbell is None and model.speeds == speeds:
+        return model.verdicts(False if response is None else response)
     from ..criteria import assess
 
-    return assess(model, response, campbell=campbell,
-                  speeds="sweep" if all_speeds else None)
+    model = analysis_of(model).model
+    return assess(model, response, campbell=campbell, speeds=speeds)
 
 
 def overall_section(model: Model, verdicts, response=None) -> Section:
@@ -318,13 +321,13 @@ def _kind(r) -> str:
     return "stresses"
 
 
-def limits_sections(model: Model, response, verdicts=None) -> list[Section]:
+def limits_sections(model: Model | Analysis, response, verdicts=None) -> list[Section]:
     """"Stresses against limits" (plots) and "Verdicts" (the table of every check).
 
     Parameters
     ----------
-    model : Model
-        The model and its ``limits``.
+    model : Model or Analysis
+        The model and its ``limits`` (or its analysis).
     response : ResponseResult or None
         The forced response (None: the limits are listed, not assessed).
     verdicts : torsion.criteria.Verdicts, optional
@@ -336,6 +339,7 @@ def limits_sections(model: Model, response, verdicts=None) -> list[Section]:
     """
     if verdicts is None:
         verdicts = assessed(model, response)
+    model = analysis_of(model).model
     table = (verdict_table_html(verdicts) if verdicts.rows else "")
     overall = ("" if not verdicts.rows else
                "<p class='pass'>All checks pass.</p>" if verdicts.passed else
@@ -468,15 +472,15 @@ def _verdict_like_table(header, rows) -> str:
             f"<tbody>{''.join(body)}</tbody></table>")
 
 
-def analysis_sections(model: Model, response=None, verdicts=None,
+def analysis_sections(model: Model | Analysis, response=None, verdicts=None,
                       all_speeds: bool = False) -> list[Section]:
     """Forced response, limits and verdict sections of a model (the excitation and
     Campbell sections come from :mod:`torsion.report.excitation_sections`).
 
     Parameters
     ----------
-    model : Model
-        The model.
+    model : Model or Analysis
+        The model, or its analysis (whose response and verdicts are reused).
     response : ResponseResult, optional
         A forced response to use (default: computed from the model, if it can be).
     verdicts : torsion.criteria.Verdicts, optional
@@ -489,16 +493,17 @@ def analysis_sections(model: Model, response=None, verdicts=None,
     -------
     list of Section
     """
+    analysis = analysis_of(model, speeds="sweep" if all_speeds else None)
     if response is None:
-        response, why = forced_response(model)
+        response, why = forced_response(analysis)
     else:
         why = ""
     if verdicts is None:
-        verdicts = assessed(model, response, all_speeds)
+        verdicts = assessed(analysis, response, all_speeds)
     sections = []
-    resp = response_section(model, response, all_speeds)
+    resp = response_section(analysis, response, all_speeds)
     if response is None:
         resp = Section(resp.id, resp.title, _note(why))
     sections.append(resp)
-    sections.extend(limits_sections(model, response, verdicts))
+    sections.extend(limits_sections(analysis, response, verdicts))
     return sections

@@ -6,9 +6,10 @@ import html
 
 import numpy as np
 
+from ..analysis.pipeline import analysis_of
 from ..errors import TorsionError
 from ..units import RPM
-from .html import Section, figure_html, table_html
+from .elements import Section, figure_html, table_html
 
 
 def excitation_sections(model, system=None) -> list[Section]:
@@ -16,18 +17,21 @@ def excitation_sections(model, system=None) -> list[Section]:
 
     Parameters
     ----------
-    model : Model
-        The model; needs ``operating`` (a sweep) for the Campbell diagram.
+    model : Model or Analysis
+        The model; needs ``operating`` (a sweep) for the Campbell diagram.  Given its
+        :class:`torsion.Analysis`, the Campbell result is the analysis's (computed once,
+        shared with the verdicts).
     system : System, optional
-        ``assemble(model.train)``.
+        ``assemble(model.train)``, for a model given without its analysis.
 
     Returns
     -------
     list of Section
     """
-    from ..analysis.campbell import campbell
-    from ..assembly.system import assemble
-
+    analysis = analysis_of(model)
+    if system is not None and "system" not in analysis.__dict__:
+        analysis.system = system            # the caller's, not assembled again
+    model = analysis.model
     out = []
     if model.excitations:
         rows = []
@@ -39,9 +43,8 @@ def excitation_sections(model, system=None) -> list[Section]:
                            table_html(["type", "name", "acts on", "kind"], rows, left=4)))
     if model.operating is None:
         return out
-    system = system or assemble(model.train)
     try:
-        r = campbell(model, system)
+        r = analysis.campbell()
     except TorsionError as exc:
         out.append(Section("campbell", "Campbell diagram",
                            f"<p class='note'>not drawn: {html.escape(str(exc))}</p>"))

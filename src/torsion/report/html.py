@@ -1,21 +1,28 @@
 """Self-contained HTML report.
 
 The report is a list of sections, each a title and an HTML fragment; figures are PNGs
-embedded as base64 ``data:`` URIs so the file opens anywhere with no network.
+embedded as base64 ``data:`` URIs so the file opens anywhere with no network.  The
+sections are built by :mod:`torsion.report.analysis` and
+:mod:`torsion.report.excitation_sections` (and :func:`model_sections` here) from one
+:class:`torsion.Analysis`; :class:`Section`, :func:`figure_html` and
+:func:`table_html` are in :mod:`torsion.report.elements` (and importable from here).
 """
 
 from __future__ import annotations
 
-import base64
 import html
-import io
-from dataclasses import dataclass
 from pathlib import Path
 
-from ..analysis.mass_elastic import mass_elastic
-from ..analysis.modal import natural_modes
-from ..assembly.system import assemble
+from ..analysis.pipeline import Analysis, analysis_of
 from ..model.model import Model
+from .analysis import (
+    analysis_sections,
+    campbell_placeholder,
+    forced_response,
+    overall_section,
+)
+from .elements import Section, figure_html, table_html
+from .excitation_sections import excitation_sections
 
 _CSS = """
 body{font-family:system-ui,Segoe UI,Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;
@@ -34,87 +41,23 @@ p.verdict-banner.fail{background:#fbe0e0;border:2px solid #b00}
 """
 
 
-@dataclass(frozen=True)
-class Section:
-    """One section of the report.
-
-    Parameters
-    ----------
-    id : str
-        HTML anchor id.
-    title : str
-        Section heading.
-    body : str
-        HTML fragment.
-    """
-
-    id: str
-    title: str
-    body: str
-
-
-def figure_html(fig, alt: str) -> str:
-    """Embed a matplotlib figure as a PNG ``<img>`` (and close it).
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure.
-    alt : str
-        Alternative text.
-    """
-    from ..plot._mpl import pyplot
-
-    buf = io.BytesIO()
-    # Laid out at 100 px per inch of the figure (8 in -> 800 px, as on screen), drawn at
-    # 150 dpi so that a printed page or a high-density screen shows sharp lines and text.
-    width = round(fig.get_figwidth() * 100)
-    fig.savefig(buf, format="png", dpi=150)
-    pyplot().close(fig)
-    data = base64.b64encode(buf.getvalue()).decode("ascii")
-    return (f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" '
-            f'width="{width}">')
-
-
-def table_html(header: list[str], rows: list[list], left: int = 1) -> str:
-    """An HTML table.
-
-    Parameters
-    ----------
-    header : list of str
-        Column headings.
-    rows : list of list
-        Cells; floats are written with 6 significant digits.
-    left : int, optional
-        Number of leading columns aligned left (text).
-    """
-    def cell(v, i, tag):
-        cls = ' class="l"' if i < left else ""
-        if isinstance(v, float):
-            v = f"{v:.6g}"
-        return f"<{tag}{cls}>{html.escape(str(v))}</{tag}>"
-
-    head = "".join(cell(h, i, "th") for i, h in enumerate(header))
-    body = "".join("<tr>" + "".join(cell(v, i, "td") for i, v in enumerate(r)) + "</tr>"
-                   for r in rows)
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
-
-
-def model_sections(model: Model) -> list[Section]:
+def model_sections(model: Model | Analysis) -> list[Section]:
     """Sections for the model summary, mass-elastic table and modes.
 
     Parameters
     ----------
-    model : Model
-        The model to report on.
+    model : Model or Analysis
+        The model to report on (or its analysis, whose results are reused).
 
     Returns
     -------
     list of Section
     """
+    analysis = analysis_of(model)
+    model = analysis.model
     train = model.train
-    system = assemble(train)
-    me = mass_elastic(system)
+    system = analysis.system
+    me = analysis.mass_elastic()
     summary = table_html(["item", "value"], [
         ["model", train.name], ["description", train.description or "-"],
         ["source file", model.source or "-"], ["stations", len(train.inertias)],
@@ -131,7 +74,7 @@ def model_sections(model: Model) -> list[Section]:
           "rigid" if r["stiffness_n_m_per_rad"] is None else r["stiffness_n_m_per_rad"],
           r["damping_n_m_s_per_rad"], "" if r["ratio"] is None else r["ratio"], r["source"]]
          for r in me.connections], left=4)
-    modes = natural_modes(system, count=min(10, max(1, system.n_dofs - 1)))
+    modes = analysis.modes(count=min(10, max(1, system.n_dofs - 1)))
     mrows = []
     for i in range(len(modes)):
         nodes = ", ".join(f"{n.element} @ {n.fraction:.3f}" if n.element else
@@ -156,19 +99,22 @@ def _rigid_text(n: int) -> str:
     return f"{n} rigid-body mode(s) not listed; " if n else ""
 
 
-def build_report(model: Model, extra: list[Section] | None = None, response=None,
-                 speeds: str | None = None) -> str:
+def build_report(model: Model | Analysis, extra: list[Section] | None = None,
+                 response=None, speeds: str | None = None) -> str:
     """Build the HTML report of a model.
 
     The report opens with the overall verdict (PASS/FAIL, n of m checks, the worst
     items) and the verdict table of every check (Campbell separation margins and every
     ``[[limit]]``), then the model, its modes, excitation, Campbell diagram, forced
-    response and the plots of each check.
+    response and the plots of each check.  Every section takes its results from one
+    :class:`torsion.Analysis`: the model is assembled once and the modes, Campbell
+    diagram, forced response and verdicts are each computed once.
 
     Parameters
     ----------
-    model : Model
-        The model (with whatever analysis settings it carries).
+    model : Model or Analysis
+        The model (with whatever analysis settings it carries), or an analysis of it
+        (whose results computed so far are reused).
     extra : list of Section, optional
         More sections appended after the standard ones.
     response : ResponseResult, optional
@@ -177,38 +123,38 @@ def build_report(model: Model, extra: list[Section] | None = None, response=None
     speeds : str, optional
         ``"sweep"``: limits without a ``range`` are judged over the whole sweep (and
         speeds below the operating range set the plots' scales); default: the
-        ``[operating] range``.
+        ``[operating] range`` (or, for an ``Analysis``, its ``speeds``).
 
     Returns
     -------
     str
         A complete, self-contained HTML document.
     """
-    from .analysis import (
-        analysis_sections,
-        assessed,
-        campbell_placeholder,
-        forced_response,
-        overall_section,
-    )
-    from .excitation_sections import excitation_sections
-
-    all_speeds = speeds == "sweep"
-    excitation = excitation_sections(model)
+    if isinstance(model, Analysis):
+        analysis = model
+        if speeds is not None and speeds != analysis.speeds:
+            analysis = Analysis(analysis.model, damping=analysis.damping,
+                                method=analysis.method, speeds=speeds)
+    else:
+        analysis = Analysis(model, speeds=speeds)
+    model = analysis.model
+    all_speeds = analysis.speeds == "sweep"
+    excitation = excitation_sections(analysis)
     if not any(s.id == "campbell" for s in excitation):
         excitation.append(campbell_placeholder(model))
     why = ""
     if response is None:
-        response, why = forced_response(model)
-    verdicts = assessed(model, response, all_speeds)
-    analysis = analysis_sections(model, response, verdicts, all_speeds)
+        response, why = forced_response(analysis)
+    verdicts = analysis.verdicts(False if response is None else response)
+    sections_of_analysis = analysis_sections(analysis, response, verdicts, all_speeds)
     if response is None and why:
-        analysis[0] = Section(analysis[0].id, analysis[0].title,
-                              f'<p class="note">{html.escape(why)}</p>')
-    table = [s for s in analysis if s.id == "verdicts"]
-    rest = [s for s in analysis if s.id != "verdicts"]
-    sections = ([overall_section(model, verdicts, response)] + table + model_sections(model)
-                + excitation + rest + list(extra or []))
+        sections_of_analysis[0] = Section(sections_of_analysis[0].id,
+                                          sections_of_analysis[0].title,
+                                          f'<p class="note">{html.escape(why)}</p>')
+    table = [s for s in sections_of_analysis if s.id == "verdicts"]
+    rest = [s for s in sections_of_analysis if s.id != "verdicts"]
+    sections = ([overall_section(model, verdicts, response)] + table
+                + model_sections(analysis) + excitation + rest + list(extra or []))
     toc = "".join(f'<li><a href="#{s.id}">{html.escape(s.title)}</a></li>' for s in sections)
     body = "".join(f'<h2 id="{s.id}">{html.escape(s.title)}</h2>\n{s.body}\n'
                    for s in sections)
@@ -221,13 +167,14 @@ def build_report(model: Model, extra: list[Section] | None = None, response=None
             f"marked.</p><ol>{toc}</ol>{body}</body></html>")
 
 
-def write_report(model: Model, path: str | Path, speeds: str | None = None) -> Path:
+def write_report(model: Model | Analysis, path: str | Path,
+                 speeds: str | None = None) -> Path:
     """Write the HTML report to ``path``; returns the path.
 
     Parameters
     ----------
-    model : Model
-        The model.
+    model : Model or Analysis
+        The model, or an analysis of it (see :func:`build_report`).
     path : str or pathlib.Path
         Output file (``.html``).
     speeds : str, optional
