@@ -90,10 +90,15 @@ def test_response_command_assembles_once(counts, capsys):
 
 @pytest.mark.parametrize("argv", [
     ["modes", DIESEL, "--json"], ["mass-elastic", DIESEL, "--json"],
-    ["holzer", DIESEL, "--json"], ["campbell", DIESEL, "--json"]])
+    ["holzer", DIESEL, "--json"], ["campbell", DIESEL, "--json"],
+    ["response", DIESEL, "--sweep", "600:1800", "--orders", "3,6", "--points", "9"]])
 def test_commands_assemble_once(counts, capsys, argv):
     assert main(argv) == 0
-    json.loads(capsys.readouterr().out)
+    out = capsys.readouterr().out
+    if "--json" in argv:
+        json.loads(out)
+    else:   # the text of a response: its vibratory angles need the system too
+        assert "vibratory deg" in out
     assert counts["assemble"] == 1
 
 
