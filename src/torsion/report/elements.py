@@ -52,8 +52,9 @@ def figure_html(fig, alt: str) -> str:
     """Embed a matplotlib figure as a PNG ``<img>`` (and close it).
 
     The figure's layout engine (constrained layout) runs once, at the resolution the
-    PNG is drawn at, and the figure is drawn once: ``savefig`` would lay it out twice
-    (a layout-only draw before the real one, which lays it out again).
+    PNG is drawn at, and the figure is drawn once (``savefig`` would lay it out twice:
+    a layout-only draw before the real one, which lays it out again); an opaque figure
+    is written as an RGB PNG (no alpha channel: the same pixels, about 10 % smaller).
 
     Parameters
     ----------
@@ -66,18 +67,27 @@ def figure_html(fig, alt: str) -> str:
     -------
     str
     """
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
     from ..plot._mpl import pyplot
 
-    buf = io.BytesIO()
     # Laid out at 100 px per inch of the figure (8 in -> 800 px, as on screen), drawn at
     # 150 dpi so that a printed page or a high-density screen shows sharp lines and text.
     width = round(fig.get_figwidth() * 100)
+    fig.set_dpi(FIGURE_DPI)
     engine = fig.get_layout_engine()
     if engine is not None:
-        fig.set_dpi(FIGURE_DPI)
         engine.execute(fig)
         fig.set_layout_engine(None)        # keep the positions just found
-    fig.savefig(buf, format="png", dpi=FIGURE_DPI)
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    pixels = np.asarray(canvas.buffer_rgba())
+    if np.all(pixels[..., 3] == 255):      # opaque: RGB, a smaller PNG of the same image
+        pixels = pixels[..., :3]
+    buf = io.BytesIO()
+    Image.fromarray(pixels).save(buf, format="png")
     pyplot().close(fig)
     data = base64.b64encode(buf.getvalue()).decode("ascii")
     return (f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" '
