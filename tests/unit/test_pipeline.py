@@ -206,3 +206,10 @@ def test_the_python_api_page_example_runs(tmp_path, monkeypatch, capsys):
         exec(compile(code, str(page), "exec"), {})
     assert (tmp_path / "report.html").is_file()
     assert "checks fail" in capsys.readouterr().out
+
+
+def test_repr_says_what_is_computed(diesel):
+    a = torsion.Analysis(diesel)
+    assert "computed: nothing" in repr(a)
+    a.modes(2)
+    assert "computed: modes" in repr(a) and "Diesel" in repr(a)

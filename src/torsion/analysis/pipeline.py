@@ -80,7 +80,7 @@ class Analysis:
         self._results: dict = {}
 
     def __repr__(self) -> str:
-        done = ", ".join(sorted({k[0] for k in self._results})) or "nothing"
+        done = ", ".join(sorted({k[0] for k in self._results} - {"kept"})) or "nothing"
         return f"Analysis({self.model.train.name!r}; computed: {done})"
 
     # ------------------------------------------------------------------ cache
@@ -213,7 +213,13 @@ class Analysis:
             system_of(result, self.model.train, self.system)  # the limits' checks use it
             return result
 
-        return self._once(("response", op, orders_where), compute)
+        try:
+            hash(op)
+            key = op
+        except TypeError:       # an operating of your own that is not hashable
+            self._results.setdefault(("kept", id(op)), (True, op))  # keeps its id unique
+            key = ("id", id(op))
+        return self._once(("response", key, orders_where), compute)
 
     def margins_campbell(self):
         """The Campbell result whose separation margins :meth:`verdicts` include.
