@@ -33,32 +33,67 @@ def run_response(model, *, operating=None, points: int | None = None,
     -------
     ResponseResult
     """
+    op = operating if operating is not None else model.operating
+    if op is not None and points is not None:
+        op = op.replace(points=points)
+    where = None
+    if op is not None and op.orders is not None:
+        from_file = model.operating is not None and op.orders == model.operating.orders
+        where = f"{model.source or model.name}: [operating] orders" if from_file else "orders"
+    return response_over(model, op, method=method, orders_where=where)
+
+
+def response_over(model, operating, *, system=None, damping=None, method: str = "direct",
+                  orders_where: str | None = None) -> ResponseResult:
+    """The forced response of a model over the speeds and orders of ``operating``.
+
+    :func:`run_response` with typed values (what :class:`torsion.Analysis` calls).
+
+    Parameters
+    ----------
+    model : Model
+        With periodic ``excitations``.
+    operating : Operating or None
+        Speeds (``speed_grid()``) and, when ``orders`` is set, the orders kept; None:
+        an error (no speeds to analyse).
+    system : System, optional
+        ``assemble(model.train, damping)`` (built if not given).
+    damping : object, optional
+        System-level damping (default ``model.damping``).
+    method : str, optional
+        ``"direct"`` or ``"modal"``.
+    orders_where : str, optional
+        Where ``operating.orders`` came from, for the error naming an order no source
+        produces (default: the model's ``[operating] orders``).
+
+    Returns
+    -------
+    ResponseResult
+    """
     from ..assembly.system import assemble
     from ..excitation import evaluate
 
-    op = operating if operating is not None else model.operating
+    op = operating
     if op is None:
         raise AnalysisError(f"{model.source or model.name}: no speeds to analyse: add "
                             "[operating] sweep = [\"LO rpm\", \"HI rpm\"] to the model "
                             "or pass operating=Operating(sweep=(lo, hi)) (rad/s)")
-    if points is not None:
-        op = op.replace(points=points)
     if not model.excitations:
         raise AnalysisError(f"{model.source or model.name}: the model has no "
                             "[[excitation]], so there is nothing to respond to")
-    system = assemble(model.train, model.damping)
+    if system is None:
+        system = assemble(model.train, model.damping if damping is None else damping)
     speeds = op.speed_grid()
     load = evaluate(model, system, speeds, loads=True)
     if op.orders is not None:
-        from_file = model.operating is not None and op.orders == model.operating.orders
-        where = (f"{model.source or model.name}: [operating] orders" if from_file
-                 else "orders")
+        where = orders_where or f"{model.source or model.name}: [operating] orders"
         load = _select_orders(load, np.asarray(op.orders, float), where)
     if load.orders.size == 0:
         raise AnalysisError(f"{model.source or model.name}: the excitation sources give no "
                             "periodic order")
-    result = harmonic_response(system, load, damping=model.damping, method=method,
-                               model=model.name)
+    result = harmonic_response(system, load,
+                               damping=model.damping if damping is None else damping,
+                               method=method, model=model.name)
     _check_finite(result, model)
     return result
 
