@@ -59,3 +59,41 @@ def did_you_mean(word, choices, cutoff: float = 0.6) -> str:
     hint = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1,
                                      cutoff=cutoff)
     return f" (did you mean {hint[0]!r}?)" if hint else ""
+
+
+def located(table: str):
+    """Decorate a component's ``__post_init__``: its errors name the component and key.
+
+    A :class:`~torsion.errors.ModelError` raised inside gets the text
+    ``"<table> 'NAME', key 'KEY': what"``; ``bare`` (the what) and ``key`` stay on it so
+    a file reader can put its own location (file:line, table) in front instead.
+
+    Parameters
+    ----------
+    table : str
+        The component's model-file table (``"crank"`` ...).
+
+    Returns
+    -------
+    callable
+    """
+    import functools
+
+    def wrap(fn):
+        @functools.wraps(fn)
+        def post_init(self):
+            try:
+                fn(self)
+            except ModelError as exc:
+                if getattr(exc, "bare", None) is not None:
+                    raise
+                key = getattr(exc, "key", None)
+                where = f"{table} {getattr(self, 'name', '?')!r}" + (
+                    f", key {key!r}" if key else "")
+                new = ModelError(f"{where}: {exc}")
+                new.key, new.bare = key, str(exc)
+                raise new from None
+
+        return post_init
+
+    return wrap

@@ -199,7 +199,7 @@ def station_damping(t: Table) -> float:
     for key in ("coefficient", "bore", "stroke"):
         if key not in spec:
             raise t.error(f"is missing {key!r}", "cylinder_damping")
-    from .geometry_keys import SubTable
+    from .tables import SubTable
 
     sub = SubTable(spec, t, "cylinder_damping")
     a = sub.quantity("coefficient", "damping_per_volume")

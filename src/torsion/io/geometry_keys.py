@@ -17,9 +17,9 @@ from __future__ import annotations
 from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, Piece, material
-from ..units import short, si_text
+from ..units import si_text
 from .schema import SCHEMA, keys, read_fields, write_fields, write_material
-from .tables import Table
+from .tables import SubTable, Table  # noqa: F401  (SubTable: re-exported)
 
 #: Component tables this module reads, with what they are for.
 COMPONENT_TABLES = {
@@ -39,50 +39,6 @@ SHAFT_GEOMETRY_KEYS = frozenset((*_GEOMETRY_KEYS, "diameter", "inner_diameter"))
 INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
 COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
-
-
-class SubTable(Table):
-    """A table nested in another (``sections = [...]``), located through its parent.
-
-    Parameters
-    ----------
-    data : dict
-        The nested table.
-    parent : Table
-        The table it sits in.
-    key : str
-        Its key in the parent.
-    index : int, optional
-        Position in a list of tables.
-    """
-
-    def __init__(self, data, parent: Table, key: str, index: int | None = None):
-        super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
-                         parent.index, parent.file, parent.line)
-        if not isinstance(data, dict):
-            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
-        self._parent = parent
-        self._key = key if index is None else f"{key}[{index}]"
-
-    def where(self, key: str | None = None) -> str:
-        """Location: the parent's, then this key path.
-
-        Parameters
-        ----------
-        key : str, optional
-            The key within this nested table.
-        """
-        inner = self._key + (f".{key}" if key is not None else "")
-        return self._parent.where(inner)
-
-    def unknown_key_error(self) -> ModelFileError | None:
-        """The parent table's unknown-key error, if it has one (it is named first).
-
-        Returns
-        -------
-        ModelFileError or None
-        """
-        return self._parent.unknown_key_error()
 
 
 # ------------------------------------------------------------------- materials

@@ -367,3 +367,47 @@ class Table:
             if key not in self._used:
                 raise ModelFileError(f"{self.where(key)}: "
                                      + unknown_key_message(key, self._used))
+
+
+class SubTable(Table):
+    """A table nested in another (``sections = [...]``), located through its parent.
+
+    Parameters
+    ----------
+    data : dict
+        The nested table.
+    parent : Table
+        The table it sits in.
+    key : str
+        Its key in the parent.
+    index : int, optional
+        Position in a list of tables.
+    """
+
+    def __init__(self, data, parent: Table, key: str, index: int | None = None):
+        super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
+                         parent.index, parent.file, parent.line)
+        if not isinstance(data, dict):
+            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
+        self._parent = parent
+        self._key = key if index is None else f"{key}[{index}]"
+
+    def where(self, key: str | None = None) -> str:
+        """Location: the parent's, then this key path.
+
+        Parameters
+        ----------
+        key : str, optional
+            The key within this nested table.
+        """
+        inner = self._key + (f".{key}" if key is not None else "")
+        return self._parent.where(inner)
+
+    def unknown_key_error(self) -> ModelFileError | None:
+        """The parent table's unknown-key error, if it has one (it is named first).
+
+        Returns
+        -------
+        ModelFileError or None
+        """
+        return self._parent.unknown_key_error()

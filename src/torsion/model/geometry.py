@@ -579,7 +579,7 @@ def add_shaft(inertias, shafts, name: str, from_: str, to: str, geometry: ShaftG
 
 
 def _located_shaft(fn):
-    from .components import located
+    from ..errors import located
 
     return located("shaft")(fn)
 
