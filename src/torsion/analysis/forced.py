@@ -588,20 +588,17 @@ class _Operator:
                      if getattr(p, "damping_law", None) is not None]
         self.speed_ratio = np.abs(np.asarray(system.speed_ratio, float))
         # element vectors in q: twist = ua q[ia] + ub q[ib] (index nq = ground)
-        ia = np.full(ne, nq)
-        ib = np.full(ne, nq)
-        ua = np.zeros(ne)
-        ub = np.zeros(ne)
-        self.sa = np.full(ne, -1)
-        self.sb = np.full(ne, -1)
-        for e, el in enumerate(els):
-            if el.from_ != GROUND:
-                s = st[el.from_]
-                ia[e], ua[e], self.sa[e] = self.col[s], self.fac[s], s
-            if el.to != GROUND:
-                s = st[el.to]
-                ib[e], ub[e], self.sb[e] = self.col[s], -el.ratio * self.fac[s], s
-        self.ia, self.ib, self.ua, self.ub = ia, ib, ua, ub
+        # (one pass over the elements for their end stations; the rest on arrays)
+        st[GROUND] = -1
+        sa = np.fromiter((st[el.from_] for el in els), int, ne)
+        sb = np.fromiter((st[el.to] for el in els), int, ne)
+        ratio = np.fromiter((el.ratio for el in els), float, ne)
+        del st[GROUND]
+        col_g = np.append(self.col, nq)   # index -1 (ground) -> coordinate nq
+        fac_g = np.append(self.fac, 0.0)  # ... with a zero factor
+        self.sa, self.sb = sa, sb
+        self.ia, self.ib = col_g[sa], col_g[sb]
+        self.ua, self.ub = fac_g[sa] + 0.0, -ratio * fac_g[sb] + 0.0  # + 0.0: no -0
         # frequency-dependent elements
         parts = {c.name: c for c in system.train.connections}
         self.varying = []
@@ -623,19 +620,20 @@ class _Operator:
     # ------------------------------------------------------------------ pattern
     def _pattern(self):
         nq, ne = self.nq, len(self.k0)
-        rows, cols, eidx, vals = [], [], [], []
-        for e in range(ne):
-            ends = [(self.ia[e], self.ua[e]), (self.ib[e], self.ub[e])]
-            ends = [(i, u) for i, u in ends if i < nq and u != 0]
-            for i, ui in ends:
-                for j, uj in ends:
-                    rows.append(i)
-                    cols.append(j)
-                    eidx.append(e)
-                    vals.append(ui * uj)
+        # the entries u_i u_j of every element on its ends (i, j) in q, element by
+        # element in the order (a, a), (a, b), (b, a), (b, b); an end at ground or
+        # with a zero factor has none
+        ia, ib, ua, ub = self.ia, self.ib, self.ua, self.ub
+        va = (ia < nq) & (ua != 0)
+        vb = (ib < nq) & (ub != 0)
+        keep = np.stack([va, va & vb, va & vb, vb], axis=1).ravel()
+        rows = np.stack([ia, ia, ib, ib], axis=1).ravel()[keep]
+        cols = np.stack([ia, ib, ia, ib], axis=1).ravel()[keep]
+        vals = np.stack([ua * ua, ua * ub, ub * ua, ub * ub], axis=1).ravel()[keep]
+        eidx = np.repeat(np.arange(ne), 4)[keep]
         diag = np.arange(nq)
-        r = np.concatenate([np.asarray(rows, int), diag])
-        c = np.concatenate([np.asarray(cols, int), diag])
+        r = np.concatenate([rows, diag])
+        c = np.concatenate([cols, diag])
         self.dense = self.Cm is not None
         perm = np.arange(nq)
         if not self.dense and nq > 2:
@@ -670,8 +668,7 @@ class _Operator:
         uniq, inv = np.unique(flat, return_inverse=True)
         self.flat = uniq
         n_el_entries = len(rows)
-        self.S = sp.csr_matrix((np.asarray(vals, float), (inv[:n_el_entries],
-                                                          np.asarray(eidx, int))),
+        self.S = sp.csr_matrix((vals, (inv[:n_el_entries], eidx)),
                                shape=(uniq.size, ne))
         dpos = inv[n_el_entries:]
         self.m_entries = np.zeros(uniq.size)
@@ -944,13 +941,13 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     ns, no = speeds.size, orders.size
     nst, ne = len(system.stations), len(system.elements)
     # map the load's stations onto the system's
-    idx = np.array([system.station_index(s) for s in load.stations], dtype=int)
+    idx = _load_index(system, load)
     F = np.zeros((ns, no, nst), complex)
     F[:, :, idx] = load.torque
     if stations_out is None:
         out_idx = np.arange(nst)
     else:
-        out_idx = np.array([system.station_index(s) for s in stations_out], int)
+        out_idx = _station_indices(system, stations_out)
     w_all = np.outer(speeds, orders).reshape(-1)
     sp_all = np.repeat(speeds, no)
     F_all = F.reshape(-1, nst)
@@ -1254,12 +1251,21 @@ def _load_index(system: System, load: HarmonicLoad) -> np.ndarray:
     """Indices of the load's stations among the system's (one dict, no list search)."""
     if tuple(load.stations) == tuple(system.stations):
         return np.arange(len(system.stations))
-    st = {n: i for i, n in enumerate(system.stations)}
+    st = system.station_map
     try:
         return np.array([st[s] for s in load.stations], dtype=int)
     except KeyError as exc:
         raise ModelError(f"the load acts on {exc.args[0]!r}, which is no station of "
                          "the system") from None
+
+
+def _station_indices(system: System, names) -> np.ndarray:
+    """Indices of the named stations (one dict, no list search)."""
+    st = system.station_map
+    try:
+        return np.array([st[s] for s in names], dtype=int)
+    except (KeyError, TypeError) as exc:
+        raise ModelError(f"no station named {exc.args[0]!r}") from None
 
 
 def _mean_tree(system: System):

@@ -289,7 +289,6 @@ def _sampled_polished(x: np.ndarray, h: np.ndarray, pts: int):
         for sign, dest in ((1.0, hi), (-1.0, lo)):
             w = (sign * wave if sign < 0 else wave).reshape(-1, _SEG, nseg)
             smax = w.max(axis=1)  # best sample of each run: samples s*_SEG + j
-            sarg = w.argmax(axis=1)
             if k < nseg:
                 sidx = np.argpartition(-smax, k - 1, axis=1)[:, :k]
             else:
@@ -298,7 +297,10 @@ def _sampled_polished(x: np.ndarray, h: np.ndarray, pts: int):
             order = np.argsort(-cand, axis=1)
             sidx = np.take_along_axis(sidx, order, axis=1)
             cand = np.take_along_axis(cand, order, axis=1)
-            idx = sidx * _SEG + np.take_along_axis(sarg, sidx, axis=1)  # sample index
+            # the best sample within each candidate run only (an argmax over every run
+            # would cost more than the sampling itself)
+            sarg = np.take_along_axis(w, sidx[:, None, :], axis=2).argmax(axis=1)
+            idx = sidx * _SEG + sarg  # sample index
             best = np.maximum(cand[:, 0],
                               _polish(xb, h, h2, hmax, t[idx[:, 0]], dt, sign))
             more = cand[:, 1:] >= (cand[:, :1] - slack[:, None])  # (rows, k-1)

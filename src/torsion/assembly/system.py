@@ -145,9 +145,19 @@ class System:
         int
         """
         try:
-            return self.stations.index(name)
-        except ValueError:
+            return self.station_map[name]
+        except (KeyError, TypeError):
             raise ModelError(f"no station is called {name!r}") from None
+
+    @cached_property
+    def station_map(self) -> dict[str, int]:
+        """Station name -> index in :attr:`stations` (built once, on first use)."""
+        return {n: i for i, n in enumerate(self.stations)}
+
+    @cached_property
+    def element_map(self) -> dict[str, int]:
+        """Element name -> index in :attr:`elements` (built once, on first use)."""
+        return {e.name: i for i, e in enumerate(self.elements)}
 
     def element_index(self, name: str) -> int:
         """Index of an element in :attr:`elements`.
@@ -161,10 +171,9 @@ class System:
         -------
         int
         """
-        names = self.element_names
         try:
-            return names.index(name)
-        except ValueError:
+            return self.element_map[name]
+        except (KeyError, TypeError):
             raise ModelError(f"no shaft or flexible mesh is called {name!r}") from None
 
     @property
