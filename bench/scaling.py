@@ -43,6 +43,7 @@ import resource
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -113,7 +114,9 @@ def _response(n, tree=False):
 
     system = _system(n, tree)
     load = load_for(system)
-    return lambda: harmonic_response(system, load), system, load
+    # a fresh copy per run: what a System caches on first use (its name and index maps)
+    # is built inside every timed run
+    return lambda: harmonic_response(replace(system), load), system, load
 
 
 def job_response(n, tree=False):
@@ -217,7 +220,7 @@ def job_modes(n, count):
     system = _system(n)
 
     def run():
-        return natural_modes(system, count or n - 1, damped=False)
+        return natural_modes(replace(system), count or n - 1, damped=False)
 
     def check(r):
         om = kernel_modes(n, count)()

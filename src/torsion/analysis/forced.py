@@ -51,7 +51,7 @@ from ..assembly.damping import MaxwellElement, ModalDamping, RayleighDamping
 from ..assembly.system import System
 from ..errors import AnalysisError, ModelError
 from ..excitation.base import HarmonicLoad
-from ..model.parts import GROUND, Shaft
+from ..model.parts import GROUND
 from ..units import RPM
 from .synthesis import common_cycle, extremes
 
@@ -566,13 +566,11 @@ class _Operator:
         self.nq = nq
         self.col = T.indices.astype(int)
         self.fac = T.data.astype(float)
-        st = {n: i for i, n in enumerate(system.stations)}
         J = np.asarray(system.station_inertia, float)
         cabs = np.asarray(system.station_damping, float).copy()
-        els = system.elements
-        ne = len(els)
-        self.k0 = np.array([e.stiffness for e in els], float)
-        self.c0 = np.array([e.damping for e in els], float)
+        ea = system.element_arrays
+        self.k0 = ea["stiffness"].copy()
+        self.c0 = ea["damping"].copy()
         self.modal = None
         if isinstance(damping, RayleighDamping):
             cabs = cabs + damping.alpha * J
@@ -589,25 +587,18 @@ class _Operator:
         self.speed_ratio = np.abs(np.asarray(system.speed_ratio, float))
         # element vectors in q: twist = ua q[ia] + ub q[ib] (index nq = ground)
         # (one pass over the elements for their end stations; the rest on arrays)
-        st[GROUND] = -1
-        sa = np.fromiter((st[el.from_] for el in els), int, ne)
-        sb = np.fromiter((st[el.to] for el in els), int, ne)
-        ratio = np.fromiter((el.ratio for el in els), float, ne)
-        del st[GROUND]
+        sa, sb, ratio = ea["from"], ea["to"], ea["ratio"]
         col_g = np.append(self.col, nq)   # index -1 (ground) -> coordinate nq
         fac_g = np.append(self.fac, 0.0)  # ... with a zero factor
         self.sa, self.sb = sa, sb
         self.ia, self.ib = col_g[sa], col_g[sb]
         self.ua, self.ub = fac_g[sa] + 0.0, -ratio * fac_g[sb] + 0.0  # + 0.0: no -0
         # frequency-dependent elements
-        parts = {c.name: c for c in system.train.connections}
-        self.varying = []
-        for e, el in enumerate(els):
-            p = parts.get(el.name)
-            if isinstance(p, Shaft):
-                law, tab = p.damping_law, p.dynamic_table
-                if (law is not None and law.frequency is None) or tab is not None:
-                    self.varying.append((e, p))
+        emap = system.element_map
+        self.varying = sorted(
+            ((emap[p.name], p) for p in system.train.shafts
+             if (p.damping_law is not None and p.damping_law.frequency is None)
+             or p.dynamic_table is not None), key=lambda v: v[0])
         # station-coordinate inertia and damping (diagonal in q)
         self.mq = np.bincount(self.col, J * self.fac**2, minlength=nq)
         self.cq = np.bincount(self.col, cabs * self.fac**2, minlength=nq)
@@ -696,6 +687,7 @@ class _Operator:
         self.identity_T = bool(np.array_equal(self.col, np.arange(nq))
                                and np.all(self.fac == 1.0) and len(self.col) == nq)
         self.perm_identity = bool(np.array_equal(perm, np.arange(nq)))
+        self._unit_ends = bool(np.all(self.ua == 1.0) and np.all(self.ub == -1.0))
         self._ga = _gather(self.ia, nq)
         self._gb = _gather(self.ib, nq)
 
@@ -837,6 +829,8 @@ class _Operator:
     # -------------------------------------------------------------- projections
     def twist(self, q: np.ndarray) -> np.ndarray:
         """Element twists (N, n_e) from coordinates (N, nq)."""
+        if self._unit_ends:  # every element 1:1 between two coordinates (a plain chain)
+            return self._ga(q) - self._gb(q)
         return self.ua * self._ga(q) + self.ub * self._gb(q)
 
 
@@ -987,7 +981,11 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         theta = q if op.identity_T else q[:, op.col] * op.fac
         tw = op.twist(q)
         tq = torque[sl]
-        np.multiply(k + 1j * d, tw, out=tq)
+        z = np.empty(tw.shape, complex)  # k + 1j d, without the temporaries
+        z.real[...] = k
+        z.imag[...] = d
+        np.multiply(z, tw, out=tq)
+        del z
         tw2 = tw.real**2 + tw.imag**2
         np.multiply(0.5 * w[:, None] * d, tw2, out=heat[sl])
         th_o = theta if all_out else theta[:, out_idx]
@@ -1158,12 +1156,12 @@ class _ModalSolver:
 # ------------------------------------------------------------------- post-processing
 def _stress_factor(system: System) -> np.ndarray:
     """``scf / Zp`` of every element, 1/m^3 (NaN for meshes and shafts without diameter)."""
-    parts = {c.name: c for c in system.train.connections}
     factor = np.full(len(system.elements), np.nan)
-    for e, el in enumerate(system.elements):
-        p = parts.get(el.name)
-        if isinstance(p, Shaft) and p.diameter is not None:
-            factor[e] = p.scf / p.polar_modulus
+    shafts = system.train.shafts
+    # assemble() makes the shafts the first elements, in model order
+    nan = float("nan")
+    factor[:len(shafts)] = [nan if p.diameter is None else p.scf / p.polar_modulus
+                            for p in shafts]
     return factor
 
 
@@ -1191,7 +1189,7 @@ def _rigid_mesh_weights(system: System):
         Element index of each flexible mesh.
     """
     train = system.train
-    st = {n: i for i, n in enumerate(system.stations)}
+    st = system.station_map
     rigid_cols, flex_cols, flex_el = [], [], []
     rigid = []
     for g_i, g in enumerate(train.gears):
@@ -1290,24 +1288,21 @@ def _mean_tree(system: System):
     from scipy.sparse.csgraph import depth_first_order
 
     n = len(system.stations)
-    st = {name: i for i, name in enumerate(system.stations)}
-    st[GROUND] = n
+    st = system.station_map
     rho = np.asarray(system.speed_ratio, float)
-    ends, kind, col, ratio = [], [], [], []
-    for e, el in enumerate(system.elements):
-        if GROUND in (el.from_, el.to) and el.stiffness == 0:
-            continue
-        ends.append((st[el.from_], st[el.to]))
-        kind.append(0)
-        col.append(e)
-        ratio.append(el.ratio)
-    for g_i, g in enumerate(system.train.gears):
-        if g.rigid:
-            ends.append((st[g.from_], st[g.to]))
-            kind.append(1)
-            col.append(g_i)
-            ratio.append(g.ratio)
-    ab = np.asarray(ends, int).reshape(-1, 2)
+    arr = system.element_arrays
+    ea, eb = (np.where(arr[k] < 0, n, arr[k]) for k in ("from", "to"))  # ground: node n
+    er, ek = arr["ratio"], arr["stiffness"]
+    use = ~(((ea == n) | (eb == n)) & (ek == 0))  # a dashpot to ground carries none
+    rigid = [(g_i, g) for g_i, g in enumerate(system.train.gears) if g.rigid]
+    ga = np.array([st[g.from_] for _, g in rigid], int)  # (gears never touch ground)
+    gb = np.array([st[g.to] for _, g in rigid], int)
+    ends = np.concatenate([np.stack([ea[use], eb[use]], axis=1),
+                           np.stack([ga, gb], axis=1)])
+    kind = np.concatenate([np.zeros(int(use.sum()), int), np.ones(len(rigid), int)])
+    col = np.concatenate([np.flatnonzero(use), np.array([g_i for g_i, _ in rigid], int)])
+    ratio = np.concatenate([er[use], np.array([g.ratio for _, g in rigid], float)])
+    ab = ends.reshape(-1, 2)
     grounded = bool(np.any(ab == n))
     nodes = n + 1 if grounded else n
     if len(ends) != nodes - 1:
@@ -1321,16 +1316,27 @@ def _mean_tree(system: System):
         return None
     pos = np.full(n + 1, -1)
     pos[order] = np.arange(order.size)
-    size = np.ones(n + 1, int)
-    for v in order[:0:-1]:  # reverse preorder: children before parents (setup, O(N))
-        size[pred[v]] += size[v]
+    size = _subtree_sizes(order, pred, n + 1)
     child = np.where(pos[ab[:, 0]] > pos[ab[:, 1]], ab[:, 0], ab[:, 1])
     rho_g = np.concatenate([rho, [0.0]])
     rho_from = np.where(ab[:, 0] == n, rho_g[ab[:, 1]] * np.asarray(ratio, float),
                         rho_g[ab[:, 0]])
     return {"root": root, "grounded": grounded, "order": order, "pos": pos, "size": size,
-            "kind": np.asarray(kind, int), "col": np.asarray(col, int), "child": child,
+            "kind": kind, "col": col, "child": child,
             "child_is_to": child == ab[:, 1], "rho_from": rho_from}
+
+
+def _subtree_sizes(order: np.ndarray, pred: np.ndarray, nodes: int) -> np.ndarray:
+    """Size of every node's subtree from a depth-first preorder and its predecessors.
+
+    Reverse preorder visits children before parents: one pass, O(N), on Python lists
+    (a numpy scalar access per node costs several times more).
+    """
+    size = [1] * nodes
+    par = pred.tolist()
+    for v in order[:0:-1].tolist():
+        size[par[v]] += size[v]
+    return np.asarray(size, dtype=int)
 
 
 def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_cols,

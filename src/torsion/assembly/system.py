@@ -155,6 +155,23 @@ class System:
         return {n: i for i, n in enumerate(self.stations)}
 
     @cached_property
+    def element_arrays(self) -> dict[str, np.ndarray]:
+        """The elements as arrays, built once on first use (one pass over them).
+
+        Keys ``"from"`` and ``"to"`` (station index of each end, -1 for ground),
+        ``"ratio"``, ``"stiffness"`` (N*m/rad) and ``"damping"`` (N*m*s/rad), so that
+        analyses work on index arrays instead of looking names up per element.
+        """
+        st = dict(self.station_map)
+        st[GROUND] = -1
+        rows = [(st[e.from_], st[e.to], e.ratio, e.stiffness, e.damping)
+                for e in self.elements]
+        tab = np.array(rows, dtype=float).reshape(-1, 5)
+        return {"from": tab[:, 0].astype(int), "to": tab[:, 1].astype(int),
+                "ratio": tab[:, 2].copy(), "stiffness": tab[:, 3].copy(),
+                "damping": tab[:, 4].copy()}
+
+    @cached_property
     def element_map(self) -> dict[str, int]:
         """Element name -> index in :attr:`elements` (built once, on first use)."""
         return {e.name: i for i, e in enumerate(self.elements)}
