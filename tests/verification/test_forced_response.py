@@ -302,9 +302,9 @@ def test_random_trees_match_per_frequency_solve(seed, storage, monkeypatch):
     """Random branched trains (random parents, some rigid and flexible meshes, some
     grounded shafts, massless stations): the banded (RCM-ordered ``zgbsv``) and the
     batched dense paths both equal a plain per-frequency solve."""
-    from torsion.analysis import forced
+    from torsion.analysis import forced_kernels
 
-    monkeypatch.setattr(forced, "_BAND_LIMIT", 1.0 if storage == "banded" else 0.0)
+    monkeypatch.setattr(forced_kernels, "_BAND_LIMIT", 1.0 if storage == "banded" else 0.0)
     rng = np.random.default_rng(100 + seed)
     n = int(rng.integers(8, 30))
     inertias = [Inertia(f"N{i}", 0.0 if (i and rng.random() < 0.15) else rng.uniform(0.2, 3),

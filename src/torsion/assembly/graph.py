@@ -78,17 +78,6 @@ class SpringGraph:
         return (sp.diags(np.sqrt(self.weight)) @ D @ sp.diags(1.0 / np.sqrt(self.mass))
                 ).tocsr()
 
-    def rigid_body_count(self) -> int:
-        """Connected components of the graph that no edge ties to ground."""
-        n = self.n_nodes
-        inner = self.ej >= 0
-        adj = sp.csr_matrix((np.ones(int(inner.sum())), (self.ei[inner], self.ej[inner])),
-                            shape=(n, n))
-        n_comp, label = connected_components(adj, directed=False)
-        grounded = np.zeros(n_comp, dtype=bool)
-        grounded[label[self.ei[~inner]]] = True
-        return int(n_comp - grounded.sum())
-
     def path_order(self) -> tuple[np.ndarray, np.ndarray, float, float] | None:
         """If the graph is one chain with ground springs only at its two ends.
 
