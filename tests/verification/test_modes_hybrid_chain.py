@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import torsion
-from torsion.analysis import modal
+from torsion.analysis import modal_undamped
 
 
 def _chain(n, spread, seed):
@@ -33,7 +33,7 @@ def test_fast_all_modes_equal_bisection(n, spread, seed, monkeypatch):
     system = _chain(n, spread, seed)
     fast = torsion.natural_modes(system, damped=False)
     assert "tridiagonal" in fast.method
-    monkeypatch.setattr(modal, "_HYBRID_MIN", 10**9)  # bisection for every mode
+    monkeypatch.setattr(modal_undamped, "_HYBRID_MIN", 10**9)  # bisection for every mode
     ref = torsion.natural_modes(system, damped=False)
     assert len(fast) == len(ref) == n - system.rigid_body_count
     np.testing.assert_allclose(fast.omega, ref.omega, rtol=1e-12)

@@ -1,0 +1,515 @@
+"""The results of the modal analysis: :class:`ModeResult` (undamped modes with nodes,
+energies and sensitivities), :class:`DampedModes` (complex modes) and :class:`Node`, and
+:func:`mode_result`, which builds a :class:`ModeResult` from frequencies and shapes.
+Computed by :mod:`torsion.analysis.modal`.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..assembly.system import System
+from ..errors import AnalysisError
+from ..model.parts import GROUND
+
+#: Relative amplitude (to the mode's largest) at or below which a station counts as
+#: standing still in node detection.  The eigensolvers give shapes with an absolute
+#: error of about ``1e-16 * ||A|| / gap`` relative to the largest amplitude (1e-12 to
+#: 1e-9 for closely spaced or localised modes), so the sign of smaller amplitudes is
+#: noise; 1e-6 sits well above that noise and well below any amplitude that matters
+#: in practice (a millionth of the largest angle, twist or torque of the mode).
+NODE_THRESHOLD = 1e-6
+
+
+# ============================================================================ results
+@dataclass(frozen=True)
+class Node:
+    """A point of zero amplitude in a mode.
+
+    Attributes
+    ----------
+    element : str or None
+        The shaft or mesh it lies in (``None`` if exactly at a station).
+    fraction : float
+        Position along the element from its ``from`` end (0..1), assuming a linear
+        twist distribution (massless shaft).
+    station : str or None
+        The station, if the node is exactly at a station.
+    """
+
+    element: str | None
+    fraction: float
+    station: str | None = None
+
+    def to_dict(self) -> dict:
+        """Return a JSON-ready dict."""
+        d: dict = {"element": self.element, "fraction": round(float(self.fraction), 6)}
+        if self.station is not None:
+            d["station"] = self.station
+        return d
+
+
+@dataclass(frozen=True, eq=False)
+class DampedModes:
+    """Complex (damped) modes of a system.
+
+    Attributes
+    ----------
+    poles : numpy.ndarray of complex
+        Eigenvalues ``s`` with positive imaginary part, rad/s, in rising ``|s|``.
+    shapes : numpy.ndarray of complex, shape (n_stations, n_modes)
+        Complex station shapes, scaled so the reference station (or the largest
+        entry) is 1.
+    real_poles : numpy.ndarray of float
+        Non-oscillatory (overdamped or rigid-body) eigenvalues, 1/s.
+    stations : tuple of str
+        Station names.
+    solver : str
+        ``"refined"`` or ``"dense"`` (with the reason when the refined solver fell
+        back), see :func:`damped_modes`.
+    """
+
+    poles: np.ndarray
+    shapes: np.ndarray
+    real_poles: np.ndarray
+    stations: tuple[str, ...]
+    solver: str = "dense"
+
+    @property
+    def natural_frequency_hz(self) -> np.ndarray:
+        """Undamped natural frequency ``|s| / 2 pi`` of each damped mode, Hz."""
+        return np.abs(self.poles) / (2 * np.pi)
+
+    @property
+    def damped_frequency_hz(self) -> np.ndarray:
+        """Damped frequency ``Im(s) / 2 pi``, Hz."""
+        return self.poles.imag / (2 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """Damping ratio ``-Re(s) / |s|`` of each damped mode."""
+        return -self.poles.real / np.abs(self.poles)
+
+    def to_dict(self) -> dict:
+        """Return a JSON-ready dict."""
+        return {
+            "modes": [
+                {"number": i + 1,
+                 "damped_frequency_hz": float(self.damped_frequency_hz[i]),
+                 "natural_frequency_hz": float(self.natural_frequency_hz[i]),
+                 "damping_ratio": float(self.damping_ratio[i])}
+                for i in range(len(self.poles))
+            ],
+            "real_poles_per_s": [float(x) for x in self.real_poles],
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class ModeResult:
+    """Natural frequencies and modes of a train.
+
+    Attributes
+    ----------
+    model : str
+        Model name.
+    method : str
+        ``"eigen"`` (with the solver used), ``"holzer"`` or ``"tmm"``.
+    stations : tuple of str
+        Station names (rows of the shape arrays).
+    elements : tuple of str
+        Element names (rows of the element arrays).
+    omega : numpy.ndarray
+        Elastic natural frequencies, rad/s, rising.
+    shapes : numpy.ndarray, shape (n_stations, n_modes)
+        Station angles of each mode in each station's own rotation, scaled so the
+        reference station is 1 (or, where it sits within 1 % of a node, so the largest
+        amplitude is 1).
+    modal_inertia : numpy.ndarray
+        ``sum J theta^2`` of each scaled shape, kg*m^2.
+    twist : numpy.ndarray, shape (n_elements, n_modes)
+        Element twist of each scaled shape (referred to the ``from`` side), rad.
+    strain_energy : numpy.ndarray, shape (n_elements, n_modes)
+        Share of each element in the modal strain energy (columns sum to 1).
+    kinetic_energy : numpy.ndarray, shape (n_stations, n_modes)
+        Share of each station in the modal kinetic energy (columns sum to 1).
+    sensitivity_stiffness : numpy.ndarray, shape (n_elements, n_modes)
+        ``d f / d k`` of each frequency to each element stiffness, Hz per N*m/rad.
+    sensitivity_inertia : numpy.ndarray, shape (n_stations, n_modes)
+        ``d f / d J`` of each frequency to each station inertia, Hz per kg*m^2.
+    nodes : tuple of tuple of Node
+        Nodes of each mode.
+    rigid_body_modes : int
+        Number of rigid-body (zero-frequency) modes, not listed in ``omega``.
+    damping_ratio : numpy.ndarray
+        Damping ratio of the damped mode that matches each mode (0 if undamped; the
+        modal approximation when complex modes were not computed, see
+        :func:`natural_modes`).
+    damped : DampedModes or None
+        The complex modes, if the system has damping.
+    element_ends : tuple of (str, str, float)
+        ``(from, to, ratio)`` of each element, for plotting nodes.
+    rigid_links : tuple of (str, str)
+        ``(from, to)`` of each rigid mesh, for plotting.
+    station_inertia : numpy.ndarray
+        Inertia of each station, kg*m^2 (for the energies and sensitivities).
+    element_stiffness : numpy.ndarray
+        Stiffness of each element, N*m/rad.
+
+    Notes
+    -----
+    ``strain_energy``, ``kinetic_energy``, ``sensitivity_stiffness`` and
+    ``sensitivity_inertia`` are computed when first read.
+    """
+
+    model: str
+    method: str
+    stations: tuple[str, ...]
+    elements: tuple[str, ...]
+    omega: np.ndarray
+    shapes: np.ndarray
+    modal_inertia: np.ndarray
+    twist: np.ndarray
+    nodes: tuple
+    rigid_body_modes: int
+    damping_ratio: np.ndarray
+    damped: DampedModes | None = None
+    element_ends: tuple = field(default=(), repr=False)
+    rigid_links: tuple = field(default=(), repr=False)
+    station_inertia: np.ndarray = field(default=None, repr=False)
+    element_stiffness: np.ndarray = field(default=None, repr=False)
+
+    # Energies and sensitivities are n x n_modes arrays: computed on first use only
+    # (for all modes of a long chain they cost more than the eigen-solution).
+    @cached_property
+    def strain_energy(self) -> np.ndarray:
+        """Share of each element in the modal strain energy (columns sum to 1)."""
+        se = self.element_stiffness[:, None] * self.twist**2
+        total = se.sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(total > 0, se / np.where(total > 0, total, 1), 0.0)
+
+    @cached_property
+    def kinetic_energy(self) -> np.ndarray:
+        """Share of each station in the modal kinetic energy (columns sum to 1)."""
+        ke = self.station_inertia[:, None] * self.shapes**2
+        return ke / ke.sum(axis=0)
+
+    @property
+    def _to_hz(self) -> np.ndarray:
+        # d f / d(lambda) = 1 / (4 pi omega)  (f = sqrt(lambda) / 2 pi)
+        w = self.omega
+        return np.where(w > 0, 1.0 / (4 * np.pi * np.where(w > 0, w, 1)), 0.0)
+
+    @cached_property
+    def sensitivity_stiffness(self) -> np.ndarray:
+        """``d f / d k`` of each frequency to each element stiffness, Hz per N*m/rad."""
+        return self.twist**2 / self.modal_inertia * self._to_hz
+
+    @cached_property
+    def sensitivity_inertia(self) -> np.ndarray:
+        """``d f / d J`` of each frequency to each station inertia, Hz per kg*m^2."""
+        return -(self.omega**2) * self.shapes**2 / self.modal_inertia * self._to_hz
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """Elastic natural frequencies, Hz."""
+        return self.omega / (2 * np.pi)
+
+    @property
+    def frequency_rpm(self) -> np.ndarray:
+        """Elastic natural frequencies in cycles per minute (1x critical speeds)."""
+        return self.frequency_hz * 60.0
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """``omega**2``, rad^2/s^2."""
+        return self.omega**2
+
+    def __len__(self) -> int:
+        return len(self.omega)
+
+    def shape(self, mode: int) -> dict[str, float]:
+        """Station shape of one mode as a name -> value dict.
+
+        Parameters
+        ----------
+        mode : int
+            Mode number, 1-based (1 is the lowest elastic mode).
+
+        Returns
+        -------
+        dict of str to float
+            Station angle in its own rotation, scaled as :attr:`shapes`.
+        """
+        return dict(zip(self.stations, self.shapes[:, mode - 1].tolist(), strict=True))
+
+    def to_dict(self, shapes: bool = True) -> dict:
+        """Return the JSON-ready dict described in ``docs/cli.md``.
+
+        Parameters
+        ----------
+        shapes : bool, optional
+            Include the per-station and per-element entries of every mode (``shape``,
+            ``strain_energy``, ``kinetic_energy`` and the sensitivities; default True).
+            Without them each mode keeps its frequencies, damping ratio and nodes, so
+            the dict of a long chain stays small.
+        """
+        modes = []
+        for i in range(len(self.omega)):
+            mode = {
+                "number": i + 1,
+                "frequency_hz": float(self.frequency_hz[i]),
+                "omega_rad_s": float(self.omega[i]),
+                "critical_speed_rpm": float(self.frequency_rpm[i]),
+                "damping_ratio": float(self.damping_ratio[i]),
+            }
+            if not shapes:
+                mode["nodes"] = [n.to_dict() for n in self.nodes[i]]
+                modes.append(mode)
+                continue
+            modes.append({
+                **mode,
+                "shape": {s: float(v) for s, v in zip(self.stations, self.shapes[:, i],
+                                                      strict=True)},
+                "nodes": [n.to_dict() for n in self.nodes[i]],
+                "strain_energy": {e: float(v) for e, v in
+                                  zip(self.elements, self.strain_energy[:, i], strict=True)},
+                "kinetic_energy": {s: float(v) for s, v in
+                                   zip(self.stations, self.kinetic_energy[:, i], strict=True)},
+                "sensitivity_hz_per_stiffness": {
+                    e: float(v) for e, v in
+                    zip(self.elements, self.sensitivity_stiffness[:, i], strict=True)},
+                "sensitivity_hz_per_inertia": {
+                    s: float(v) for s, v in
+                    zip(self.stations, self.sensitivity_inertia[:, i], strict=True)},
+            })
+        d = {"model": self.model, "method": self.method,
+             "rigid_body_modes": int(self.rigid_body_modes), "modes": modes}
+        if self.damped is not None:
+            d["damped_modes"] = self.damped.to_dict()["modes"]
+        return d
+
+    def to_json(self, **kw) -> str:
+        """Return :meth:`to_dict` as a JSON string.
+
+        Parameters
+        ----------
+        **kw
+            Passed to :func:`json.dumps` (e.g. ``indent=2``).
+        """
+        return json.dumps(self.to_dict(), **kw)
+
+    def plot(self, modes=None, ax=None, **kw):
+        """Plot mode shapes with nodes marked; see :func:`torsion.plot.modes.plot_modes`.
+
+        Parameters
+        ----------
+        modes : sequence of int, optional
+            1-based mode numbers (default: up to the first four).
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in.
+        **kw
+            Passed to :func:`~torsion.plot.modes.plot_modes`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..plot.modes import plot_modes
+
+        return plot_modes(self, modes=modes, ax=ax, **kw)
+
+
+def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method: str,
+                damped: DampedModes | None = None) -> ModeResult:
+    """Build a :class:`ModeResult` from frequencies and station shapes.
+
+    Shared by every free-vibration method (eigen, Holzer, transfer matrices) so that
+    scaling, nodes, energies and sensitivities are computed one way.
+
+    Parameters
+    ----------
+    system : System
+        The assembled system.
+    omega : numpy.ndarray
+        Elastic natural frequencies, rad/s.
+    theta : numpy.ndarray, shape (n_stations, n_modes)
+        Station angles of each mode (any scaling).
+    method : str
+        Label of the method.
+    damped : DampedModes, optional
+        Complex modes to match for damping ratios.
+
+    Returns
+    -------
+    ModeResult
+    """
+    omega = np.asarray(omega, dtype=float)
+    theta = np.real(np.asarray(theta, dtype=float)).reshape(len(system.stations), -1)
+    ref = system.station_index(system.train.reference_station)
+    mag = np.abs(theta)
+    big = mag.max(axis=0) if theta.size else np.zeros(theta.shape[1])
+    if np.any(big == 0):
+        raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero shape")
+    at_ref = theta[ref]
+    peak = theta[np.argmax(mag, axis=0), np.arange(theta.shape[1])]
+    shapes = theta / np.where(np.abs(at_ref) > 0.01 * big, at_ref, peak)
+    J = system.station_inertia
+    twist = system.B @ shapes
+    m_modal = J @ shapes**2
+    nodes = _all_nodes(system, shapes)
+    zeta = np.zeros(len(omega))
+    if damped is not None:
+        zeta = _match_damping(shapes, omega, damped)
+    return ModeResult(
+        model=system.train.name, method=method, stations=system.stations,
+        elements=system.element_names, omega=omega, shapes=shapes, modal_inertia=m_modal,
+        twist=twist, nodes=nodes, rigid_body_modes=system.rigid_body_count, damping_ratio=zeta,
+        damped=damped,
+        element_ends=tuple((e.from_, e.to, e.ratio) for e in system.elements),
+        rigid_links=tuple((g.from_, g.to) for g in system.train.gears if g.rigid),
+        station_inertia=J, element_stiffness=system.element_stiffness,
+    )
+
+
+def _all_nodes(system: System, shapes: np.ndarray) -> _NodeTable:
+    """Nodes of every mode: stations at zero, and sign changes along each element.
+
+    A node lies in an element where its two ends, referred to its ``from`` side
+    (``a = phi_from``, ``b = ratio * phi_to``), have opposite signs; assuming a linear
+    twist distribution it sits at the fraction ``a / (a - b)`` from the ``from`` end.
+    Elements to ground are skipped (a fixed end is a node by definition).  A station
+    whose amplitude is at most :data:`NODE_THRESHOLD` (1e-6) of the mode's largest is
+    taken as standing still: it is no end of a sign change (so rounding noise about
+    an exact zero, or in a part of the train the mode does not reach, makes no
+    nodes), and it counts as a node only if a spring (k > 0) joins it to a moving
+    station.
+    The nodes of a mode are found when that mode is first read (see
+    :class:`_NodeTable`).
+    """
+    idx = {n: i for i, n in enumerate(system.stations)}
+    els = [e for e in system.elements if GROUND not in (e.from_, e.to)]
+    ia = np.array([idx[e.from_] for e in els], dtype=int)
+    ib = np.array([idx[e.to] for e in els], dtype=int)
+    ratio = np.array([e.ratio for e in els], dtype=float)
+    names = [e.name for e in els]
+    stiff = np.array([e.stiffness > 0 for e in els], dtype=bool)
+    return _NodeTable(system.stations, ia, ib, ratio, names, stiff, shapes)
+
+
+class _NodeTable(Sequence):
+    """The nodes of every mode: ``table[j]`` is the tuple of :class:`Node` of mode j+1.
+
+    Behaves as a read-only tuple of tuples (indexing, slicing, iteration, ``len``,
+    ``==``), but finds the nodes of a mode only when that mode is first read, and keeps
+    them: all modes of a 1,000-station chain have ~500,000 nodes, whose Python objects
+    cost more than the eigensolution and are rarely all read.
+    """
+
+    def __init__(self, stations, ia, ib, ratio, names, stiff, shapes):
+        self._stations, self._ia, self._ib = stations, ia, ib
+        self._ratio, self._names, self._stiff = ratio, names, stiff
+        self._shapes = shapes
+        self._n = shapes.shape[1]
+        self._cache: dict[int, tuple[Node, ...]] = {}
+
+    def _build(self, j: int) -> tuple[Node, ...]:
+        ia, ib, stiff = self._ia, self._ib, self._stiff
+        phi = self._shapes[:, j]
+        # Amplitudes below NODE_THRESHOLD of the mode's largest are taken as zero: their
+        # sign is rounding noise, and sign changes between them are not nodes.
+        tiny = NODE_THRESHOLD * np.max(np.abs(phi))
+        zero = np.abs(phi) <= tiny
+        # A station at zero is a node only where a spring ties it to moving stations:
+        # a part held by a pure damper (a viscous-damper ring, k = 0) stands still in
+        # the undamped modes without being a node of the elastic line.
+        tied = np.zeros(len(phi), dtype=bool)
+        np.logical_or.at(tied, ia[stiff], ~zero[ib[stiff]])
+        np.logical_or.at(tied, ib[stiff], ~zero[ia[stiff]])
+        nodes = [Node(element=None, fraction=0.0, station=self._stations[i])
+                 for i in np.flatnonzero(zero & tied)]
+        a = phi[ia]
+        b = self._ratio * phi[ib]
+        cross = (a * b < 0) & ~zero[ia] & ~zero[ib]
+        for e in np.flatnonzero(cross):
+            nodes.append(Node(element=self._names[e], fraction=float(a[e] / (a[e] - b[e]))))
+        return tuple(nodes)
+
+    def __len__(self) -> int:
+        return self._n
+
+    def __getitem__(self, j):
+        if isinstance(j, slice):
+            return tuple(self[k] for k in range(*j.indices(self._n)))
+        j = int(j)
+        if j < 0:
+            j += self._n
+        if not 0 <= j < self._n:
+            raise IndexError("mode index out of range")
+        got = self._cache.get(j)
+        if got is None:
+            got = self._cache[j] = self._build(j)
+        return got
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, Sequence):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return f"<nodes of {self._n} modes>"
+
+
+def _match_damping(shapes: np.ndarray, omega: np.ndarray, damped: DampedModes) -> np.ndarray:
+    """Damping ratio of the damped mode that matches each undamped mode.
+
+    Each undamped mode takes the oscillatory complex mode with the highest MAC that no
+    other mode has taken.  A mode left without one is overdamped: its motion is a pair
+    of real poles ``s1, s2`` (``s1 s2 = wn^2``, ``s1 + s2 = -2 zeta wn``), and it takes
+    the unused pair whose ``sqrt(s1 s2)`` is closest to its undamped frequency, with
+    ``zeta = -(s1 + s2) / (2 sqrt(s1 s2))`` (> 1).
+    """
+    psi = damped.shapes
+    out = np.zeros(shapes.shape[1])
+    used: set[int] = set()
+    left = []
+    if psi.shape[1]:
+        num = np.abs(shapes.T @ psi) ** 2
+        den = np.outer(np.sum(shapes**2, axis=0), np.sum(np.abs(psi) ** 2, axis=0))
+        mac = num / den
+        zeta = damped.damping_ratio
+        for j in np.argsort(-mac.max(axis=1)):
+            pick = next((int(i) for i in np.argsort(-mac[j]) if int(i) not in used), None)
+            if pick is None:
+                left.append(int(j))
+                continue
+            used.add(pick)
+            out[j] = zeta[pick]
+    else:
+        left = list(range(shapes.shape[1]))
+    if left:
+        real = -np.asarray(damped.real_poles, dtype=float)
+        scale = np.max(np.abs(real)) if real.size else 0.0
+        free = [float(x) for x in real if x > 1e-9 * scale]   # drop rigid-body zeros
+        for j in sorted(left, key=lambda j: omega[j]):
+            best = None
+            for a in range(len(free)):
+                for b in range(a + 1, len(free)):
+                    err = abs(0.5 * np.log(free[a] * free[b]) - np.log(omega[j]))
+                    if best is None or err < best[0]:
+                        best = (err, a, b)
+            if best is None:
+                out[j] = 1.0   # no pair left: at least critically damped
+                continue
+            _, a, b = best
+            x, y = free[a], free[b]
+            out[j] = (x + y) / (2.0 * np.sqrt(x * y))
+            free = [v for k, v in enumerate(free) if k not in (a, b)]
+    return out
