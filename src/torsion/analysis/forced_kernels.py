@@ -319,23 +319,14 @@ def _gather(idx: np.ndarray, nq: int):
 
 
 def _modal_basis(system: System, count: int | None = None):
-    """Mass-normalised undamped modes in q (n_q x n_m), frequencies (rad/s), rigid count."""
-    import scipy.linalg as sla
+    """Mass-normalised undamped modes in q (n_q x n_m), frequencies (rad/s), rigid count.
 
-    Kc, m, E = system.condensed()
-    Kd = Kc.toarray()
-    s = 1.0 / np.sqrt(m)
-    A = Kd * s[:, None] * s[None, :]
-    A = (A + A.T) / 2
-    lam, V = sla.eigh(A)
-    nrb = system.rigid_body_count
-    lam[:nrb] = 0.0
-    lam = np.clip(lam, 0.0, None)
-    Phi_c = V * s[:, None]
-    Phi = np.asarray(E @ Phi_c)
-    if count is not None:
-        Phi, lam = Phi[:, :count], lam[:count]
-    return Phi, np.sqrt(lam), nrb
+    The modal analysis' own dense solver (:func:`~torsion.analysis.modal_undamped.
+    all_modes`): one modal solver family for the modes and the forced response.
+    """
+    from .modal_undamped import all_modes
+
+    return all_modes(system, count)
 
 
 def _modal_damping_matrix(system: System, modal: ModalDamping) -> np.ndarray:
