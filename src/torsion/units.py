@@ -154,7 +154,10 @@ def registry():
     """Return the shared pint unit registry (created on first use)."""
     import pint
 
-    ureg = pint.UnitRegistry()
+    try:  # pint's on-disk cache of its parsed definitions: ~10x faster start-up
+        ureg = pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # no writable cache directory (or an old pint): parse them
+        ureg = pint.UnitRegistry()
     ureg.define("rev = revolution")
     return ureg
 
