@@ -281,32 +281,57 @@ def _sampled_polished(x: np.ndarray, h: np.ndarray, pts: int):
     lo = np.empty(n)
     k = min(CANDIDATES, nseg)
     step = max(1, _BLOCK // pts)
+    buf = np.empty((min(step, n), pts))  # one buffer for every block's samples
     for b in range(0, n, step):
         xb = x[b:b + step]
         rows = np.arange(xb.shape[0])
         slack = dt**2 / 8 * (np.abs(xb) @ h2)
-        wave = np.hstack([xb.real, xb.imag]) @ cs  # (rows, pts): one BLAS product
+        wave = buf[:xb.shape[0]]
+        np.matmul(np.hstack([xb.real, xb.imag]), cs, out=wave)  # one BLAS product
+        w = wave.reshape(-1, _SEG, nseg)
         for sign, dest in ((1.0, hi), (-1.0, lo)):
-            w = (sign * wave if sign < 0 else wave).reshape(-1, _SEG, nseg)
-            smax = w.max(axis=1)  # best sample of each run: samples s*_SEG + j
-            if k < nseg:
-                sidx = np.argpartition(-smax, k - 1, axis=1)[:, :k]
+            # best sample of each run (samples s*_SEG + j) of sign * wave, without
+            # forming the negated samples
+            if sign > 0:
+                smax = w.max(axis=1)
+                s0 = smax.argmax(axis=1)  # the best run, and its best sample
+                i0 = s0 * _SEG + w[rows, :, s0].argmax(axis=1)
             else:
-                sidx = np.broadcast_to(np.arange(nseg), (w.shape[0], nseg))
-            cand = np.take_along_axis(smax, sidx, axis=1)
-            order = np.argsort(-cand, axis=1)
-            sidx = np.take_along_axis(sidx, order, axis=1)
-            cand = np.take_along_axis(cand, order, axis=1)
-            # the best sample within each candidate run only (an argmax over every run
-            # would cost more than the sampling itself)
-            sarg = np.take_along_axis(w, sidx[:, None, :], axis=2).argmax(axis=1)
-            idx = sidx * _SEG + sarg  # sample index
-            best = np.maximum(cand[:, 0],
-                              _polish(xb, h, h2, hmax, t[idx[:, 0]], dt, sign))
-            more = cand[:, 1:] >= (cand[:, :1] - slack[:, None])  # (rows, k-1)
-            r, c = np.nonzero(more)
-            if r.size:
-                v = _polish(xb[r], h, h2, hmax, t[idx[r, c + 1]], dt, sign)
-                np.maximum.at(best, rows[r], v)
+                smax = -w.min(axis=1)
+                s0 = smax.argmax(axis=1)
+                i0 = s0 * _SEG + w[rows, :, s0].argmin(axis=1)
+            c0 = smax[rows, s0]
+            best = np.maximum(c0, _polish(xb, h, h2, hmax, t[i0], dt, sign))
+            # rows where another run comes within the error bound of the best: there
+            # the best runs are candidates (most rows have one clear maximum)
+            near = np.flatnonzero(
+                np.count_nonzero(smax >= (c0 - slack)[:, None], axis=1) > 1)
+            if near.size:
+                best[near] = _candidates(xb[near], sign * w[near], smax[near], slack[near],
+                                         h, h2, hmax, t, dt, sign, k, nseg)
             dest[b:b + step] = sign * best
     return hi, lo
+
+
+def _candidates(xb, w, smax, slack, h, h2, hmax, t, dt, sign, k, nseg):
+    """The best of the polished ``k`` best runs within ``slack`` of the best sample."""
+    rows = np.arange(w.shape[0])
+    if k < nseg:
+        sidx = np.argpartition(-smax, k - 1, axis=1)[:, :k]
+    else:
+        sidx = np.broadcast_to(np.arange(nseg), (w.shape[0], nseg))
+    cand = np.take_along_axis(smax, sidx, axis=1)
+    order = np.argsort(-cand, axis=1)
+    sidx = np.take_along_axis(sidx, order, axis=1)
+    cand = np.take_along_axis(cand, order, axis=1)
+    # the best sample within each candidate run only
+    sarg = np.take_along_axis(w, sidx[:, None, :], axis=2).argmax(axis=1)
+    idx = sidx * _SEG + sarg  # sample index
+    best = np.maximum(cand[:, 0], _polish(xb, h, h2, hmax, t[idx[:, 0]], dt, sign))
+    more = cand[:, 1:] >= (cand[:, :1] - slack[:, None])  # (rows, k-1)
+    r, c = np.nonzero(more)
+    if r.size:
+        v = _polish(xb[r], h, h2, hmax, t[idx[r, c + 1]], dt, sign)
+        np.maximum.at(best, rows[r], v)
+    return best
+
