@@ -40,16 +40,19 @@ def _load(system):
 @pytest.mark.parametrize("tree", [False, True])
 def test_response_searches_no_name_per_station(monkeypatch, tree):
     calls = {"index": 0}
-    real = System.station_index
 
-    def counted(self, name):
-        calls["index"] += 1
-        return real(self, name)
+    def counting(real):
+        def counted(self, name):
+            calls["index"] += 1
+            return real(self, name)
+        return counted
 
-    monkeypatch.setattr(System, "station_index", counted)
+    for meth in ("station_index", "station_index_scan"):  # the one-name searches
+        monkeypatch.setattr(System, meth, counting(getattr(System, meth)))
     system = _chain(tree=tree)
     r = harmonic_response(system, _load(system), stations_out=system.stations[::-1])
-    # the reference station's index at most a few times, never once per station
+    # a few single names (the reference station, gear ends) at most, never one search
+    # per station of the load or of the output
     assert calls["index"] <= 3
     assert r.stations == system.stations[::-1]
     # and the answer is the one of the per-station path: the load's stations mapped
@@ -79,6 +82,11 @@ def test_station_and_element_maps():
     assert system.station_index("D7") == 7 and system.element_index("S7") == 6
     with pytest.raises(torsion.errors.ModelError):
         system.station_index("nowhere")
+    assert system.station_indices(["D3", "D1"]).tolist() == [3, 1]  # by scan
+    many = [f"D{i}" for i in range(49, -1, -1)]
+    assert system.station_indices(many).tolist() == list(range(49, -1, -1))  # by map
+    with pytest.raises(torsion.errors.ModelError, match="nowhere"):
+        system.station_indices(["D1", "nowhere"])
 
 
 def test_ground_ends_are_minus_one():

@@ -161,32 +161,52 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     any_abs = bool(np.any(op.cabs != 0))
     cabs_o = op.cabs[out_idx]
     Tt = system.T.T.tocsr()
+    # work arrays of one block, allocated once: a fresh temporary per block would be
+    # paged in again at every block (most of the time for a million stations)
+    rows_max = min(chunk, N)
+    pool: dict = {}
+
+    def work(key, rows, cols, dtype=float):
+        if key not in pool:
+            pool[key] = np.empty((rows_max, cols), dtype)
+        return pool[key][:rows]
+
     for a in range(0, N, chunk):
         sl = slice(a, min(N, a + chunk))
         w = w_all[sl]
+        r = w.size
         Fs = F_all[sl]
         Fq = Fs if op.identity_T else (Tt @ Fs.T).T
-        k, d = op.element_z(w)
+        k, d = op.element_z(w, out=work("d", r, ne))
         cs_x, cq_x = op.station_extra(sp_all[sl])
         q = (solver.solve(w, Fq, k, d, cq_x) if solver is not None
              else op.solve(w, Fq, k, d, cq_x))
         theta = q if op.identity_T else q[:, op.col] * op.fac
-        tw = op.twist(q)
+        tw = op.twist(q, out=work("tw", r, ne, complex))
         tq = torque[sl]
-        z = np.empty(tw.shape, complex)  # k + 1j d, without the temporaries
+        z = work("z", r, ne, complex)  # k + 1j d
         z.real[...] = k
         z.imag[...] = d
         np.multiply(z, tw, out=tq)
-        del z
-        tw2 = tw.real**2 + tw.imag**2
-        np.multiply(0.5 * w[:, None] * d, tw2, out=heat[sl])
+        tw2, e2 = work("e1", r, ne), work("e2", r, ne)  # |tw|^2 and 0.5 w d
+        np.multiply(tw.real, tw.real, out=tw2)
+        np.multiply(tw.imag, tw.imag, out=e2)
+        np.add(tw2, e2, out=tw2)
+        np.multiply((0.5 * w)[:, None], d, out=e2)
+        np.multiply(e2, tw2, out=heat[sl])
         th_o = theta if all_out else theta[:, out_idx]
         angle[sl] = th_o
         if cs_x is not None:
             c_o = cabs_o + cs_x[:, out_idx]
             sheat[sl] = (0.5 * (w * w)[:, None] * c_o) * (th_o.real**2 + th_o.imag**2)
         elif any_abs:
-            sheat[sl] = (0.5 * (w * w)[:, None] * cabs_o) * (th_o.real**2 + th_o.imag**2)
+            no_ = th_o.shape[1]
+            s1, s2, s3 = (work(key, r, no_) for key in ("s1", "s2", "s3"))
+            np.multiply((0.5 * (w * w))[:, None], cabs_o, out=s1)
+            np.multiply(th_o.real, th_o.real, out=s2)
+            np.multiply(th_o.imag, th_o.imag, out=s3)
+            np.add(s2, s3, out=s2)
+            np.multiply(s1, s2, out=sheat[sl])
         else:
             sheat[sl] = 0.0
         if op.Cm is not None:
@@ -210,7 +230,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     labels = tuple(load.labels) if len(load.labels) == no else tuple(f"{o:g}" for o in orders)
     return ResponseResult(
         model=name, speeds=speeds, orders=orders,
-        stations=tuple(system.stations[i] for i in out_idx),
+        stations=(tuple(system.stations) if all_out
+                  else tuple(system.stations[i] for i in out_idx)),
         elements=system.element_names,
         angle=angle.reshape(shape + (out_idx.size,)),
         torque=torque.reshape(shape + (ne,)), stress_factor=sfac,

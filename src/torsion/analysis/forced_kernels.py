@@ -59,11 +59,11 @@ class _Operator:
         self.ia, self.ib = col_g[sa], col_g[sb]
         self.ua, self.ub = fac_g[sa] + 0.0, -ratio * fac_g[sb] + 0.0  # + 0.0: no -0
         # frequency-dependent elements
-        emap = system.element_map
-        self.varying = sorted(
-            ((emap[p.name], p) for p in system.train.shafts
-             if (p.damping_law is not None and p.damping_law.frequency is None)
-             or p.dynamic_table is not None), key=lambda v: v[0])
+        varying = [p for p in system.train.shafts
+                   if (p.damping_law is not None and p.damping_law.frequency is None)
+                   or p.dynamic_table is not None]
+        self.varying = sorted(((system.element_index(p.name), p) for p in varying),
+                              key=lambda v: v[0]) if varying else []
         # station-coordinate inertia and damping (diagonal in q)
         self.mq = np.bincount(self.col, J * self.fac**2, minlength=nq)
         self.cq = np.bincount(self.col, cabs * self.fac**2, minlength=nq)
@@ -169,10 +169,11 @@ class _Operator:
         return cs, cq
 
     # ------------------------------------------------------------ element values
-    def element_z(self, w: np.ndarray):
-        """Stiffness k (N, n_e) and loss stiffness d = w c (N, n_e) at frequencies w."""
+    def element_z(self, w: np.ndarray, out: np.ndarray | None = None):
+        """Stiffness k (N, n_e) and loss stiffness d = w c (N, n_e) at frequencies w
+        (``d`` written into ``out`` if given)."""
         k = np.broadcast_to(self.k0, (w.size, self.k0.size))
-        d = np.outer(w, self.c0)
+        d = np.multiply(w[:, None], self.c0[None, :], out=out)  # = np.outer(w, c0)
         if not self.varying:
             return k, d
         k = k.copy()
@@ -251,7 +252,11 @@ class _Operator:
         b = max(self.bw, 1)
         nb = 2 * b + 1
         top = 0 if self.kind == "tridiagonal" else b  # gbsv needs b rows of fill-in
-        ab = np.empty((top + nb, N, nq), complex)
+        # the band of a block, kept between blocks (paged in once, not per block)
+        buf = getattr(self, "_ab", None)
+        if buf is None or buf.shape != (top + nb, N, nq):
+            buf = self._ab = np.empty((top + nb, N, nq), complex)
+        ab = buf
         if top:
             ab[:top] = 0.0
         D = ab[top:]
@@ -292,11 +297,15 @@ class _Operator:
             return self._banded(w, rhs, k, d, bad, cq_extra)
 
     # -------------------------------------------------------------- projections
-    def twist(self, q: np.ndarray) -> np.ndarray:
-        """Element twists (N, n_e) from coordinates (N, nq)."""
+    def twist(self, q: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Element twists (N, n_e) from coordinates (N, nq) (into ``out`` if given)."""
         if self._unit_ends:  # every element 1:1 between two coordinates (a plain chain)
-            return self._ga(q) - self._gb(q)
-        return self.ua * self._ga(q) + self.ub * self._gb(q)
+            return np.subtract(self._ga(q), self._gb(q), out=out)
+        tw = self.ua * self._ga(q) + self.ub * self._gb(q)
+        if out is None:
+            return tw
+        out[...] = tw
+        return out
 
 
 def _gather(idx: np.ndarray, nq: int):

@@ -52,7 +52,6 @@ def _rigid_mesh_weights(system: System):
         Element index of each flexible mesh.
     """
     train = system.train
-    st = system.station_map
     rigid_cols, flex_cols, flex_el = [], [], []
     rigid = []
     for g_i, g in enumerate(train.gears):
@@ -65,6 +64,7 @@ def _rigid_mesh_weights(system: System):
     W = np.zeros((len(system.stations), len(rigid)))
     if not rigid:
         return W, rigid_cols, flex_cols, flex_el
+    st = system.station_map
     adj: dict[str, list[tuple[str, str]]] = {n: [] for n in system.stations}
     for c in train.connections:
         if GROUND in (c.from_, c.to):
@@ -109,24 +109,20 @@ def _balanced(mean: np.ndarray, rho: np.ndarray) -> np.ndarray:
 
 
 def _load_index(system: System, load: HarmonicLoad) -> np.ndarray:
-    """Indices of the load's stations among the system's (one dict, no list search)."""
+    """Indices of the load's stations among the system's (no list search per station)."""
     if tuple(load.stations) == tuple(system.stations):
         return np.arange(len(system.stations))
-    st = system.station_map
     try:
-        return np.array([st[s] for s in load.stations], dtype=int)
-    except KeyError as exc:
-        raise ModelError(f"the load acts on {exc.args[0]!r}, which is no station of "
+        return system.station_indices(load.stations)
+    except ModelError as exc:
+        name = str(exc).split("called ", 1)[-1]
+        raise ModelError(f"the load acts on {name}, which is no station of "
                          "the system") from None
 
 
 def _station_indices(system: System, names) -> np.ndarray:
-    """Indices of the named stations (one dict, no list search)."""
-    st = system.station_map
-    try:
-        return np.array([st[s] for s in names], dtype=int)
-    except (KeyError, TypeError) as exc:
-        raise ModelError(f"no station named {exc.args[0]!r}") from None
+    """Indices of the named stations (no list search per station)."""
+    return system.station_indices(names)
 
 
 def _mean_tree(system: System):
@@ -151,15 +147,14 @@ def _mean_tree(system: System):
     from scipy.sparse.csgraph import depth_first_order
 
     n = len(system.stations)
-    st = system.station_map
     rho = np.asarray(system.speed_ratio, float)
     arr = system.element_arrays
     ea, eb = (np.where(arr[k] < 0, n, arr[k]) for k in ("from", "to"))  # ground: node n
     er, ek = arr["ratio"], arr["stiffness"]
     use = ~(((ea == n) | (eb == n)) & (ek == 0))  # a dashpot to ground carries none
     rigid = [(g_i, g) for g_i, g in enumerate(system.train.gears) if g.rigid]
-    ga = np.array([st[g.from_] for _, g in rigid], int)  # (gears never touch ground)
-    gb = np.array([st[g.to] for _, g in rigid], int)
+    ga = system.station_indices([g.from_ for _, g in rigid])  # (gears: never ground)
+    gb = system.station_indices([g.to for _, g in rigid])
     ends = np.concatenate([np.stack([ea[use], eb[use]], axis=1),
                            np.stack([ga, gb], axis=1)])
     kind = np.concatenate([np.zeros(int(use.sum()), int), np.ones(len(rigid), int)])
@@ -173,7 +168,7 @@ def _mean_tree(system: System):
     A = sp.csr_matrix((np.arange(1, len(ends) + 1, dtype=float), (ab[:, 0], ab[:, 1])),
                       shape=(n + 1, n + 1))
     A = (A + A.T).tocsr()
-    root = n if grounded else st[system.train.reference_station]
+    root = n if grounded else int(system.station_indices([system.train.reference_station])[0])
     order, pred = depth_first_order(A, root, directed=False, return_predecessors=True)
     if order.size != nodes:
         return None
@@ -236,7 +231,11 @@ def _mean_torque(system: System, op: _Operator, load: HarmonicLoad, W, rigid_col
     if topo["grounded"]:
         alpha = np.zeros(ns)
     else:
-        net = _balanced(tau, rho)
+        idx = _load_index(system, load)
+        if np.unique(idx).size == idx.size:  # the load's own stations, not all of them
+            net = _balanced(np.asarray(load.mean, dtype=float), rho[idx])
+        else:
+            net = _balanced(tau, rho)
         jr = float(J @ rho**2)
         with np.errstate(divide="ignore", invalid="ignore"):
             alpha = np.where(net == 0, 0.0, net / jr) if jr > 0 else \

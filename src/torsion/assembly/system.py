@@ -156,20 +156,81 @@ class System:
 
     @cached_property
     def element_arrays(self) -> dict[str, np.ndarray]:
-        """The elements as arrays, built once on first use (one pass over them).
+        """The elements as arrays, built once on first use.
 
         Keys ``"from"`` and ``"to"`` (station index of each end, -1 for ground),
         ``"ratio"``, ``"stiffness"`` (N*m/rad) and ``"damping"`` (N*m*s/rad), so that
-        analyses work on index arrays instead of looking names up per element.
+        analyses work on index arrays instead of looking names up per element.  The ends
+        and ratios are read off ``B`` (``+1`` at the ``from`` end, ``-ratio < 0`` at the
+        ``to`` end), with no name lookup.
         """
-        st = dict(self.station_map)
-        st[GROUND] = -1
-        rows = [(st[e.from_], st[e.to], e.ratio, e.stiffness, e.damping)
-                for e in self.elements]
-        tab = np.array(rows, dtype=float).reshape(-1, 5)
-        return {"from": tab[:, 0].astype(int), "to": tab[:, 1].astype(int),
-                "ratio": tab[:, 2].copy(), "stiffness": tab[:, 3].copy(),
-                "damping": tab[:, 4].copy()}
+        ne = len(self.elements)
+        B = self.B.tocoo()
+        row, col, val = B.row, B.col, B.data
+        pos = val > 0
+        ends_ok = (np.bincount(row[pos], minlength=ne).max(initial=0) <= 1
+                   and np.bincount(row[~pos], minlength=ne).max(initial=0) <= 1)
+        if ends_ok:
+            frm = np.full(ne, -1)
+            to = np.full(ne, -1)
+            ratio = np.fromiter((e.ratio for e in self.elements), float, ne)
+            frm[row[pos]] = col[pos]
+            to[row[~pos]] = col[~pos]
+        else:  # pragma: no cover - B not built by assemble(): look the names up
+            st = dict(self.station_map)
+            st[GROUND] = -1
+            frm = np.fromiter((st[e.from_] for e in self.elements), int, ne)
+            to = np.fromiter((st[e.to] for e in self.elements), int, ne)
+            ratio = np.fromiter((e.ratio for e in self.elements), float, ne)
+        return {"from": frm, "to": to, "ratio": ratio,
+                "stiffness": np.fromiter((e.stiffness for e in self.elements), float, ne),
+                "damping": np.fromiter((e.damping for e in self.elements), float, ne)}
+
+    def station_indices(self, names) -> np.ndarray:
+        """Indices of the named stations in :attr:`stations`.
+
+        A few names are found by scanning :attr:`stations` (no dictionary of a large
+        model built for them); more through :attr:`station_map`, built once.
+
+        Parameters
+        ----------
+        names : sequence of str
+            Station names.
+
+        Returns
+        -------
+        numpy.ndarray of int
+
+        Raises
+        ------
+        ModelError
+            If a name is no station.
+        """
+        names = list(names)
+        if len(names) <= 16 and "station_map" not in self.__dict__:
+            return np.array([self.station_index_scan(n) for n in names], dtype=int)
+        st = self.station_map
+        try:
+            return np.array([st[n] for n in names], dtype=int)
+        except (KeyError, TypeError) as exc:
+            raise ModelError(f"no station is called {exc.args[0]!r}") from None
+
+    def station_index_scan(self, name: str) -> int:
+        """:meth:`station_index` by a scan of :attr:`stations` (no map built).
+
+        Parameters
+        ----------
+        name : str
+            Station (inertia) name.
+
+        Returns
+        -------
+        int
+        """
+        try:
+            return self.stations.index(name)
+        except ValueError:
+            raise ModelError(f"no station is called {name!r}") from None
 
     @cached_property
     def element_map(self) -> dict[str, int]:
