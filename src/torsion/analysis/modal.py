@@ -110,8 +110,12 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
         raise AnalysisError(f"count must be at least 1, got {count}")
     count = min(count, n_el)
     omega, v, used = _solve(reduced, count, n_rb, solver)
-    u = E_u @ v                       # referred angles of every coordinate
-    theta = system.T @ (ratio[:, None] * u)
+    # referred angles of every coordinate, then station angles (skipped when the map
+    # is the identity, as for a chain without massless stations or gears: each
+    # product would copy n x count numbers)
+    u = v if _is_identity(E_u) else E_u @ v
+    q = u if np.all(ratio == 1.0) else ratio[:, None] * u
+    theta = q if _is_identity(system.T) else system.T @ q
     dm = None
     if damped is None:
         damped = system.has_damping and system.n_dofs <= _DENSE_LIMIT
@@ -225,3 +229,14 @@ def modal_damping_ratio(system: System, shapes: np.ndarray, omega: np.ndarray) -
     num = np.einsum("ij,ij->j", q, system.C @ q)
     den = 2.0 * np.asarray(omega, dtype=float) * np.einsum("ij,ij->j", q, system.M @ q)
     return num / den
+
+
+def _is_identity(A) -> bool:
+    """True if the sparse matrix ``A`` is the identity (square, ones on the diagonal)."""
+    n = A.shape[0]
+    if A.shape != (n, n) or A.nnz != n:
+        return False
+    A = A.tocsr()
+    return bool(np.array_equal(A.indptr, np.arange(n + 1))
+                and np.array_equal(A.indices, np.arange(n)) and np.all(A.data == 1.0))
+

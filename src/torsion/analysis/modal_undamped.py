@@ -121,13 +121,13 @@ def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
         bound = np.max(np.abs(d)) + 2.0 * (np.max(np.abs(offd)) if offd.size else 0.0)
         low = int(np.searchsorted(lam_a, 1e-3 * bound))
         omega = np.sqrt(lam_a)
-        vec_nodes = vec_a
+        rows = slice(None) if np.array_equal(order, np.arange(n)) else order
         if low:
             lam_b, vec_b = sla.eigh_tridiagonal(np.zeros(size), e, select="i",
                                                 select_range=(lo, lo + low - 1), tol=_TINY)
             omega = np.concatenate([lam_b, omega[low:]])
-            vec_nodes = np.concatenate([vec_b[start::2][:n], vec_a[:, low:]], axis=1)
-        w[order] = vec_nodes
+            w[rows, :low] = vec_b[start::2][:n]
+        w[rows, low:] = vec_a[:, low:]  # (in place: no n x count concatenation)
         return omega, w
     lam, vec = sla.eigh_tridiagonal(np.zeros(size), e, select="i",
                                     select_range=(lo, lo + count - 1), tol=_TINY)
