@@ -24,7 +24,8 @@ spine with a side branch every 10 stations):
   tridiagonal (the banded floor).
 * ``synthesis``: ``ResponseResult.synthesis("torque")`` of that result (the waveform of
   every element at every speed and its extremes).  Kernel: the waveform samples, one BLAS
-  product of the phasors with the sampled ``cos``/``sin`` table.
+  product of the phasors with the sampled ``cos``/``sin`` table, and their extremes; the
+  polished peaks must lie above the sampled ones by at most the sampling error.
 * ``modes_low``: :func:`~torsion.natural_modes`, lowest 10 elastic modes.  Kernel: LAPACK
   bisection + inverse iteration (``stebz``/``stein``) to full relative accuracy on the
   Golub-Kahan matrix of the chain (the answer torsion gives).
@@ -57,7 +58,7 @@ LOW = 10
 TINY = 2.0 * np.finfo(float).tiny  # LAPACK's abstol for the highest relative accuracy
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
 MAX_SIZE = {"modes_all": 10_000}
-TOL = {"response": 1e-9, "tree_response": 1e-9, "synthesis": 1e-9, "modes_low": 1e-9,
+TOL = {"response": 1e-9, "tree_response": 1e-9, "synthesis": 1e-3, "modes_low": 1e-9,
        "modes_all": 1e-7}
 
 
@@ -181,14 +182,22 @@ def kernel_response(n, tree=False, _state=None):
 def job_synthesis(n):
     run, _, _ = _response(n)
     r = run()
-    return (lambda: r._synthesis("torque", None)), (lambda s: 0.0)
+
+    def check(syn):
+        # the polished peak against the sampled one: never below it, and above it by
+        # no more than the sampling error bound dt^2 / 8 sum_k h_k^2 |x_k| (1e-4 here)
+        k = kernel_synthesis(n, _result=r)()
+        if np.any(syn.peak < k * (1 - 1e-12) - 1e-300):
+            return float("inf")
+        return float(np.max(np.abs(syn.peak.ravel() - k.ravel())) / np.max(np.abs(k)))
+
+    return (lambda: r._synthesis("torque", None)), check
 
 
-def kernel_synthesis(n):
+def kernel_synthesis(n, _result=None):
     from torsion.analysis import synthesis as syn
 
-    run, _, _ = _response(n)
-    r = run()
+    r = _result if _result is not None else _response(n)[0]()
     x = np.moveaxis(r.torque, 1, 2).reshape(-1, len(r.orders))
     p, h = syn.common_cycle(r.orders)
     pts = max(360, 16 * int(h.max()))
@@ -197,12 +206,13 @@ def kernel_synthesis(n):
     cs = np.vstack([np.cos(ht), -np.sin(ht)])
     step = max(1, syn._BLOCK // pts)
 
-    def k():
-        hi = np.empty(x.shape[0])
+    def k():  # the sampled peak max(max, -min) of every waveform
+        peak = np.empty(x.shape[0])
         for b in range(0, x.shape[0], step):
             xb = x[b:b + step]
-            hi[b:b + step] = (np.hstack([xb.real, xb.imag]) @ cs).max(axis=1)
-        return hi
+            wave = np.hstack([xb.real, xb.imag]) @ cs
+            peak[b:b + step] = np.maximum(wave.max(axis=1), -wave.min(axis=1))
+        return peak.reshape(r.torque.shape[0], r.torque.shape[2])
     return k
 
 
