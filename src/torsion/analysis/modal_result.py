@@ -357,8 +357,12 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
     if np.any(big == 0):
         raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero shape")
     at_ref = theta[ref]
-    peak = theta[np.argmax(mag, axis=0), np.arange(theta.shape[1])]
-    shapes = theta / np.where(np.abs(at_ref) > 0.01 * big, at_ref, peak)
+    use_ref = np.abs(at_ref) > 0.01 * big
+    peak = at_ref.copy()  # the largest entry, only of the modes that need it (an argmax
+    cols = np.flatnonzero(~use_ref)  # down the columns of n x n shapes is slow)
+    if cols.size:
+        peak[cols] = theta[np.argmax(mag[:, cols], axis=0), cols]
+    shapes = theta / np.where(use_ref, at_ref, peak)
     J = system.station_inertia
     twist = system.B @ shapes
     m_modal = J @ shapes**2
