@@ -333,20 +333,17 @@ def _modal_basis(system: System, count: int | None = None):
     The modal analysis' own dense solver (:func:`~torsion.analysis.modal_undamped.
     all_modes`): one modal solver family for the modes and the forced response.
     """
-    from .modal_undamped import all_modes
+    from ..assembly.modal_basis import all_modes
 
     return all_modes(system, count)
 
 
 def _modal_damping_matrix(system: System, modal: ModalDamping) -> np.ndarray:
-    """``C = M Phi diag(2 zeta_r w_r) Phi^T M`` over the elastic modes, in q."""
-    Phi, om, nrb = _modal_basis(system)
-    zeta = modal.ratios_for(len(om) - nrb)
-    diag = np.zeros(len(om))
-    diag[nrb:] = 2 * zeta * om[nrb:]
-    Mq = system.M.diagonal()
-    MP = Phi * Mq[:, None]
-    return (MP * diag) @ MP.T
+    """``C = M Phi diag(2 zeta_r w_r) Phi^T M`` over the elastic modes, in q
+    (:func:`torsion.assembly.modal_basis.modal_damping_matrix`)."""
+    from ..assembly.modal_basis import modal_damping_matrix
+
+    return modal_damping_matrix(system, modal)
 
 
 class _ModalSolver:

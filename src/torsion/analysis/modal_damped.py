@@ -11,7 +11,6 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from ..assembly.system import System
-from ..errors import AnalysisError
 from .modal_result import DampedModes
 from .modal_undamped import _solve
 
@@ -493,12 +492,10 @@ def _dense_modes(system: System, laws) -> DampedModes:
         return K, C
 
     if laws.frequency_dependent:
-        try:
-            from .modal import natural_modes  # (the driver imports this module)
+        from ..assembly.modal_basis import all_modes
 
-            w_ref = float(np.median(natural_modes(system, damped=False).omega))
-        except AnalysisError:
-            w_ref = 1.0
+        _, om, nrb = all_modes(system)          # the undamped frequencies, rad/s
+        w_ref = float(np.median(om[nrb:])) if om.size > nrb else 1.0
         K, C = matrices(w_ref)
     else:
         K, C = system.K.toarray(), system.C.toarray()

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from ..assembly.modal_basis import all_modes  # noqa: F401  (re-exported)
 from ..errors import AnalysisError
 
 _DENSE_LIMIT = 2500  # coordinates up to which the dense SVD is used (and damped modes)
@@ -134,46 +135,4 @@ def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
     w[order] = vec[start::2][:n]
     return lam, w
 
-
-def all_modes(system, count: int | None = None):
-    """Every undamped mode, rigid-body ones first, as the forced response uses them.
-
-    The same dense solver as ``solver="dense"`` of :func:`~torsion.analysis.modal.
-    natural_modes` (SVD of the factor ``G`` of the reduced spring graph, full matrices so
-    that the rigid-body null space is included), returned in the coordinates ``q``.
-
-    Parameters
-    ----------
-    system : System
-        The assembled system.
-    count : int, optional
-        Keep only the lowest ``count`` modes (rigid-body modes included).
-
-    Returns
-    -------
-    Phi : numpy.ndarray, shape (n_q, n_m)
-        Mode shapes in ``q``, mass-normalised (``Phi^T M Phi = I``).
-    omega : numpy.ndarray, shape (n_m,)
-        Natural frequencies, rad/s, rising (0 for the rigid-body modes).
-    n_rb : int
-        Number of rigid-body modes.
-    """
-    reduced, _, E_u = system.reduced_graph
-    ratio = system.graph[1]
-    n = reduced.n_nodes
-    n_rb = system.rigid_body_count
-    G = reduced.factor().toarray()
-    if G.shape[0]:
-        _, sig, vt = sla.svd(G, full_matrices=True, lapack_driver="gesdd")
-    else:  # no spring at all: every node is a rigid body
-        sig, vt = np.zeros(0), np.eye(n)
-    s = np.zeros(n)
-    s[:min(sig.size, n)] = sig[:n]
-    omega, w = s[::-1].copy(), vt[::-1].T  # rising
-    omega[:n_rb] = 0.0
-    v = w / np.sqrt(reduced.mass)[:, None]
-    Phi = ratio[:, None] * np.asarray(E_u @ v)
-    if count is not None:
-        Phi, omega = Phi[:, :count], omega[:count]
-    return Phi, omega, n_rb
 

@@ -433,9 +433,9 @@ def assemble(train: Train, damping=None) -> System:
     if isinstance(damping, RayleighDamping):
         C = (C + damping.alpha * M + damping.beta * K).tocsr()
     elif isinstance(damping, ModalDamping):
-        from ..analysis.forced import _modal_damping_matrix
+        from .modal_basis import modal_damping_matrix
 
-        C = (C + sp.csr_matrix(_modal_damping_matrix(system, damping))).tocsr()
+        C = (C + sp.csr_matrix(modal_damping_matrix(system, damping))).tocsr()
     else:
         raise ModelError(f"unknown system damping {damping!r}: expected RayleighDamping "
                          "or ModalDamping")
