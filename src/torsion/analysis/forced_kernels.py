@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..assembly.damping import MaxwellElement, ModalDamping, RayleighDamping
+from ..assembly.damping import ModalDamping, RayleighDamping
 from ..assembly.system import System
 from ..errors import AnalysisError, ModelError
 
@@ -172,39 +172,9 @@ class _Operator:
     def element_z(self, w: np.ndarray, out: np.ndarray | None = None):
         """Stiffness k (N, n_e) and loss stiffness d = w c (N, n_e) at frequencies w
         (``d`` written into ``out`` if given)."""
-        k = np.broadcast_to(self.k0, (w.size, self.k0.size))
-        d = np.multiply(w[:, None], self.c0[None, :], out=out)  # = np.outer(w, c0)
-        if not self.varying:
-            return k, d
-        k = k.copy()
-        for e, p in self.varying:
-            law, tab = p.damping_law, p.dynamic_table
-            de = None
-            if isinstance(tab, MaxwellElement):
-                ke, dm = tab.dynamic(w, p.stiffness)
-                k[:, e] = ke
-                # a hysteretic law belongs to the parallel (nominal) spring
-                base = (law.eta * p.stiffness if (law is not None and law.frequency is None)
-                        else w * p.damping)
-                d[:, e] = base + dm + w * (self.c0[e] - p.damping)
-                continue
-            if tab is not None:
-                # w = 0 is static: the nominal stiffness, no loss (tables not consulted)
-                pos = w > 0
-                ke = np.full(w.shape, float(p.stiffness))
-                de = np.zeros(w.shape)
-                ke[pos], de[pos] = tab.dynamic(w[pos], p.stiffness, p.name)
-                k[:, e] = ke
-                if tab.damping_kind is None:
-                    de = None
-            if de is None:
-                if law is not None and law.frequency is None:
-                    de = law.eta * k[:, e]
-                else:
-                    de = w * p.damping
-            # what the system damping added (Rayleigh beta k) stays viscous
-            d[:, e] = de + w * (self.c0[e] - p.damping)
-        return k, d
+        from ..assembly.damping import element_values
+
+        return element_values(w, self.k0, self.c0, self.varying, out=out)
 
     # ------------------------------------------------------------------- solve
     def solve(self, w: np.ndarray, Fq: np.ndarray, k: np.ndarray, d: np.ndarray,

@@ -531,41 +531,75 @@ class DampingAtFrequency:
             N*m/rad each; the equivalent viscous coefficient is ``d / w``.
         """
         w = np.atleast_1d(np.asarray(w, dtype=float))
-        k = np.broadcast_to(self.k0, (w.size, self.k0.size)).copy()
-        d = np.outer(w, self.c0)
-        for e, p in self.varying:
-            law, tab = p.damping_law, p.dynamic_table
-            de = None
-            if isinstance(tab, MaxwellElement):
-                ke, dm = tab.dynamic(w, p.stiffness)
-                k[:, e] = ke
-                base = (law.eta * p.stiffness if (law is not None and law.frequency is None)
-                        else w * p.damping)
-                d[:, e] = base + dm + w * (self.c0[e] - p.damping)
-                continue
-            if tab is not None:
-                pos = w > 0
-                ke = np.full(w.shape, float(p.stiffness))
-                de = np.zeros(w.shape)
-                wp = w[pos]
-                if self.hold_tables:
-                    f = np.asarray(tab.frequency, float)
-                    wc = np.clip(wp, f[0], f[-1])
-                    if np.any(wc != wp):
-                        self.held.add(p.name)
-                    kp, dp = tab.dynamic(wc, p.stiffness, p.name)
-                    if tab.damping_kind == "damping":   # d = w c(w): c held, not d
-                        dp = dp * wp / wc
-                    ke[pos], de[pos] = kp, dp
-                else:
-                    ke[pos], de[pos] = tab.dynamic(wp, p.stiffness, p.name)
-                k[:, e] = ke
-                if tab.damping_kind is None:
-                    de = None
-            if de is None:
-                if law is not None and law.frequency is None:
-                    de = law.eta * k[:, e]
-                else:
-                    de = w * p.damping
-            d[:, e] = de + w * (self.c0[e] - p.damping)
+        return element_values(w, self.k0, self.c0, self.varying,
+                              held=self.held if self.hold_tables else None)
+
+
+def element_values(w, k0, c0, varying, *, held=None, out=None):
+    """Stiffness ``k`` and loss stiffness ``d = w c`` of every element at frequencies ``w``:
+    the one evaluation of the frequency-dependent element laws (Maxwell elements,
+    dynamic stiffness and damping tables, loss factors) that the forced response and the
+    damped modes share.
+
+    Parameters
+    ----------
+    w : numpy.ndarray, shape (N,)
+        Frequencies, rad/s (> 0 where a law needs it; 0 is static: the nominal
+        stiffness, the tables not consulted).
+    k0, c0 : numpy.ndarray, shape (n_elements,)
+        Constant stiffness (N*m/rad) and viscous damping (N*m*s/rad) of every element,
+        system damping (Rayleigh ``beta k``) included in ``c0``.
+    varying : sequence of (int, Shaft)
+        The elements whose laws depend on the frequency, with their parts.
+    held : set, optional
+        Given, a table is held at its end values beyond its range (the names of the
+        tables held are added to it); default: a frequency beyond a table is an error.
+    out : numpy.ndarray, optional
+        Written with ``d`` (shape (N, n_elements)).
+
+    Returns
+    -------
+    k, d : numpy.ndarray, shape (N, n_elements)
+        N*m/rad each; the equivalent viscous coefficient is ``d / w``.
+    """
+    k = np.broadcast_to(k0, (w.size, k0.size))
+    d = np.multiply(w[:, None], c0[None, :], out=out)  # = np.outer(w, c0)
+    if not varying:
         return k, d
+    k = k.copy()
+    for e, p in varying:
+        law, tab = p.damping_law, p.dynamic_table
+        de = None
+        if isinstance(tab, MaxwellElement):
+            ke, dm = tab.dynamic(w, p.stiffness)
+            k[:, e] = ke
+            base = (law.eta * p.stiffness if (law is not None and law.frequency is None)
+                    else w * p.damping)
+            d[:, e] = base + dm + w * (c0[e] - p.damping)
+            continue
+        if tab is not None:
+            pos = w > 0
+            ke = np.full(w.shape, float(p.stiffness))
+            de = np.zeros(w.shape)
+            wp = w[pos]
+            if held is not None:
+                f = np.asarray(tab.frequency, float)
+                wc = np.clip(wp, f[0], f[-1])
+                if np.any(wc != wp):
+                    held.add(p.name)
+                kp, dp = tab.dynamic(wc, p.stiffness, p.name)
+                if tab.damping_kind == "damping":   # d = w c(w): c held, not d
+                    dp = dp * wp / wc
+                ke[pos], de[pos] = kp, dp
+            else:
+                ke[pos], de[pos] = tab.dynamic(wp, p.stiffness, p.name)
+            k[:, e] = ke
+            if tab.damping_kind is None:
+                de = None
+        if de is None:
+            if law is not None and law.frequency is None:
+                de = law.eta * k[:, e]
+            else:
+                de = w * p.damping
+        d[:, e] = de + w * (c0[e] - p.damping)
+    return k, d
