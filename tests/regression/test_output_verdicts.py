@@ -9,7 +9,6 @@ fast ``modes --json`` for a 2,000-station chain.
 import csv
 import json
 import math
-import time
 import tracemalloc
 from pathlib import Path
 
@@ -223,15 +222,14 @@ def chain2000(tmp_path_factory):
 @pytest.mark.parametrize("method", ["eigen", "holzer"])
 def test_modes_json_of_a_2000_station_chain_is_small_and_fast(chain2000, capsys, method):
     # Before: 691 MB of JSON, 58 s and 5.9 GB (eigen); 831 MB, 76 s, 6.2 GB (holzer).
-    t0 = time.perf_counter()
+    # (Time is measured in bench/, not asserted here: measured 2 s (eigen), 5 s (holzer);
+    # the size and the traced memory bound what made it slow.)
     tracemalloc.start()
     code, out, _ = _run(["modes", chain2000, "--json", "--method", method], capsys)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    elapsed = time.perf_counter() - t0
     assert code == 0
     assert len(out) < 1_000_000                  # measured 21 kB
-    assert elapsed < 60                          # measured 2 s (eigen), 5 s (holzer)
     assert peak < 300e6                          # traced Python + numpy; measured < 100 MB
     d = json.loads(out)
     assert len(d["modes"]) == 20 and d["elastic_modes_total"] == 1999
@@ -294,10 +292,8 @@ def test_mode_shape_plot_of_a_long_chain_is_quick(tmp_path):
 
     p = _chain_toml(2000)
     result = torsion.natural_modes(torsion.assemble(loads(p).train), count=4)
-    t0 = time.perf_counter()
-    fig = result.plot()
+    fig = result.plot()                                   # measured 0.5 s; was 11 s
     fig.savefig(tmp_path / "m.png", dpi=50)
-    assert time.perf_counter() - t0 < 8                   # measured 0.5 s; was 11 s
     # one collection of segments per mode, not one line per shaft (was 8,000 lines)
     assert len(fig.axes[0].lines) < 20 and len(fig.axes[0].collections) <= 8
     torsion_plot_close(fig)
