@@ -296,7 +296,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
     ident = (T.shape[0] == T.shape[1] == T.nnz and np.all(T.data == 1.0)
              and np.array_equal(T.indices, np.arange(T.shape[0])))
     if ident:  # scale the rows (contiguous), then one transpose into station order
-        Xo = X[o][:, P.pos]
+        Xo = X[o] if np.array_equal(P.perm, np.arange(P.n)) else X[o][:, P.pos]
         ref = system.station_index(system.train.reference_station)
         mag2 = Xo.real**2 + Xo.imag**2
         big = np.argmax(mag2, axis=1)
@@ -390,14 +390,20 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
             2 * a * mmax + cmax)
 
     for _ in range(_REFINE_ITER):
-        sa, xa = s[act], x[act]
+        full = act.size == s.size   # the whole batch: views, not fancy-index copies
+        sa, xa = (s, x) if full else (s[act], x[act])
         k, c = P.coefficients(np.abs(sa) if w_fixed is None else np.full(act.size, w_fixed))
         y = P.solve(P.entries(sa, k, c), P.apply_dq(sa, c, xa))
         uy = np.vecdot(xa, y)   # x^H y (u = x^H of the current iterate), no copy
         uy = np.where(uy == 0, 1.0, uy)
         step = 1.0 / uy
-        s[act] = sa - step
-        x[act] = y / np.sqrt(np.vecdot(y, y).real)[:, None]
+        y *= (1.0 / np.sqrt(np.vecdot(y, y).real))[:, None]
+        if full:
+            s = sa - step
+            x = y
+        else:
+            s[act] = sa - step
+            x[act] = y
         a_new = np.abs(s[act])
         h = np.abs(step)
         # in the quadratic regime the error left after this step is ~ h^3 / h_prev^2
