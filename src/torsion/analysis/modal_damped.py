@@ -244,7 +244,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
             return (np.einsum("re,re,re->r", c[:-j], tw[:-j], tw[j:])
                     + (P.cq * x0[:-j] * x0[j:]).sum(axis=1))
         num = np.einsum("re,re->r", c, tw * tw) + (P.cq * x0 * x0).sum(axis=1)
-    den = 2 * omega * np.einsum("ri,i,ri->r", x0, m, x0)
+    den = 2 * omega * ((x0 * x0) @ m)
     zeta = num / den
     if np.any(zeta > _REFINE_ZETA):
         raise _Fallback(f"strongly damped (estimated zeta up to {zeta.max():.2g})")
@@ -298,12 +298,15 @@ def _refined_modes(system: System, laws) -> DampedModes:
     if ident:  # scale the rows (contiguous), then one transpose into station order
         Xo = X[o] if np.array_equal(P.perm, np.arange(P.n)) else X[o][:, P.pos]
         ref = system.station_index(system.train.reference_station)
-        mag2 = Xo.real**2 + Xo.imag**2
+        mag2 = np.square(Xo.real)
+        mag2 += np.square(Xo.imag)
         big = np.argmax(mag2, axis=1)
         rows = np.arange(n_el)
         use_ref = mag2[:, ref] > 1e-4 * mag2[rows, big]
         piv = np.where(use_ref, Xo[:, ref], Xo[rows, big])
-        shapes = (Xo / piv[:, None]).T
+        del mag2
+        Xo /= piv[:, None]   # Xo is a fresh copy: scaled in place
+        shapes = Xo.T
     else:
         q = np.empty((P.n, n_el), complex)
         q[P.perm] = X[o].T
