@@ -244,7 +244,7 @@ def _refined_modes(system: System, laws) -> DampedModes:
             return (np.einsum("re,re,re->r", c[:-j], tw[:-j], tw[j:])
                     + (P.cq * x0[:-j] * x0[j:]).sum(axis=1))
         num = np.einsum("re,re->r", c, tw * tw) + (P.cq * x0 * x0).sum(axis=1)
-    den = 2 * omega * np.einsum("ri,i,ri->r", x0, m, x0)
+    den = 2 * omega * ((x0 * x0) @ m)
     zeta = num / den
     if np.any(zeta > _REFINE_ZETA):
         raise _Fallback(f"strongly damped (estimated zeta up to {zeta.max():.2g})")
@@ -296,14 +296,17 @@ def _refined_modes(system: System, laws) -> DampedModes:
     ident = (T.shape[0] == T.shape[1] == T.nnz and np.all(T.data == 1.0)
              and np.array_equal(T.indices, np.arange(T.shape[0])))
     if ident:  # scale the rows (contiguous), then one transpose into station order
-        Xo = X[o][:, P.pos]
+        Xo = X[o] if np.array_equal(P.perm, np.arange(P.n)) else X[o][:, P.pos]
         ref = system.station_index(system.train.reference_station)
-        mag2 = Xo.real**2 + Xo.imag**2
+        mag2 = np.square(Xo.real)
+        mag2 += np.square(Xo.imag)
         big = np.argmax(mag2, axis=1)
         rows = np.arange(n_el)
         use_ref = mag2[:, ref] > 1e-4 * mag2[rows, big]
         piv = np.where(use_ref, Xo[:, ref], Xo[rows, big])
-        shapes = (Xo / piv[:, None]).T
+        del mag2
+        Xo /= piv[:, None]   # Xo is a fresh copy: scaled in place
+        shapes = Xo.T
     else:
         q = np.empty((P.n, n_el), complex)
         q[P.perm] = X[o].T
@@ -390,14 +393,20 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
             2 * a * mmax + cmax)
 
     for _ in range(_REFINE_ITER):
-        sa, xa = s[act], x[act]
+        full = act.size == s.size   # the whole batch: views, not fancy-index copies
+        sa, xa = (s, x) if full else (s[act], x[act])
         k, c = P.coefficients(np.abs(sa) if w_fixed is None else np.full(act.size, w_fixed))
         y = P.solve(P.entries(sa, k, c), P.apply_dq(sa, c, xa))
         uy = np.vecdot(xa, y)   # x^H y (u = x^H of the current iterate), no copy
         uy = np.where(uy == 0, 1.0, uy)
         step = 1.0 / uy
-        s[act] = sa - step
-        x[act] = y / np.sqrt(np.vecdot(y, y).real)[:, None]
+        y *= (1.0 / np.sqrt(np.vecdot(y, y).real))[:, None]
+        if full:
+            s = sa - step
+            x = y
+        else:
+            s[act] = sa - step
+            x[act] = y
         a_new = np.abs(s[act])
         h = np.abs(step)
         # in the quadratic regime the error left after this step is ~ h^3 / h_prev^2
