@@ -1,0 +1,347 @@
+"""Drive-train components: :class:`Coupling`, :class:`ViscousDamper`, :class:`MotorRotor`.
+
+Moved from :mod:`torsion.model.components`, which re-exports them.
+
+References
+----------
+.. [KW] W. Ker Wilson, *Practical Solution of Torsional Vibration Problems*, vol. 1,
+   3rd ed., Chapman & Hall 1956 (crankshaft stiffness: Carter's formula and Ker
+   Wilson's own; equivalent inertia of a crank throw).
+.. [BICERA] A. J. Nestorides (ed.), *A Handbook on Torsional Vibration*, B.I.C.E.R.A.,
+   Cambridge University Press 1958.
+.. [DH] J. P. Den Hartog, *Mechanical Vibrations*, 4th ed., McGraw-Hill 1956, section
+   on the untuned viscous (Lanchester/Houdaille) damper: optimum damping.
+.. [S002] Seed 002 (torsional vibration guidelines for reciprocating machinery):
+   eqs. (1)-(7), Figure 2, Table 1; sections on couplings and motor models.
+.. [API684] API RP 684, *Rotordynamic Tutorial*, 2nd ed. 2005, torsional section
+   (one-third penetration of a shaft into a shrink-fitted hub; dynamic magnifier).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import located
+from .component_checks import (
+    _bad,
+    _name,
+    _number,
+    _pre,
+)
+from .drive_formulas import (
+    coupling_damping,
+    damper_equivalent_inertia,
+    damper_optimum_damping,
+    rotor_masses,
+    tolerance_band,
+)
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """A flexible coupling from catalogue data: one spring (the ``[[coupling]]`` table).
+
+    Parameters
+    ----------
+    name : str
+        The spring's name.
+    from_, to : str
+        The stations it joins (``"ground"`` allowed).
+    stiffness : float
+        Catalogue dynamic stiffness, N*m/rad (> 0).
+    tolerance : float or (float, float), optional
+        Tolerance band, percent (below, above).
+    use : str, optional
+        ``"nominal"`` (default), ``"min"`` or ``"max"``: the end of the band used.
+    relative_damping, dynamic_magnifier : float, optional
+        Catalogue damping psi or M, made viscous at ``frequency`` (:func:`coupling_damping`).
+    damping : float, optional
+        Or a viscous coefficient, N*m*s/rad.
+    frequency : float, optional
+        Where psi or M applies, rad/s.
+    scf : float, optional
+        Stress-concentration factor (>= 1).
+    source : str, optional
+        A note prefixed to the spring's source.
+    """
+
+    name: str
+    from_: str
+    to: str
+    stiffness: float
+    tolerance: tuple = (0.0, 0.0)
+    use: str = "nominal"
+    relative_damping: float | None = None
+    dynamic_magnifier: float | None = None
+    damping: float | None = None
+    frequency: float | None = None
+    scf: float = 1.0
+    source: str | None = None
+
+    table = "coupling"
+
+    @located("coupling")
+    def __post_init__(self):
+        _name(self.name, "coupling")
+        tol = self.tolerance
+        if not isinstance(tol, list | tuple):
+            tol = (tol, tol)
+        if len(tol) != 2:
+            raise _bad("expected a percentage or [minus, plus] percentages", "tolerance")
+        for v in tol:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v < 100:
+                raise _bad(f"expected percentages within 0..100, got {list(tol)}",
+                           "tolerance")
+        object.__setattr__(self, "tolerance", (float(tol[0]), float(tol[1])))
+        if self.use not in ("nominal", "min", "max"):
+            raise _bad(f"expected one of 'nominal', 'min', 'max', got {self.use!r}", "use")
+        _number(self.stiffness, "stiffness", positive=True)
+        for key in ("relative_damping", "dynamic_magnifier", "frequency"):
+            _number(getattr(self, key), key, positive=True, optional=True)
+        _number(self.damping, "damping", optional=True)
+        _number(self.scf, "scf")
+        if self.scf < 1:
+            raise _bad(f"must be at least 1, got {self.scf:g}", "scf")
+        given = sum(x is not None for x in (self.relative_damping, self.dynamic_magnifier,
+                                            self.damping))
+        if given > 1:
+            raise _bad("give one of 'damping', 'relative_damping' and 'dynamic_magnifier'",
+                       "damping" if self.damping is not None else "relative_damping")
+        if self.damping is not None or given == 0:
+            if self.frequency is not None:
+                raise _bad("is only used with 'relative_damping' or 'dynamic_magnifier'",
+                           "frequency")
+        elif self.frequency is None:
+            raise _bad("needs 'frequency' (where psi or M applies: c = k/(M w))",
+                       "relative_damping" if self.relative_damping is not None
+                       else "dynamic_magnifier")
+
+    def parts(self):
+        """The coupling's spring.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Shaft
+        from .topology import Expansion
+
+        kv = tolerance_band(self.stiffness, self.tolerance[0], self.tolerance[1], self.use)
+        if self.relative_damping is None and self.dynamic_magnifier is None:
+            c = self.damping or 0.0
+            ctxt = "" if self.damping is None else f"; damping {c:.6g} N*m*s/rad given"
+        else:
+            cv = coupling_damping(kv.value, relative_damping=self.relative_damping,
+                                  dynamic_magnifier=self.dynamic_magnifier,
+                                  omega=self.frequency)
+            c, ctxt = cv.value, "; " + cv.source
+        shaft = Shaft(self.name, self.from_, self.to, kv.value, c, scf=self.scf,
+                      source=_pre(self.source) + kv.source + ctxt)
+        return Expansion(shafts=(shaft,), refs=(("from", self.from_), ("to", self.to)))
+
+
+@dataclass(frozen=True)
+class ViscousDamper:
+    """An untuned viscous (Houdaille) damper: housing and ring joined by the fluid.
+
+    ``model="two_mass"`` (default): stations ``NAME`` (housing; or the housing lumped
+    onto ``attach``) and ``NAME.ring``, joined by ``NAME[fluid]`` (stiffness
+    ``stiffness``, damping ``damping``).  ``model="lumped"``: one inertia
+    ``I_d / (1 + (I_d w / c)^2) + I_h`` at ``frequency`` (:func:`damper_equivalent_inertia`),
+    as station ``NAME`` or added to ``attach``.  The ``[[damper]]`` table.
+
+    Parameters
+    ----------
+    name : str
+        Its name.
+    housing_inertia : float
+        I_h, kg*m^2 (>= 0).
+    ring_inertia : float
+        I_d, kg*m^2 (> 0).
+    damping : float or "optimum"
+        Fluid damping, N*m*s/rad, or Den Hartog's optimum ``I_d w`` at ``frequency``.
+    frequency : float, optional
+        The tuning frequency, rad/s.
+    stiffness : float, optional
+        Fluid stiffness, N*m/rad (two-mass model only).
+    model : str, optional
+        ``"two_mass"`` or ``"lumped"``.
+    attach : str, optional
+        The station the housing sits on.
+    source : str, optional
+        A note prefixed to the parts' sources.
+    """
+
+    name: str
+    housing_inertia: float
+    ring_inertia: float
+    damping: float | str
+    frequency: float | None = None
+    stiffness: float = 0.0
+    model: str = "two_mass"
+    attach: str | None = None
+    source: str | None = None
+
+    table = "damper"
+
+    @located("damper")
+    def __post_init__(self):
+        _name(self.name, "damper")
+        if self.model not in ("two_mass", "lumped"):
+            raise _bad(f"expected one of 'two_mass', 'lumped', got {self.model!r}", "model")
+        _number(self.housing_inertia, "housing_inertia")
+        _number(self.ring_inertia, "ring_inertia", positive=True)
+        _number(self.frequency, "frequency", positive=True, optional=True)
+        _number(self.stiffness, "stiffness")
+        if self.damping == "optimum":
+            if self.frequency is None:
+                raise _bad("'optimum' needs 'frequency' (c_opt = I_d w, Den Hartog)",
+                           "damping")
+        else:
+            _number(self.damping, "damping", positive=True)
+        if self.model == "lumped":
+            if self.frequency is None:
+                raise _bad("a lumped damper needs 'frequency' (I_eqv depends on it)",
+                           "frequency")
+            if self.stiffness:
+                raise _bad("a lumped damper has no fluid stiffness", "stiffness")
+
+    def coefficient(self) -> tuple[float, str]:
+        """The fluid damping, N*m*s/rad, with its source text."""
+        if self.damping == "optimum":
+            ir, w = self.ring_inertia, self.frequency
+            c = damper_optimum_damping(ir, w)
+            return c, f"Den Hartog optimum c = I_d w = {ir:.6g} x {w:.6g} = {c:.6g} N*m*s/rad"
+        c = float(self.damping)
+        return c, f"fluid damping {c:.6g} N*m*s/rad given"
+
+    def parts(self):
+        """The damper's stations and fluid spring (or its lumped inertia).
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia, Shaft
+        from .topology import Expansion
+
+        name, pre = self.name, _pre(self.source)
+        ih, ir, w, attach = self.housing_inertia, self.ring_inertia, self.frequency, self.attach
+        c, ctxt = self.coefficient()
+        refs = (("attach", attach),)
+        if self.model == "lumped":
+            j = damper_equivalent_inertia(ih, ir, c, w)
+            txt = (f"viscous damper lumped: I_eqv = I_d/(1+(I_d w/c)^2) + I_h = {ir:.6g}/(1+("
+                   f"{ir:.6g} x {w:.6g}/{c:.6g})^2) + {ih:.6g} (seed 002 eq. 6, ERRATA); "
+                   f"{ctxt}")
+            if attach is not None:
+                return Expansion(lumps=((attach, j, f"damper {name!r}: {txt}"),), refs=refs)
+            return Expansion(inertias=(Inertia(name, j, source=pre + txt),), refs=refs)
+        housing = attach if attach is not None else name
+        ring = Inertia(f"{name}.ring", ir, source=pre + "viscous damper ring (seismic mass)")
+        if attach is None:
+            inertias = (Inertia(name, ih, source=pre + "viscous damper housing"), ring)
+            lumps = ()
+        else:
+            inertias = (ring,)
+            lumps = ((attach, ih, f"housing of damper {name!r}"),)
+        fluid = Shaft(f"{name}[fluid]", housing, ring.name, self.stiffness, c,
+                      source=pre + ctxt)
+        return Expansion(inertias, (fluid,), lumps, after=attach, refs=refs)
+
+
+@dataclass(frozen=True)
+class MotorRotor:
+    """A motor or generator rotor core as ``masses`` stations (the ``[[rotor]]`` table).
+
+    Stations ``NAME.1 ... NAME.n`` share the core inertia; springs ``NAME[i-j]`` join
+    neighbouring slice centres (:func:`rotor_masses`).
+
+    Parameters
+    ----------
+    name : str
+        Prefix of the generated parts.
+    inertia : float
+        Core inertia, kg*m^2 (> 0).
+    masses : int
+        Number of stations (>= 1).
+    core_length : float
+        m.
+    shaft_diameter : float
+        Base shaft diameter, m.
+    material : torsion.model.geometry.Material
+        Its shear modulus.
+    inner_diameter : float, optional
+        Base shaft bore, m.
+    stiffening : float, optional
+        Factor on the base-shaft stiffness within the core (default 1).
+    equivalent_diameter : float, optional
+        Instead of ``stiffening``: ``(De^4 - d^4) / (D^4 - d^4)``, m.
+    source : str, optional
+        A note prefixed to the parts' sources.
+    """
+
+    name: str
+    inertia: float
+    masses: int
+    core_length: float
+    shaft_diameter: float
+    material: object
+    inner_diameter: float = 0.0
+    stiffening: float | None = None
+    equivalent_diameter: float | None = None
+    source: str | None = None
+
+    table = "rotor"
+
+    @located("rotor")
+    def __post_init__(self):
+        _name(self.name, "rotor")
+        if isinstance(self.masses, bool) or not isinstance(self.masses, int) or self.masses < 1:
+            raise _bad(f"must be a whole number >= 1, got {self.masses!r}", "masses")
+        for key in ("inertia", "core_length", "shaft_diameter"):
+            _number(getattr(self, key), key, positive=True)
+        _number(self.inner_diameter, "inner_diameter")
+        _number(self.stiffening, "stiffening", positive=True, optional=True)
+        _number(self.equivalent_diameter, "equivalent_diameter", positive=True,
+                optional=True)
+        if self.inner_diameter >= self.shaft_diameter:
+            raise _bad("must be smaller than 'shaft_diameter'", "inner_diameter")
+        if self.stiffening is not None and self.equivalent_diameter is not None:
+            raise _bad("give 'stiffening' or 'equivalent_diameter', not both",
+                       "equivalent_diameter")
+
+    def parts(self):
+        """The core's stations and springs.
+
+        Returns
+        -------
+        torsion.model.topology.Expansion
+        """
+        from .parts import Inertia, Shaft
+        from .topology import Expansion
+
+        name, J, n, Lc = self.name, self.inertia, self.masses, self.core_length
+        D, d, De, mat = self.shaft_diameter, self.inner_diameter, self.equivalent_diameter, \
+            self.material
+        if De is not None:
+            f = (De**4 - d**4) / (D**4 - d**4)
+            ftxt = f"equivalent diameter {De:g} m: factor (De^4-d^4)/(D^4-d^4) = {f:.4g}"
+        else:
+            f = 1.0 if self.stiffening is None else self.stiffening
+            ftxt = f"stiffening factor {f:g}"
+        GJ = mat.shear_modulus * math.pi * (D**4 - d**4) / 32.0
+        js, ks = rotor_masses(J, n, Lc, GJ, f)
+        pre = _pre(self.source)
+        inertias = tuple(Inertia(f"{name}.{i + 1}", j, source=pre + f"rotor core slice "
+                                 f"{i + 1} of {n} ({J:.6g} kg*m^2 / {n})")
+                         for i, j in enumerate(js))
+        shafts = tuple(Shaft(f"{name}[{i + 1}-{i + 2}]", f"{name}.{i + 1}", f"{name}.{i + 2}",
+                             k, source=pre + f"rotor core between slice centres, L={Lc / n:g} m"
+                             f", base shaft D={D:g} m, {mat.describe()}, {ftxt} "
+                             "(seed 002 section 5)") for i, k in enumerate(ks))
+        return Expansion(inertias, shafts)
+
+
+#: The component classes by their model-file table.
