@@ -1,0 +1,285 @@
+"""The readers and writers of the ``engine`` and ``compressor`` excitation tables (with the
+synthetic-pressure and tangential-effort sub-tables); re-exported by
+:mod:`torsion.io.excitation_file`, which registers them."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ..errors import ModelError
+from ..units import short
+from .excitation_tables import (
+    REQUIRED_LIST,
+    _angle,
+    _call,
+    _card,
+    _coef,
+    _floats,
+    _name,
+    _numbers,
+    _of,
+    _opt,
+    _plain,
+    _positive,
+    _put,
+    _si,
+    _strings,
+    _sub,
+    _text,
+    _write_card,
+)
+from .tables import Table
+
+
+def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
+    from ..excitation.pressure import SyntheticPressure
+
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    power = s.quantity("rated_power", "power", None, positive=True)
+    speed = s.quantity("rated_speed", "speed", None, positive=True)
+    rating = power is not None or speed is not None or s.has("mechanical_efficiency")
+    if rating:
+        if power is None or speed is None:
+            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
+                          "rating) to derive the IMEP", "rated_power" if power is None
+                          else "rated_speed")
+        if imep is not None:
+            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
+                          "not both", "imep")
+    p = _of("pressure", positive=True)
+    kw = _opt(s, peak_pressure=p, inlet_pressure=p, exhaust_pressure=p,
+              compression_exponent=_plain, expansion_exponent=_plain,
+              combustion_start=_angle, combustion_duration=_angle, wiebe_a=_positive,
+              wiebe_m=lambda t, k: t.number(k, minimum=0.0))
+    eta = _opt(s, mechanical_efficiency=_positive)
+    cr = s.number("compression_ratio", positive=True)
+    s.finish()
+    if ("peak_pressure" in kw) == (imep is not None or rating):
+        raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
+                      "('rated_power' with 'rated_speed')")
+    if rating:
+        p = _call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
+                  rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
+    else:
+        p = _call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
+    _call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
+    return p
+
+
+def _write_synthetic(p) -> dict:
+    d: dict = {"compression_ratio": float(p.compression_ratio)}
+    _put(d, p, "peak_pressure", _text("pressure"))
+    _put(d, p, "imep", _text("pressure"))
+    for key in ("inlet_pressure", "exhaust_pressure"):
+        _put(d, p, key, _text("pressure"))
+    _put(d, p, "compression_exponent")
+    _put(d, p, "expansion_exponent")
+    _put(d, p, "combustion_start", _text("angle"))
+    _put(d, p, "combustion_duration", _text("angle"))
+    _put(d, p, "wiebe_a")
+    _put(d, p, "wiebe_m")
+    return d
+
+
+def _tangential(s: Table, cycle: int):
+    from ..excitation.engine import TangentialEffort
+
+    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
+    if orders is REQUIRED_LIST:
+        raise s.error("is missing", "orders")
+    imep = s.quantity("imep", "pressure", None, positive=True)
+    pts = s.quantity_list("imep_points", "pressure", None)
+    rel = s.raw("relative", False)
+    if not isinstance(rel, bool):
+        raise s.error(f"expected true or false, got {short(rel)}", "relative")
+    raw = s.raw("coefficients")
+    if not isinstance(raw, list) or len(raw) != len(orders):
+        raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
+                      "coefficients")
+    coeffs = []
+    for k, c in enumerate(raw):
+        where = f"{s.where('coefficients')}[{k}]"
+        if pts is not None:
+            if not isinstance(c, list) or len(c) != len(pts):
+                raise s.error(f"entry {k + 1}: expected {len(pts)} values (one per "
+                              "imep_points)", "coefficients")
+            coeffs.append([_coef(x, rel, where, s) for x in c])
+        else:
+            coeffs.append(_coef(c, rel, where, s))
+    phases = s.quantity_list("phases", "angle", None, length=len(orders))
+    s.finish()
+    return _call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
+                 imep_points=pts, relative=rel, phases=phases)
+
+
+def _write_tangential(te, cycle: int) -> dict:
+    d: dict = {"orders": _floats(te.orders),
+               "coefficients": [_si(c, "pressure") for c in te.coefficients]}
+    if te.imep is not None:
+        d["imep"] = _si(te.imep, "pressure")
+    elif te.mean:  # built in Python with a mean and no IMEP: the IMEP that gives it
+        d["imep"] = _si(te.mean * (math.pi if cycle == 2 else 2 * math.pi), "pressure")
+    if te.phases:
+        d["phases"] = [_si(x, "angle") for x in te.phases]
+    return d
+
+
+def _read_engine(t: Table, base: Path):
+    from ..excitation.engine import EngineSource, cycle_length
+    from ..excitation.kinematics import SliderCrank
+
+    at = tuple(_strings(t, "at"))
+    n = len(at)
+    cycle = t.number("cycle", integer=True)
+    period = _call(t, cycle_length, cycle)
+    bore = t.quantity("bore", "length", positive=True)
+    stroke = t.quantity("stroke", "length", positive=True)
+    rod = t.quantity("rod", "length", positive=True)
+    kw = _opt(t, name=_name, pin_offset=_of("length"),
+              reciprocating_mass=_of("mass", minimum=0.0),
+              crankcase_pressure=_of("pressure", minimum=0.0),
+              compression_ratio=_positive, max_order=_positive,
+              pressure_scale=lambda t, k: tuple(_numbers(t, k)),
+              misfire=lambda t, k: tuple(_numbers(t, k, integer=True)),
+              timing_offset=lambda t, k: tuple(t.quantity_list(k, "angle", length=n)))
+    crank = _call(t, SliderCrank, stroke / 2, rod, kw.get("pin_offset", 0.0))
+    fo = _numbers(t, "firing_order", None, integer=True)
+    fa = t.quantity_list("firing_angles", "angle", None, length=n)
+    ca = t.quantity_list("crank_angles", "angle", None, length=n)
+    bank = _strings(t, "bank", None)
+    bank_angle = t.quantity("bank_angle", "angle", None)
+    if (fo is None) == (fa is None):
+        raise t.error("give 'firing_order' (cylinder numbers) or 'firing_angles', one of "
+                      "them", "firing_order")
+    if fa is not None and (ca is not None or bank is not None):
+        raise t.error("'crank_angles'/'bank' go with 'firing_order'; 'firing_angles' "
+                      "already fixes every cylinder", "firing_angles")
+    if (bank is None) != (bank_angle is None):
+        raise t.error("a V engine needs both 'bank' and 'bank_angle'",
+                      "bank" if bank is None else "bank_angle")
+    card = _card(t, base, period)
+    syn = _sub(t, "synthetic")
+    te = _sub(t, "tangential_effort")
+    given = [k for k, v in (("card", card), ("synthetic", syn), ("tangential_effort", te))
+             if v is not None]
+    if len(given) != 1:
+        raise t.error("give exactly one pressure input: 'card' (CSV), 'card_angle' + "
+                      "'card_pressure', [excitation.synthetic] or "
+                      "[excitation.tangential_effort]" + (f"; got {', '.join(given)}"
+                                                          if given else ""), "card")
+    if card is not None:
+        pressure = card
+    elif syn is not None:
+        pressure = _synthetic(syn, crank, bore, period, n)
+    else:
+        pressure = _tangential(te, cycle)
+    if fo is not None:
+        return _call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
+                     pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
+    return _call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+                 firing=tuple(fa), pressure=pressure, **kw)
+
+
+def _write_engine(e) -> dict:
+    from ..excitation.engine import TangentialEffort
+    from ..excitation.pressure import PressureCard, SyntheticPressure
+
+    d: dict = {}
+    _put(d, e, "name")
+    d.update({"at": list(e.at), "cycle": int(e.cycle), "bore": _si(e.bore, "length"),
+              "stroke": _si(e.stroke, "length"), "rod": _si(e.rod, "length"),
+              "firing_angles": _text("angle")(e.firing)})
+    _put(d, e, "pin_offset", _text("length"))
+    _put(d, e, "reciprocating_mass", _text("mass"))
+    _put(d, e, "crankcase_pressure", _text("pressure"))
+    _put(d, e, "pressure_scale", _floats)
+    _put(d, e, "misfire", lambda v: [int(c) for c in v])
+    _put(d, e, "timing_offset", _text("angle"))
+    _put(d, e, "max_order")
+    p = e.pressure
+    if e.compression_ratio != getattr(p, "compression_ratio", None):
+        _put(d, e, "compression_ratio")
+    if isinstance(p, PressureCard):
+        d.update(_write_card(p))
+    elif isinstance(p, SyntheticPressure):
+        d["synthetic"] = _write_synthetic(p)
+    elif isinstance(p, TangentialEffort):
+        d["tangential_effort"] = _write_tangential(p, e.cycle)
+    else:
+        raise ModelError(f"cannot save the engine's pressure model "
+                         f"({type(p).__name__}): not a card, synthetic or "
+                         "tangential-effort model")
+    return d
+
+
+#: The keys of a throw that the ``[[excitation]]`` table may give for every throw.
+_THROW_SHARED = ("suction_pressure", "discharge_pressure", "exponent")
+
+
+def _read_compressor(t: Table, base: Path):
+    from ..excitation.compressor import CompressorSource, Throw
+
+    p = _of("pressure", positive=True)
+    shared = _opt(t, suction_pressure=p, discharge_pressure=p, exponent=_plain)
+    raw = t.raw("throw")
+    if isinstance(raw, dict):
+        raise t.error("write each throw as [[excitation.throw]] (an array of tables)",
+                      "throw")
+    if not isinstance(raw, list) or not raw:
+        raise t.error("needs at least one [[excitation.throw]]", "throw")
+    throws = []
+    for k, item in enumerate(raw):
+        s = Table(item, "excitation.throw", k, t.file, t.line)
+        kw = {**shared, **_opt(s, suction_pressure=p, discharge_pressure=p,
+                               exponent=_plain)}
+        for key in _THROW_SHARED:
+            if key not in kw:
+                raise s.error("is missing (here or in the [[excitation]] table)", key)
+        kw.update(_opt(s, piston_rod=_of("length", minimum=0.0),
+                       action=_name, clearance_head=_positive, clearance_crank=_positive,
+                       unloaded=lambda s, k: tuple(_strings(s, k)),
+                       reciprocating_mass=_of("mass", minimum=0.0)))
+        th = _call(s, Throw, at=s.string("at"),
+                   crank_angle=s.quantity("crank_angle", "angle", 0.0),  # a required field
+                   bore=s.quantity("bore", "length", positive=True),
+                   stroke=s.quantity("stroke", "length", positive=True),
+                   rod=s.quantity("rod", "length", positive=True),
+                   head_card=_card(s, base, 2 * math.pi, "head_card"),
+                   crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
+        s.finish()
+        throws.append(th)
+    return CompressorSource(throws=tuple(throws), **_opt(
+        t, crankcase_pressure=_of("pressure", minimum=0.0), max_order=_positive,
+        name=_name))
+
+
+def _write_throw(th) -> dict:
+    d = {"at": th.at}
+    _put(d, th, "crank_angle", _text("angle"))
+    d.update({"bore": _si(th.bore, "length"), "stroke": _si(th.stroke, "length"),
+              "rod": _si(th.rod, "length")})
+    _put(d, th, "piston_rod", _text("length"))
+    _put(d, th, "action")
+    # the pressures are written on every throw (not as the compressor-level defaults)
+    d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
+              "discharge_pressure": _si(th.discharge_pressure, "pressure"),
+              "exponent": float(th.exponent)})
+    _put(d, th, "clearance_head")
+    _put(d, th, "clearance_crank")
+    _put(d, th, "unloaded", list)
+    _put(d, th, "reciprocating_mass", _text("mass"))
+    if th.head_card is not None:
+        d.update(_write_card(th.head_card, "head_card"))
+    if th.crank_card is not None:
+        d.update(_write_card(th.crank_card, "crank_card"))
+    return d
+
+
+def _write_compressor(src) -> dict:
+    d: dict = {}
+    _put(d, src, "name")
+    _put(d, src, "crankcase_pressure", _text("pressure"))
+    _put(d, src, "max_order")
+    d["throw"] = [_write_throw(th) for th in src.throws]
+    return d

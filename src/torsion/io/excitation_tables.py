@@ -1,0 +1,289 @@
+"""Shared readers and writers of ``[[excitation]]`` table fields (numbers, angles, Hz,
+sub-tables, pressure cards) for :mod:`torsion.io.excitation_file`, which re-exports them."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from pathlib import Path
+
+from ..errors import ModelError, ModelFileError
+from ..units import short, si_text
+from .tables import Table
+
+REQUIRED_LIST = object()
+
+
+def _call(t: Table, fn, *args, **kw):
+    """``fn(*args, **kw)``, a ModelError from it placed in ``t`` (at its key if known)."""
+    try:
+        return fn(*args, **kw)
+    except ModelFileError:
+        raise
+    except ModelError as exc:
+        raise t.error(str(exc), getattr(exc, "key", None)) from None
+
+
+def _si(value: float, kind: str) -> str:
+    return si_text(value, kind)
+
+
+def _hz_text(f: float) -> str:
+    return f"{float(f)!r} Hz"
+
+
+def _put(d: dict, obj, key: str, text=None, value=None) -> None:
+    """Set ``d[key]`` to the field ``key`` of ``obj`` unless it is the field's default.
+
+    The default is the dataclass's (an absent key reads back as it): defaults are
+    written once, in the class.
+    """
+    v = getattr(obj, key) if value is None else value
+    field = {f.name: f for f in dataclasses.fields(obj)}[key]
+    if v is None or (field.default is not dataclasses.MISSING and v == field.default):
+        return
+    if text is None and str(field.type).startswith("float") and isinstance(v, int | float):
+        v = float(v)  # a float field given as an int (15) is written as 15.0
+    d[key] = text(v) if text is not None else v
+
+
+def _floats(values) -> list[float]:
+    return [float(x) for x in values]
+
+
+def _opt(t: Table, **read) -> dict:
+    """Keyword arguments for the optional keys present in ``t``.
+
+    ``read`` maps a key to ``fn(t, key)`` that reads it.  An absent key is not passed,
+    so it keeps the class's default: defaults are written once, in the dataclass.
+    """
+    return {k: fn(t, k) for k, fn in read.items() if t.has(k)}
+
+
+def _angle(t: Table, key: str) -> float:
+    return t.quantity(key, "angle")
+
+
+def _name(t: Table, key: str) -> str:
+    return t.string(key)
+
+
+def _plain(t: Table, key: str) -> float:
+    return t.number(key)
+
+
+def _positive(t: Table, key: str) -> float:
+    return t.number(key, positive=True)
+
+
+def _of(kind: str, **limits):
+    """A reader of one quantity of ``kind`` (with ``minimum``/``positive``)."""
+    return lambda t, key: t.quantity(key, kind, **limits)
+
+
+def _text(kind: str):
+    """A writer of one SI quantity (or of a list of them) of ``kind``."""
+    def write(v):
+        if isinstance(v, tuple | list):
+            return [_si(x, kind) for x in v]
+        return _si(v, kind)
+    return write
+
+
+# ------------------------------------------------------------------------ readers
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
+
+
+def _hz(t: Table, key: str) -> float:
+    """A supply frequency in Hz; a bare number is refused (it would be rad/s).
+
+    A value written in plain ``Hz`` is taken as that number exactly (not through rad/s
+    and back), so that a saved frequency reads back equal.
+    """
+    v = t.raw(key)
+    if isinstance(v, int | float) and not isinstance(v, bool):
+        raise t.error(f"write the unit, e.g. \"{v:g} Hz\": a bare number would be read "
+                      "as rad/s", key)
+    f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
+    m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
+    return float(m.group(1)) if m else f
+
+
+# ------------------------------------------------------------- shared helpers
+def _sub(t: Table, key: str, default=None) -> Table | None:
+    """A sub-table ``key`` of ``t`` (``[excitation.key]`` or an inline table)."""
+    v = t.raw(key, default)
+    if v is None:
+        return None
+    if not isinstance(v, dict):
+        raise t.error(f"expected a table ({key} = {{...}} or [excitation.{key}]), got "
+                      f"{short(v)}", key)
+    return Table(v, f"{t.section}.{key}", None, t.file, t.line)
+
+
+def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
+    v = t.raw(key, None)
+    if v is None:
+        if default is REQUIRED_LIST:
+            raise t.error("is missing", key)
+        return default
+    if isinstance(v, str):
+        v = [v]
+    if not isinstance(v, list) or not v or not all(isinstance(x, str) and x.strip()
+                                                   for x in v):
+        raise t.error(f"expected a list of names, got {short(v)}", key)
+    return v
+
+
+def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False) -> list | None:
+    v = t.raw(key, default)
+    if v is default:
+        return default
+    if not isinstance(v, list) or not v:
+        raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
+    out = []
+    for x in v:
+        if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+            raise t.error(f"expected numbers, got {short(x)}", key)
+        if integer and not float(x).is_integer():
+            raise t.error(f"expected whole numbers, got {short(x)}", key)
+        if positive and not x > 0:
+            raise t.error(f"expected positive numbers, got {short(x)}", key)
+        out.append(int(x) if integer else float(x))
+    return out
+
+
+def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tuple:
+    """Read a two-column CSV pressure card: crank angle and pressure.
+
+    Lines starting with ``#`` and a first non-numeric (header) line are skipped.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The CSV file.
+    units : tuple of str
+        Units of the two columns (default degrees and bar).
+    where : str
+        Location for messages.
+
+    Returns
+    -------
+    (angles, pressures) : tuple of tuple of float
+        Radians and pascals.
+    """
+    import csv
+
+    from ..units import to_si
+
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelFileError(f"{where}: cannot read the card {str(path)!r} ({exc})") from None
+    ang, pre = [], []
+    fa = to_si(f"1 {units[0]}", "angle", where)
+    fp = to_si(f"1 {units[1]}", "pressure", where)
+    seen_data = False
+    for n, row in enumerate(csv.reader(text.splitlines()), start=1):
+        if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+            continue
+        try:
+            vals = [float(x) for x in row if x.strip()]
+        except ValueError:
+            if not seen_data:
+                continue  # header
+            raise ModelFileError(f"{path}:{n}: expected two numbers, got {short(row)}") from None
+        if len(vals) != 2 or not all(math.isfinite(x) for x in vals):
+            raise ModelFileError(f"{path}:{n}: expected two finite numbers (angle, "
+                                 f"pressure), got {short(row)}")
+        seen_data = True
+        ang.append(vals[0] * fa)
+        pre.append(vals[1] * fp)
+    if len(ang) < 4:
+        raise ModelFileError(f"{path}: a pressure card needs at least 4 rows of angle, "
+                             "pressure")
+    return tuple(ang), tuple(pre)
+
+
+def _card(t: Table, base: Path, period: float, prefix: str = "card"):
+    """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``."""
+    from ..excitation.pressure import PressureCard
+
+    f = t.string(prefix, None)
+    a = t.raw(f"{prefix}_angle", None)
+    units = t.raw(f"{prefix}_units", None)
+    if f is not None:
+        if a is not None:
+            raise t.error(f"give '{prefix}' (a CSV file) or '{prefix}_angle' and "
+                          f"'{prefix}_pressure', not both", f"{prefix}_angle")
+        if units is not None and (not isinstance(units, list) or len(units) != 2
+                                  or not all(isinstance(u, str) for u in units)):
+            raise t.error("expected two unit names, e.g. [\"deg\", \"bar\"]",
+                          f"{prefix}_units")
+        path = (base / f) if not Path(f).is_absolute() else Path(f)
+        ang, pre = read_csv_card(path, tuple(units or ("deg", "bar")), t.where(prefix))
+    elif a is not None:
+        if units is not None:
+            raise t.error("only for a CSV card; give units in the values",
+                          f"{prefix}_units")
+        ang = tuple(t.quantity_list(f"{prefix}_angle", "angle"))
+        pre = tuple(t.quantity_list(f"{prefix}_pressure", "pressure", length=len(ang)))
+    else:
+        return None
+    try:
+        return PressureCard(ang, pre, period)
+    except ModelError as exc:
+        raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
+
+
+
+
+def _coef(x, rel: bool, where: str, s: Table) -> float:
+    from ..units import to_si
+
+    if rel:
+        if isinstance(x, bool) or not isinstance(x, int | float):
+            raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
+                                 f"got {short(x)}")
+        return float(x)
+    try:
+        return to_si(x, "pressure", where)
+    except ModelError as exc:
+        raise ModelFileError(str(exc)) from None
+
+
+
+
+def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
+    """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
+    from ..excitation._common import of_rated
+    from ..units import to_si
+
+    v = t.raw(key)
+    if not isinstance(v, list) or not v:
+        raise t.error(f"expected a non-empty list, got {short(v)}", key)
+    out = []
+    for k, x in enumerate(v):
+        where = f"{t.where(key)}[{k}]"
+        if isinstance(x, bool):
+            raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
+        if isinstance(x, int | float):
+            if rated is None:
+                raise t.error("plain numbers are fractions of 'rated_torque', which is "
+                              "not given; write torques with units (\"120 N*m\") or add "
+                              "'rated_torque'", key)
+            out.append(of_rated([x], rated)[0])
+        else:
+            try:
+                out.append(to_si(x, "torque", where))
+            except ModelError as exc:
+                raise ModelFileError(str(exc)) from None
+        if not math.isfinite(out[-1]) or out[-1] < 0:
+            raise t.error(f"entry {k + 1} must be >= 0", key)
+    return out
+
+
+def _write_card(card, prefix: str = "card") -> dict:
+    return {f"{prefix}_angle": [_si(x, "angle") for x in card.angle],
+            f"{prefix}_pressure": [_si(x, "pressure") for x in card.pressure]}
