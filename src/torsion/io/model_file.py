@@ -24,9 +24,6 @@ from .damping_keys import (
     shaft_damping,
     station_damping,
     station_law,
-    write_damping,
-    write_shaft_damping,
-    write_station_damping,
 )
 from .geometry_keys import (
     COMPONENT_KEYS,
@@ -34,7 +31,17 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
-from .schema import SCHEMA, keys, read_fields, write_fields
+from .model_writer import (  # noqa: F401  (re-exported)
+    _literal,
+    _toml_key,
+    _toml_text,
+    _train_tables,
+    _write_inertia,
+    _write_shaft,
+    dumps,
+    save_model,
+)
+from .schema import SCHEMA, keys, read_fields
 from .tables import MAX_NUMBER, Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -408,139 +415,3 @@ def _gear(t: Table) -> Gear:
     elif rb is not None:
         raise t.error("is only used with 'mesh_stiffness_linear'", "base_radius")
     return Gear(**kw)
-
-
-# ============================================================================ saving
-def dumps(model: Model | Train) -> str:
-    """Write a model as TOML text (SI numbers).
-
-    Parameters
-    ----------
-    model : Model or Train
-        What to write.
-
-    Returns
-    -------
-    str
-        TOML that :func:`loads` reads back to an equal model.
-    """
-
-    train = model.train if isinstance(model, Model) else model
-    meta: dict = {"format_version": FORMAT_VERSION, "name": train.name}
-    if train.description:
-        meta["description"] = train.description
-    if train.reference is not None:
-        meta["reference"] = train.reference
-    doc: dict = {"model": meta}
-    doc.update(_train_tables(train))
-    if isinstance(model, Model):
-        from .excitation_file import write_sections
-
-        doc.update(write_sections(model))
-        doc.update(write_damping(model.damping))
-    if isinstance(model, Model) and model.limits:
-        from .limits_file import limits_to_tables
-
-        doc["limit"] = limits_to_tables(model.limits)
-    return _toml_text(doc)
-
-
-def _toml_text(doc: dict) -> str:
-    """TOML text of a document: every array of tables as ``[[name]]`` blocks of
-    ``key = value`` lines (the layout of the format's docs, and the plain subset that
-    :mod:`torsion.io.fast_toml` reads quickly), other tables by tomli-w."""
-    import tomli_w
-
-    out = []
-    for key, value in doc.items():
-        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-            for item in value:
-                out.append(f"[[{key}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
-                                                    for k, v in item.items()))
-        else:
-            out.append(tomli_w.dumps({key: value}))
-    return "\n".join(out)
-
-
-_BARE = None
-
-
-def _toml_key(k: str) -> str:
-    global _BARE
-    if _BARE is None:
-        import re
-
-        _BARE = re.compile(r"[A-Za-z0-9_\-]+")
-    if _BARE.fullmatch(k):
-        return k
-    import json
-
-    return json.dumps(k)
-
-
-def _literal(v) -> str:
-    """One TOML value (inline form)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int | float):
-        return str(v)
-    if isinstance(v, str):
-        if v.isprintable() and '"' not in v and "\\" not in v:
-            return f'"{v}"'
-        import tomli_w
-
-        return tomli_w.dumps({"v": v})[4:].rstrip("\n")
-    if isinstance(v, list | tuple):
-        return "[" + ", ".join(_literal(x) for x in v) + "]"
-    if isinstance(v, dict):
-        if not v:
-            return "{}"
-        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}" for k, x in v.items()) + " }"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _train_tables(train: Train) -> dict:
-    """The train's tables: its parts as listed, geometric shafts and components as
-    their own tables (what the user means, not the parts derived from them)."""
-    from .geometry_keys import write_component, write_shaft
-
-    inertias, shafts = train.given if train.given is not None else (train.inertias,
-                                                                    train.shafts)
-    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]}
-    if shafts:
-        doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
-                        for s in shafts]
-    if train.gears:
-        doc["gear"] = [write_fields(g, SCHEMA["gear"]) for g in train.gears]
-    for c in train.components:
-        table, data = write_component(c)
-        doc.setdefault(table, []).append(data)
-    return doc
-
-
-def _write_inertia(p) -> dict:
-    if not isinstance(p, Inertia):
-        from .geometry_keys import write_inertia_geometry
-
-        return {**write_inertia_geometry(p), **write_station_damping(p)}
-    out = write_fields(p, SCHEMA["inertia"])
-    if p.damping:
-        out["damping"] = p.damping
-    return {**out, **write_station_damping(p)}
-
-
-def _write_shaft(s: Shaft) -> dict:
-    return {**write_fields(s, SCHEMA["shaft"]), **write_shaft_damping(s)}
-
-
-def save_model(model: Model | Train, path: str | Path) -> None:
-    """Write a model file; see :func:`dumps`.
-
-    Parameters
-    ----------
-    model : Model or Train
-        What to write.
-    path : str or pathlib.Path
-        Destination file.
-    """
-    Path(path).write_text(dumps(model), encoding="utf-8")
