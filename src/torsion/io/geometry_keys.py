@@ -18,6 +18,13 @@ from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, Piece, material
 from ..units import si_text
+from .material_keys import (  # noqa: F401  (re-exported)
+    _make,
+    _need_material,
+    _piece,
+    _write_piece,
+    read_material,
+)
 from .schema import SCHEMA, keys, read_fields, write_fields, write_material
 from .tables import SubTable, Table  # noqa: F401  (SubTable: re-exported)
 
@@ -41,44 +48,6 @@ INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
 
 
-# ------------------------------------------------------------------- materials
-def read_material(t: Table, need_density: bool) -> Material | None:
-    """``material`` or ``shear_modulus`` (+ ``density``) of a table, or None if absent.
-
-    Parameters
-    ----------
-    t : Table
-        The table.
-    need_density : bool
-        Refuse ``shear_modulus`` without ``density``.
-
-    Returns
-    -------
-    Material or None
-    """
-    name = t.string("material", None)
-    g = t.quantity("shear_modulus", "pressure", None, positive=True)
-    rho = t.quantity("density", "density", None, positive=True)
-    if name is not None:
-        if g is not None:
-            raise t.error("give 'material' or 'shear_modulus', not both", "shear_modulus")
-        if rho is not None:
-            raise t.error("'material' sets the density: give 'shear_modulus' and 'density' "
-                          "instead of 'material' to use your own", "density")
-        try:
-            return material(name)
-        except ModelError as exc:
-            raise t.error(str(exc), "material") from None
-    if g is None:
-        if rho is not None:
-            raise t.error("needs 'shear_modulus' too (or use 'material')", "density")
-        return None
-    if need_density and rho is None:
-        raise t.error("the shaft's own inertia needs 'density' (or use 'material', or set "
-                      "'own_inertia = false')", "shear_modulus")
-    return Material(g, rho, "given")
-
-
 def shaft_has_geometry(t: Table) -> bool:
     """True if a [[shaft]] table uses geometry keys (and so needs :func:`read_shaft`).
 
@@ -89,58 +58,6 @@ def shaft_has_geometry(t: Table) -> bool:
     """
     return any(k in t.data for k in _GEOMETRY_KEYS) or (
         "stiffness" not in t.data and "diameter" in t.data)
-
-
-def _piece(t: Table, outer_key: str = "diameter") -> Piece:
-    L = t.quantity("length", "length", positive=True)
-    D = t.quantity(outer_key, "length", positive=True)
-    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    De = t.quantity("end_diameter", "length", D, positive=True)
-    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    try:
-        return Piece(L, D, De, d, de)
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
-
-
-def _make(t: Table, cls, kw: dict):
-    """``cls(**kw)``, its ModelError located at the table and the key it names."""
-    try:
-        return cls(**kw)
-    except ModelError as exc:
-        if isinstance(exc, ModelFileError):
-            raise
-        raise t.error(getattr(exc, "bare", str(exc)), getattr(exc, "key", None)) from None
-
-
-def _need_material(t: Table, need_density: bool = False) -> Material:
-    mat = read_material(t, need_density=need_density)
-    if mat is None:
-        raise t.error("needs 'material' or 'shear_modulus'", "material")
-    return mat
-
-
-def _piece(t: Table, outer_key: str = "diameter") -> Piece:
-    L = t.quantity("length", "length", positive=True)
-    D = t.quantity(outer_key, "length", positive=True)
-    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    De = t.quantity("end_diameter", "length", D, positive=True)
-    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    try:
-        return Piece(L, D, De, d, de)
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
-
-
-def _write_piece(p: Piece) -> dict:
-    out = {"length": p.length, "diameter": p.diameter}
-    if p.inner_diameter:
-        out["inner_diameter"] = p.inner_diameter
-    if p.end_diameter != p.diameter:
-        out["end_diameter"] = p.end_diameter
-    if p.end_inner_diameter != p.inner_diameter:
-        out["end_inner_diameter"] = p.end_inner_diameter
-    return out
 
 
 # ----------------------------------------------------------------------- shafts

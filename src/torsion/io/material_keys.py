@@ -1,0 +1,99 @@
+"""Model-file keys for materials and shaft pieces, and the shared readers of
+:mod:`torsion.io.geometry_keys` (which re-exports every name here).
+"""
+
+from __future__ import annotations
+
+from ..errors import ModelError, ModelFileError
+from ..model.geometry import Material, Piece, material
+from .tables import SubTable, Table  # noqa: F401  (SubTable: re-exported)
+
+
+# ------------------------------------------------------------------- materials
+def read_material(t: Table, need_density: bool) -> Material | None:
+    """``material`` or ``shear_modulus`` (+ ``density``) of a table, or None if absent.
+
+    Parameters
+    ----------
+    t : Table
+        The table.
+    need_density : bool
+        Refuse ``shear_modulus`` without ``density``.
+
+    Returns
+    -------
+    Material or None
+    """
+    name = t.string("material", None)
+    g = t.quantity("shear_modulus", "pressure", None, positive=True)
+    rho = t.quantity("density", "density", None, positive=True)
+    if name is not None:
+        if g is not None:
+            raise t.error("give 'material' or 'shear_modulus', not both", "shear_modulus")
+        if rho is not None:
+            raise t.error("'material' sets the density: give 'shear_modulus' and 'density' "
+                          "instead of 'material' to use your own", "density")
+        try:
+            return material(name)
+        except ModelError as exc:
+            raise t.error(str(exc), "material") from None
+    if g is None:
+        if rho is not None:
+            raise t.error("needs 'shear_modulus' too (or use 'material')", "density")
+        return None
+    if need_density and rho is None:
+        raise t.error("the shaft's own inertia needs 'density' (or use 'material', or set "
+                      "'own_inertia = false')", "shear_modulus")
+    return Material(g, rho, "given")
+
+
+def _piece(t: Table, outer_key: str = "diameter") -> Piece:
+    L = t.quantity("length", "length", positive=True)
+    D = t.quantity(outer_key, "length", positive=True)
+    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
+    De = t.quantity("end_diameter", "length", D, positive=True)
+    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
+    try:
+        return Piece(L, D, De, d, de)
+    except ModelError as exc:
+        raise t.error(str(exc)) from None
+
+
+def _make(t: Table, cls, kw: dict):
+    """``cls(**kw)``, its ModelError located at the table and the key it names."""
+    try:
+        return cls(**kw)
+    except ModelError as exc:
+        if isinstance(exc, ModelFileError):
+            raise
+        raise t.error(getattr(exc, "bare", str(exc)), getattr(exc, "key", None)) from None
+
+
+def _need_material(t: Table, need_density: bool = False) -> Material:
+    mat = read_material(t, need_density=need_density)
+    if mat is None:
+        raise t.error("needs 'material' or 'shear_modulus'", "material")
+    return mat
+
+
+def _piece(t: Table, outer_key: str = "diameter") -> Piece:
+    L = t.quantity("length", "length", positive=True)
+    D = t.quantity(outer_key, "length", positive=True)
+    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
+    De = t.quantity("end_diameter", "length", D, positive=True)
+    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
+    try:
+        return Piece(L, D, De, d, de)
+    except ModelError as exc:
+        raise t.error(str(exc)) from None
+
+
+def _write_piece(p: Piece) -> dict:
+    out = {"length": p.length, "diameter": p.diameter}
+    if p.inner_diameter:
+        out["inner_diameter"] = p.inner_diameter
+    if p.end_diameter != p.diameter:
+        out["end_diameter"] = p.end_diameter
+    if p.end_inner_diameter != p.inner_diameter:
+        out["end_inner_diameter"] = p.end_inner_diameter
+    return out
