@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path  # noqa: F401  (importable here before the split)
 
 from .cli_commands import (  # noqa: F401  (re-exported)
     _NOT_FINITE,
@@ -32,7 +33,7 @@ from .cli_commands import (  # noqa: F401  (re-exported)
     cmd_response,
     modes_text,
 )
-from .errors import TorsionError
+from .errors import AnalysisError, TorsionError  # noqa: F401  (importable here before the split)
 
 #: Longest error line printed (characters, with the ``torsion: error: `` prefix).
 MAX_MESSAGE = 300

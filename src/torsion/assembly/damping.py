@@ -41,8 +41,11 @@ Cylinder damping (seed 001 Eq. 4, an empirical absolute damping at a crank stati
 
 from __future__ import annotations
 
+from dataclasses import dataclass  # noqa: F401  (importable here before the split)
+
 import numpy as np
 
+from ..errors import AnalysisError, ModelError  # noqa: F401  (importable here before the split)
 from .damping_laws import (  # noqa: F401  (re-exported)
     LAW_KINDS,
     DampingLaw,

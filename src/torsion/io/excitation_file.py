@@ -19,7 +19,7 @@ from pathlib import Path
 from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
-from ..units import short
+from ..units import short, si_text  # noqa: F401  (importable here before the split)
 from .excitation_engine_readers import (  # noqa: F401  (re-exported)
     _THROW_SHARED,
     _read_compressor,

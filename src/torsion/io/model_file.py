@@ -17,13 +17,16 @@ from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
 from ..units import LIMITS
-from .damping_keys import (
+from .damping_keys import (  # noqa: F401  (importable here before the split)
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
     read_damping,
     shaft_damping,
     station_damping,
     station_law,
+    write_damping,
+    write_shaft_damping,
+    write_station_damping,
 )
 from .geometry_keys import (
     COMPONENT_KEYS,
@@ -41,7 +44,7 @@ from .model_writer import (  # noqa: F401  (re-exported)
     dumps,
     save_model,
 )
-from .schema import SCHEMA, keys, read_fields
+from .schema import SCHEMA, keys, read_fields, write_fields  # noqa: F401  (importable here before the split)
 from .tables import MAX_NUMBER, Table, header_lines
 
 #: Top-level tables a model file may hold, with what they are for.

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean  # noqa: F401  (importable here before the split)
 from .parts import GROUND, Inertia, Shaft
 from .sections import (  # noqa: F401  (re-exported)
     MATERIALS,
