@@ -2,19 +2,8 @@
 
 Moved from :mod:`torsion.model.components`, which re-exports them.
 
-References
-----------
-.. [KW] W. Ker Wilson, *Practical Solution of Torsional Vibration Problems*, vol. 1,
-   3rd ed., Chapman & Hall 1956 (crankshaft stiffness: Carter's formula and Ker
-   Wilson's own; equivalent inertia of a crank throw).
-.. [BICERA] A. J. Nestorides (ed.), *A Handbook on Torsional Vibration*, B.I.C.E.R.A.,
-   Cambridge University Press 1958.
-.. [DH] J. P. Den Hartog, *Mechanical Vibrations*, 4th ed., McGraw-Hill 1956, section
-   on the untuned viscous (Lanchester/Houdaille) damper: optimum damping.
-.. [S002] Seed 002 (torsional vibration guidelines for reciprocating machinery):
-   eqs. (1)-(7), Figure 2, Table 1; sections on couplings and motor models.
-.. [API684] API RP 684, *Rotordynamic Tutorial*, 2nd ed. 2005, torsional section
-   (one-third penetration of a shaft into a shrink-fitted hub; dynamic magnifier).
+The literature cited ([KW] Ker Wilson, [BICERA], [DH] Den Hartog, [S002] seed 002,
+[API684]) is listed once, in :mod:`torsion.model.components`.
 """
 
 from __future__ import annotations
