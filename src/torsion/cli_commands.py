@@ -252,6 +252,15 @@ def cmd_report(args) -> int:
     return 0
 
 
+def _operating(model, op):
+    """The operating conditions of a command, or the one-line error when there are none."""
+    if op is None:
+        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
+                           "[operating] sweep = [\"LO rpm\", \"HI rpm\"] to the model or "
+                           "give --sweep LO:HI (rpm)")
+    return op
+
+
 def cmd_campbell(args) -> int:
     """``torsion campbell``: Campbell diagram, critical speeds and separation margins.
 
@@ -269,12 +278,8 @@ def cmd_campbell(args) -> int:
     from .cli_options import operating_from_options
 
     model = _load(args.model)
-    op = operating_from_options(model.operating, args.sweep, args.range, args.margin,
-                                args.orders)
-    if op is None:
-        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
-                           "[operating] sweep = [\"0 rpm\", \"... rpm\"] to the model or "
-                           "give --sweep LO:HI (rpm)")
+    op = _operating(model, operating_from_options(model.operating, args.sweep, args.range,
+                                                  args.margin, args.orders))
     kw = {} if args.significance is None else {"significance": args.significance}
     result = Analysis(model, operating=op).campbell(count=args.count, **kw)
     if args.plot:
@@ -310,10 +315,8 @@ def cmd_response(args) -> int:
     from .cli_options import operating_from_options
 
     model = _load(args.model)
-    op = operating_from_options(model.operating, args.sweep, None, None, args.orders)
-    if op is None:
-        raise TorsionError(f"{model.source or model.name}: no speeds to analyse: add "
-                           "[operating] sweep = [\"LO rpm\", \"HI rpm\"] or give --sweep")
+    op = _operating(model, operating_from_options(model.operating, args.sweep, None, None,
+                                                  args.orders))
     if args.points is not None:
         op = op.replace(points=args.points)
     analysis = Analysis(model, method=args.method,

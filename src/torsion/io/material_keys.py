@@ -76,18 +76,6 @@ def _need_material(t: Table, need_density: bool = False) -> Material:
     return mat
 
 
-def _piece(t: Table, outer_key: str = "diameter") -> Piece:
-    L = t.quantity("length", "length", positive=True)
-    D = t.quantity(outer_key, "length", positive=True)
-    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    De = t.quantity("end_diameter", "length", D, positive=True)
-    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    try:
-        return Piece(L, D, De, d, de)
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
-
-
 def _write_piece(p: Piece) -> dict:
     out = {"length": p.length, "diameter": p.diameter}
     if p.inner_diameter:
