@@ -47,6 +47,7 @@ from .modal_damped import (  # noqa: F401  (re-exported: the solvers' home was h
     _refined_unsuitable,
 )
 from .modal_dense import _dense_modes
+from .modal_kernel import quad_columns, use_kernel
 from .modal_result import (  # noqa: F401  (re-exported: public names of this module)
     NODE_THRESHOLD,
     DampedModes,
@@ -121,29 +122,45 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
         damped = system.has_damping and system.n_dofs <= _DENSE_LIMIT
     if damped:
         dm = damped_modes(system)
-    result = mode_result(system, omega, theta, method=f"eigen ({used})", damped=dm)
-    if dm is not None and "held at" in dm.solver:
-        result = dataclasses.replace(result, method=result.method + "; damping "
-                                     + dm.solver.split("; ", 1)[1])
+    zeta = note = None
     if dm is None and system.has_damping:
         # No complex modes: the modal (diagonal) approximation of the damping ratio,
         # zeta = phi^T C phi / (2 omega phi^T M phi), exact for proportional damping
-        # and first-order accurate for light damping.
-        q = ratio[:, None] * u
-        num = np.einsum("ij,ij->j", q, system.C @ q)
-        laws = DampingAtFrequency(system, hold_tables=True)
-        if laws.frequency_dependent:  # the laws at each mode's own frequency
-            _, d = laws.element(omega)
-            tw = (system.B @ (system.T @ q)).T
-            num = num + np.einsum("je,je->j", d / omega[:, None] - laws.c0, tw * tw)
-        den = 2.0 * omega * np.einsum("ij,ij->j", q, system.M @ q)
-        zeta = num / den
-        note = ", modal damping approximation"
-        if laws.held:
-            note += ("; frequency tables held at their end values beyond their range: "
-                     + ", ".join(sorted(laws.held)))
+        # and first-order accurate for light damping (before the shapes are scaled:
+        # mode_result may scale theta, which can be q, in place).
+        zeta, note = _modal_damping(system, ratio, u, omega)
+    # theta is ours (made afresh by the solver or the products above): scaled in place
+    result = mode_result(system, omega, theta, method=f"eigen ({used})", damped=dm,
+                         overwrite=True)
+    if dm is not None and "held at" in dm.solver:
+        result = dataclasses.replace(result, method=result.method + "; damping "
+                                     + dm.solver.split("; ", 1)[1])
+    if zeta is not None:
         result = dataclasses.replace(result, damping_ratio=zeta, method=result.method + note)
     return result
+
+
+def _modal_damping(system: System, ratio: np.ndarray, u: np.ndarray, omega: np.ndarray):
+    """``phi^T C phi / (2 omega phi^T M phi)`` of the referred shapes ``u`` (the
+    laws at each mode's own frequency), and the note for the method label.  Large
+    Fortran-ordered shapes take the compiled quadratic forms (no ``C @ q``)."""
+    q = u if np.all(ratio == 1.0) else ratio[:, None] * u
+    if use_kernel(q):
+        num, den = quad_columns(system.C, q), quad_columns(system.M, q)
+    else:
+        num = np.einsum("ij,ij->j", q, system.C @ q)
+        den = np.einsum("ij,ij->j", q, system.M @ q)
+    laws = DampingAtFrequency(system, hold_tables=True)
+    if laws.frequency_dependent:  # the laws at each mode's own frequency
+        _, d = laws.element(omega)
+        tw = (system.B @ (system.T @ q)).T
+        num = num + np.einsum("je,je->j", d / omega[:, None] - laws.c0, tw * tw)
+    zeta = num / (2.0 * omega * den)
+    note = ", modal damping approximation"
+    if laws.held:
+        note += ("; frequency tables held at their end values beyond their range: "
+                 + ", ".join(sorted(laws.held)))
+    return zeta, note
 
 
 def damped_modes(system: System, *, solver: str = "auto") -> DampedModes:

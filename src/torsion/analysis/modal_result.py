@@ -17,6 +17,7 @@ import numpy as np
 from ..assembly.system import System
 from ..errors import AnalysisError
 from ..model.parts import GROUND  # noqa: F401  (importable here before the split)
+from .modal_kernel import csr_columns, scale_columns, use_kernel
 from .modal_nodes import (  # noqa: F401  (re-exported: importable here before the split)
     NODE_THRESHOLD,
     Node,
@@ -298,7 +299,7 @@ class ModeResult:
 
 
 def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method: str,
-                damped: DampedModes | None = None) -> ModeResult:
+                damped: DampedModes | None = None, overwrite: bool = False) -> ModeResult:
     """Build a :class:`ModeResult` from frequencies and station shapes.
 
     Shared by every free-vibration method (eigen, Holzer, transfer matrices) so that
@@ -316,6 +317,9 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
         Label of the method.
     damped : DampedModes, optional
         Complex modes to match for damping ratios.
+    overwrite : bool, optional
+        ``theta`` may be scaled in place into the shapes (the caller gives it away; no
+        second ``n x n_modes`` array).  Default False.
 
     Returns
     -------
@@ -324,20 +328,16 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
     omega = np.asarray(omega, dtype=float)
     theta = np.real(np.asarray(theta, dtype=float)).reshape(len(system.stations), -1)
     ref = system.station_index(system.train.reference_station)
-    mag = np.abs(theta)
-    big = mag.max(axis=0) if theta.size else np.zeros(theta.shape[1])
-    if np.any(big == 0):
-        raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero shape")
-    at_ref = theta[ref]
-    use_ref = np.abs(at_ref) > 0.01 * big
-    peak = at_ref.copy()  # the largest entry, only of the modes that need it (an argmax
-    cols = np.flatnonzero(~use_ref)  # down the columns of n x n shapes is slow)
-    if cols.size:
-        peak[cols] = theta[np.argmax(mag[:, cols], axis=0), cols]
-    shapes = theta / np.where(use_ref, at_ref, peak)
     J = system.station_inertia
-    twist = system.B @ shapes
-    m_modal = J @ shapes**2
+    if use_kernel(theta):   # large: one compiled pass per mode, no n x n temporaries
+        shapes = theta if overwrite else theta.copy(order="F")
+        big, m_modal = scale_columns(shapes, ref, J)
+        if np.any(big == 0):
+            raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero "
+                                "shape")
+        twist = csr_columns(system.B, shapes)
+    else:
+        shapes, m_modal, twist = _scaled(system, theta, ref, J)
     nodes = _all_nodes(system, shapes)
     zeta = np.zeros(len(omega))
     if damped is not None:
@@ -351,6 +351,23 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
         rigid_links=tuple((g.from_, g.to) for g in system.train.gears if g.rigid),
         station_inertia=J, element_stiffness=system.element_stiffness,
     )
+
+
+def _scaled(system: System, theta: np.ndarray, ref: int, J: np.ndarray):
+    """The shapes scaled as :attr:`ModeResult.shapes`, their modal inertias and element
+    twists (numpy: the path below the compiled one's size)."""
+    mag = np.abs(theta)
+    big = mag.max(axis=0) if theta.size else np.zeros(theta.shape[1])
+    if np.any(big == 0):
+        raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero shape")
+    at_ref = theta[ref]
+    use_ref = np.abs(at_ref) > 0.01 * big
+    peak = at_ref.copy()  # the largest entry, only of the modes that need it (an argmax
+    cols = np.flatnonzero(~use_ref)  # down the columns of n x n shapes is slow)
+    if cols.size:
+        peak[cols] = theta[np.argmax(mag[:, cols], axis=0), cols]
+    shapes = theta / np.where(use_ref, at_ref, peak)
+    return shapes, J @ shapes**2, system.B @ shapes
 
 
 def _match_damping(shapes: np.ndarray, omega: np.ndarray, damped: DampedModes) -> np.ndarray:

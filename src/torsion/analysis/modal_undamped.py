@@ -69,7 +69,8 @@ def _solve(graph, count: int, n_rb: int, solver: str):
         omega, w = omega[s], w[:, s]
     else:
         raise ValueError(f"unknown solver {solver!r}; use auto, tridiagonal, dense or sparse")
-    return omega, w / sq[:, None], solver
+    w /= sq[:, None]   # in place: every solver above made w afresh
+    return omega, w, solver
 
 
 def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
@@ -101,7 +102,6 @@ def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
     size = e.size + 1
     lo = size - n_el           # index of the smallest positive eigenvalue
     start = 1 if g0 > 0 else 0  # position of the first node in the interleaving
-    w = np.empty((graph.n_nodes, count))
     if hybrid and count >= max(_HYBRID_MIN, n_el // 4):
         # Many modes: bisection costs O(n) per mode, so O(n^2) for all of them.  The
         # MRRR solver (LAPACK stemr) on the formed matrix A = M^-1/2 K M^-1/2 takes
@@ -122,7 +122,13 @@ def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
         bound = np.max(np.abs(d)) + 2.0 * (np.max(np.abs(offd)) if offd.size else 0.0)
         low = int(np.searchsorted(lam_a, 1e-3 * bound))
         omega = np.sqrt(lam_a)
-        rows = slice(None) if np.array_equal(order, np.arange(n)) else order
+        if np.array_equal(order, np.arange(n)) and graph.n_nodes == n:
+            w = vec_a   # the MRRR vectors in chain order: the lowest replaced in place
+            rows = slice(None)
+        else:
+            w = np.empty((graph.n_nodes, count), order="F")
+            w[order, low:] = vec_a[:, low:]
+            rows = order
         if low:
             lam_b = sla.eigh_tridiagonal(np.zeros(size), e, eigvals_only=True, select="i",
                                          select_range=(lo, lo + low - 1), tol=_TINY)
@@ -135,10 +141,10 @@ def _golub_kahan(graph, path, count: int, n_el: int, hybrid: bool = True):
                 nodes_b = vec_b[start::2][:n]
             omega = np.concatenate([lam_b, omega[low:]])
             w[rows, :low] = nodes_b
-        w[rows, low:] = vec_a[:, low:]  # (in place: no n x count concatenation)
         return omega, w
     lam, vec = sla.eigh_tridiagonal(np.zeros(size), e, select="i",
                                     select_range=(lo, lo + count - 1), tol=_TINY)
+    w = np.empty((graph.n_nodes, count))
     w[order] = vec[start::2][:n]
     return lam, w
 
