@@ -116,6 +116,7 @@ def test_band_pattern_without_sort_equals_unique(monkeypatch):
         a = fk._Operator(system)
         with monkeypatch.context() as mp:
             mp.setattr(fk, "_MARK_MAX", 0)   # np.unique
+            system._element_data.pop("derived", None)  # the structure made again
             b = fk._Operator(system)
         assert a.kind in ("tridiagonal", "banded") and a.kind == b.kind
         np.testing.assert_array_equal(a.flat, b.flat)

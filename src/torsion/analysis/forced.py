@@ -40,6 +40,8 @@ part of the train on its ``to`` side (see :func:`_rigid_mesh_weights`).
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 
 from ..assembly.system import System
@@ -138,7 +140,6 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     sp_all = np.repeat(speeds, no)
     F_all = F.reshape(-1, nst)
     N = w_all.size
-    angle = np.empty((N, out_idx.size), complex)
     torque = np.empty((N, ne), complex)
     heat = np.empty((N, ne))
     sheat = np.empty((N, out_idx.size))
@@ -147,7 +148,6 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     gear_names = tuple(g.name for g in system.train.gears)
     W_rigid, rigid_cols, flex_cols, flex_el = _rigid_mesh_weights(system)
     gtq = np.empty((N, len(gear_names)), complex)
-    Bt = system.B.T.tocsr()
     if method == "modal":
         solver = _ModalSolver(op, modes)
         kind = "modal"
@@ -161,15 +161,24 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     any_abs = bool(np.any(op.cabs != 0))
     cabs_o = op.cabs[out_idx]
     Tt = None if op.identity_T else system.T.T.tocsr()
-    # work arrays of one block, allocated once: a fresh temporary per block would be
-    # paged in again at every block (most of the time for a million stations)
+    # work arrays of one block (and the band buffer), allocated once and kept for the
+    # next call in this thread: a fresh temporary would be paged in again at every
+    # block and every call (the allocator gives freed blocks of this size back to the
+    # system), which took half the time of a 1,000-station response
     rows_max = min(chunk, N)
-    pool: dict = {}
+    Bt = None
+    # one block, every station out, q the station angles: the solver's fresh q is the
+    # output (no copy into a second array)
+    q_is_angle = chunk >= N and all_out and op.identity_T
+    angle = None if q_is_angle else np.empty((N, out_idx.size), complex)
+    pool = _scratch_take()
+    op._ab = pool.get("ab")
 
     def work(key, rows, cols, dtype=float):
-        if key not in pool:
-            pool[key] = np.empty((rows_max, cols), dtype)
-        return pool[key][:rows]
+        buf = pool.get(key)
+        if buf is None or buf.shape != (rows_max, cols) or buf.dtype != dtype:
+            buf = pool[key] = np.empty((rows_max, cols), dtype)
+        return buf[:rows]
 
     for a in range(0, N, chunk):
         sl = slice(a, min(N, a + chunk))
@@ -184,29 +193,36 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         theta = q if op.identity_T else q[:, op.col] * op.fac
         tw = op.twist(q, out=work("tw", r, ne, complex))
         tq = torque[sl]
-        z = work("z", r, ne, complex)  # k + 1j d
-        z.real[...] = k
-        z.imag[...] = d
-        np.multiply(z, tw, out=tq)
-        tw2, e2 = work("e1", r, ne), work("e2", r, ne)  # |tw|^2 and 0.5 w d
-        np.multiply(tw.real, tw.real, out=tw2)
+        tq.real[...] = k        # z = k + 1j d, then z tw, in the output itself
+        tq.imag[...] = d
+        np.multiply(tq, tw, out=tq)
+        # heat 0.5 w d |tw|^2: |tw|^2 formed in the output, one temporary
+        e2 = work("e", r, max(ne, out_idx.size))[:, :ne]
+        hs = heat[sl]
+        np.multiply(tw.real, tw.real, out=hs)
         np.multiply(tw.imag, tw.imag, out=e2)
-        np.add(tw2, e2, out=tw2)
+        np.add(hs, e2, out=hs)
         np.multiply((0.5 * w)[:, None], d, out=e2)
-        np.multiply(e2, tw2, out=heat[sl])
+        np.multiply(e2, hs, out=hs)
         th_o = theta if all_out else theta[:, out_idx]
-        angle[sl] = th_o
+        if q_is_angle and th_o.flags.c_contiguous and th_o.dtype == complex:
+            angle = th_o
+        else:
+            if angle is None:
+                angle = np.empty((N, out_idx.size), complex)
+            angle[sl] = th_o
         if cs_x is not None:
             c_o = cabs_o + cs_x[:, out_idx]
             sheat[sl] = (0.5 * (w * w)[:, None] * c_o) * (th_o.real**2 + th_o.imag**2)
         elif any_abs:
-            no_ = th_o.shape[1]
-            s1, s2, s3 = (work(key, r, no_) for key in ("s1", "s2", "s3"))
+            # 0.5 w^2 c |theta|^2 the same way (|theta|^2 in the output)
+            s1 = work("e", r, max(ne, out_idx.size))[:, :out_idx.size]
+            ss = sheat[sl]
+            np.multiply(th_o.real, th_o.real, out=ss)
+            np.multiply(th_o.imag, th_o.imag, out=s1)
+            np.add(ss, s1, out=ss)
             np.multiply((0.5 * (w * w))[:, None], cabs_o, out=s1)
-            np.multiply(th_o.real, th_o.real, out=s2)
-            np.multiply(th_o.imag, th_o.imag, out=s3)
-            np.add(s2, s3, out=s2)
-            np.multiply(s1, s2, out=sheat[sl])
+            np.multiply(s1, ss, out=ss)
         else:
             sheat[sl] = 0.0
         if op.Cm is not None:
@@ -218,12 +234,17 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
                              - np.einsum("ij,ij->i", Fs.real, theta.imag))
         if gear_names:
             if rigid_cols:
+                if Bt is None:
+                    Bt = system.B.T.tocsr()
                 c_st = op.cabs if cs_x is None else op.cabs + cs_x
                 G = (Fs + (w * w)[:, None] * op.J * theta - 1j * w[:, None] * c_st * theta
                      - (Bt @ tq.T).T)
                 gtq[sl, rigid_cols] = G.real @ W_rigid + 1j * (G.imag @ W_rigid)
             if flex_cols:
                 gtq[sl, flex_cols] = tq[:, flex_el]
+    pool["ab"] = op._ab
+    op._ab = None
+    _scratch_keep(pool)
     shape = (ns, no)
     mean, gmean = _mean_torque(system, op, load, W_rigid, rigid_cols, flex_cols, flex_el)
     name = model or system.train.name
@@ -241,6 +262,25 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         modal_heat=mheat.reshape(shape), input_power=pin.reshape(shape),
         element_kinds=system.element_kinds, method=kind, labels=labels,
         net_mean_torque=_net_mean(system, load))
+
+
+_SCRATCH = threading.local()
+_SCRATCH_MAX = 1 << 24   # bytes of work arrays kept per thread between calls (16 MB)
+
+
+def _scratch_take() -> dict:
+    """This thread's work arrays of the last call, taken out (a call made meanwhile, e.g.
+    from a damping law, finds none and makes its own)."""
+    pool = getattr(_SCRATCH, "pool", None)
+    _SCRATCH.pool = None
+    return pool if pool is not None else {}
+
+
+def _scratch_keep(pool: dict):
+    """Keep the work arrays for this thread's next call, if they are small (a
+    million-station block is paged in once per block anyway)."""
+    if sum(a.nbytes for a in pool.values() if a is not None) <= _SCRATCH_MAX:
+        _SCRATCH.pool = {k: a for k, a in pool.items() if a is not None}
 
 
 def frequency_response(system: System, omegas, station: str, amplitude: complex = 1.0, *,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ..assembly.element_data import derived
 from ..assembly.system import System
 from ..errors import AnalysisError, ModelError
 from ..model.damping import ModalDamping, RayleighDamping
@@ -25,16 +26,16 @@ class _Operator:
 
     def __init__(self, system: System, damping=None):
         self.system = system
-        T = system.T.tocsr()
-        if np.any(np.diff(T.indptr) != 1):
-            raise AnalysisError("internal: every station must map to one coordinate")
         nq = system.n_dofs
         self.nq = nq
-        self.col = T.indices.astype(int)
-        self.fac = T.data.astype(float)
+        ea = system.element_arrays
+        # the structure (coordinates of the stations and of the element ends) is made
+        # once per system (kept with it while its T and element ends are the same)
+        ends = derived(system, "forced_ends", (system.T, ea["from"], ea["to"], ea["ratio"]),
+                       lambda: _ends(system.T, ea["from"], ea["to"], ea["ratio"], nq))
+        self.col, self.fac, self.identity_T = ends["col"], ends["fac"], ends["identity_T"]
         J = np.asarray(system.station_inertia, float)
         cabs = np.asarray(system.station_damping, float).copy()
-        ea = system.element_arrays
         self.k0 = ea["stiffness"].copy()
         self.c0 = ea["damping"].copy()
         self.modal = None
@@ -54,13 +55,8 @@ class _Operator:
                       if getattr(p, "damping_law", None) is not None])
         self.speed_ratio = np.abs(np.asarray(system.speed_ratio, float))
         # element vectors in q: twist = ua q[ia] + ub q[ib] (index nq = ground)
-        # (one pass over the elements for their end stations; the rest on arrays)
-        sa, sb, ratio = ea["from"], ea["to"], ea["ratio"]
-        col_g = np.append(self.col, nq)   # index -1 (ground) -> coordinate nq
-        fac_g = np.append(self.fac, 0.0)  # ... with a zero factor
-        self.sa, self.sb = sa, sb
-        self.ia, self.ib = col_g[sa], col_g[sb]
-        self.ua, self.ub = fac_g[sa] + 0.0, -ratio * fac_g[sb] + 0.0  # + 0.0: no -0
+        self.sa, self.sb = ea["from"], ea["to"]
+        self.ia, self.ib, self.ua, self.ub = ends["ia"], ends["ib"], ends["ua"], ends["ub"]
         # frequency-dependent elements
         varying = [p for p in made.get("law_shafts", system.train.shafts)
                    if (p.damping_law is not None and p.damping_law.frequency is None)
@@ -78,68 +74,17 @@ class _Operator:
 
     # ------------------------------------------------------------------ pattern
     def _pattern(self):
-        nq, ne = self.nq, len(self.k0)
-        # the entries u_i u_j of every element on its ends (i, j) in q, element by
-        # element in the order (a, a), (a, b), (b, a), (b, b); an end at ground or
-        # with a zero factor has none
-        ia, ib, ua, ub = self.ia, self.ib, self.ua, self.ub
-        va = (ia < nq) & (ua != 0)
-        vb = (ib < nq) & (ub != 0)
-        keep = np.stack([va, va & vb, va & vb, vb], axis=1).ravel()
-        rows = np.stack([ia, ia, ib, ib], axis=1).ravel()[keep]
-        cols = np.stack([ia, ib, ia, ib], axis=1).ravel()[keep]
-        vals = np.stack([ua * ua, ua * ub, ub * ua, ub * ub], axis=1).ravel()[keep]
-        eidx = np.repeat(np.arange(ne), 4)[keep]
-        diag = np.arange(nq)
-        r = np.concatenate([rows, diag])
-        c = np.concatenate([cols, diag])
-        self.dense = self.Cm is not None
-        perm = np.arange(nq)
-        if not self.dense and nq > 2:
-            from scipy.sparse.csgraph import reverse_cuthill_mckee
-
-            bw0 = int(np.max(np.abs(r - c))) if r.size else 0
-            if bw0 > 1:   # (a chain in station order is banded already: no graph)
-                A = sp.csr_matrix((np.ones(r.size), (r, c)), shape=(nq, nq))
-                p = np.asarray(reverse_cuthill_mckee(A, symmetric_mode=True))
-                pos = np.empty(nq, int)
-                pos[p] = np.arange(nq)
-                if np.max(np.abs(pos[r] - pos[c])) < bw0:
-                    perm = p
-        pos = np.empty(nq, int)
-        pos[perm] = np.arange(nq)
-        self.perm, self.pos = perm, pos
-        pr, pc = pos[r], pos[c]
-        bw = int(np.max(np.abs(pr - pc))) if pr.size else 0
-        if not self.dense and bw > max(1, int(_BAND_LIMIT * nq)):
-            self.dense = True
-        self.bw = bw
-        if self.dense:
-            self.kind = "dense"
-            flat = pr * nq + pc
-            size = nq * nq
-        else:
-            self.kind = "tridiagonal" if bw <= 1 else "banded"
-            b = max(bw, 1)
-            flat = (b + pr - pc) * nq + pc
-            size = (2 * b + 1) * nq
-        self.size = size
-        if not self.dense and size <= _MARK_MAX * flat.size:
-            # the band is a small table: mark and count instead of sorting (np.unique's
-            # answer -- sorted distinct positions and the inverse -- in O(size))
-            mark = np.zeros(size, bool)
-            mark[flat] = True
-            uniq = np.flatnonzero(mark)
-            rank = np.cumsum(mark) - 1
-            inv = rank[flat]
-            del mark, rank
-        else:
-            uniq, inv = np.unique(flat, return_inverse=True)
-        self.flat = uniq
-        n_el_entries = len(rows)
-        self.S = sp.csr_matrix((vals, (inv[:n_el_entries], eidx)),
-                               shape=(uniq.size, ne))
-        dpos = inv[n_el_entries:]
+        ea = self.system.element_arrays
+        st = derived(self.system, "forced_band",
+                     (self.system.T, ea["from"], ea["to"], ea["ratio"]),
+                     lambda: _band_structure(self.nq, len(self.k0), self.ia, self.ib,
+                                             self.ua, self.ub, self.Cm is not None),
+                     key=self.Cm is not None)
+        for name in ("perm", "pos", "bw", "dense", "kind", "size", "S", "perm_identity",
+                     "_unit_ends", "_ga", "_gb"):
+            setattr(self, name, st[name])
+        self.flat = uniq = st["flat"]
+        ne, size, dpos, perm = len(self.k0), self.size, st["dpos"], self.perm
         self.m_entries = np.zeros(uniq.size)
         self.c_entries = np.zeros(uniq.size)
         # one diagonal entry per coordinate (distinct positions): a plain assignment
@@ -163,12 +108,6 @@ class _Operator:
             self.var_entries.append((int(e), uniq[Scsc.indices[lo:hi]], Scsc.data[lo:hi]))
         if self.Cm is not None:
             self.Cb = self.Cb + self.Cm[np.ix_(perm, perm)].reshape(-1)
-        self.identity_T = bool(np.array_equal(self.col, np.arange(nq))
-                               and np.all(self.fac == 1.0) and len(self.col) == nq)
-        self.perm_identity = bool(np.array_equal(perm, np.arange(nq)))
-        self._unit_ends = bool(np.all(self.ua == 1.0) and np.all(self.ub == -1.0))
-        self._ga = _gather(self.ia, nq)
-        self._gb = _gather(self.ib, nq)
 
     # ------------------------------------------------------------ station values
     def station_extra(self, speed: np.ndarray):
@@ -246,8 +185,10 @@ class _Operator:
         D = ab[top:]
         Kb, Mb, Cb = (x.reshape(nb, 1, nq) for x in (self.Kb, self.Mb, self.Cb))
         D.real[...] = Kb
-        D.real[b] -= np.outer(w * w, Mb[b, 0])
-        np.multiply(w[None, :, None], Cb, out=D.imag)
+        Di = D.imag   # w^2 M formed in the imaginary part first (no temporary)
+        np.multiply((w * w)[:, None], Mb[b, 0][None, :], out=Di[b])
+        D.real[b] -= Di[b]
+        np.multiply(w[None, :, None], Cb, out=Di)
         for e, flat, coef in self.var_entries:
             z = k[:, e] + 1j * d[:, e]
             for f, cf in zip(flat, coef, strict=True):
@@ -290,6 +231,91 @@ class _Operator:
             return tw
         out[...] = tw
         return out
+
+
+def _ends(T, sa, sb, ratio, nq: int) -> dict:
+    """Coordinate and factor of every station (``col``, ``fac``: ``T`` has one entry per
+    row) and of both ends of every element (``ia``, ``ib``: index ``nq`` for ground;
+    ``ua``, ``ub``: twist ``= ua q[ia] + ub q[ib]``)."""
+    T = T.tocsr()
+    if np.any(np.diff(T.indptr) != 1):
+        raise AnalysisError("internal: every station must map to one coordinate")
+    col = T.indices.astype(int)
+    fac = T.data.astype(float)
+    col_g = np.append(col, nq)   # index -1 (ground) -> coordinate nq
+    fac_g = np.append(fac, 0.0)  # ... with a zero factor
+    return {"col": col, "fac": fac, "ia": col_g[sa], "ib": col_g[sb],
+            "ua": fac_g[sa] + 0.0, "ub": -ratio * fac_g[sb] + 0.0,  # + 0.0: no -0
+            "identity_T": bool(np.array_equal(col, np.arange(nq)) and np.all(fac == 1.0)
+                               and len(col) == nq)}
+
+
+def _band_structure(nq: int, ne: int, ia, ib, ua, ub, dense: bool) -> dict:
+    """Where every element's entries go in the (banded or dense) dynamic stiffness: the
+    ordering (``perm``, ``pos``: reverse Cuthill-McKee where it narrows the band), the
+    band width ``bw`` and ``kind``, the stored positions ``flat`` of the distinct
+    entries, the map ``S`` (entries x elements) of element values onto them, the
+    entries ``dpos`` of the diagonal, and the gathers of the element ends.  Depends on
+    the structure only (made once per system)."""
+    # the entries u_i u_j of every element on its ends (i, j) in q, element by
+    # element in the order (a, a), (a, b), (b, a), (b, b); an end at ground or
+    # with a zero factor has none
+    va = (ia < nq) & (ua != 0)
+    vb = (ib < nq) & (ub != 0)
+    keep = np.stack([va, va & vb, va & vb, vb], axis=1).ravel()
+    rows = np.stack([ia, ia, ib, ib], axis=1).ravel()[keep]
+    cols = np.stack([ia, ib, ia, ib], axis=1).ravel()[keep]
+    vals = np.stack([ua * ua, ua * ub, ub * ua, ub * ub], axis=1).ravel()[keep]
+    eidx = np.repeat(np.arange(ne), 4)[keep]
+    diag = np.arange(nq)
+    r = np.concatenate([rows, diag])
+    c = np.concatenate([cols, diag])
+    perm = np.arange(nq)
+    if not dense and nq > 2:
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+        bw0 = int(np.max(np.abs(r - c))) if r.size else 0
+        if bw0 > 1:   # (a chain in station order is banded already: no graph)
+            A = sp.csr_matrix((np.ones(r.size), (r, c)), shape=(nq, nq))
+            p = np.asarray(reverse_cuthill_mckee(A, symmetric_mode=True))
+            pos = np.empty(nq, int)
+            pos[p] = np.arange(nq)
+            if np.max(np.abs(pos[r] - pos[c])) < bw0:
+                perm = p
+    pos = np.empty(nq, int)
+    pos[perm] = np.arange(nq)
+    pr, pc = pos[r], pos[c]
+    bw = int(np.max(np.abs(pr - pc))) if pr.size else 0
+    if not dense and bw > max(1, int(_BAND_LIMIT * nq)):
+        dense = True
+    if dense:
+        kind = "dense"
+        flat = pr * nq + pc
+        size = nq * nq
+    else:
+        kind = "tridiagonal" if bw <= 1 else "banded"
+        b = max(bw, 1)
+        flat = (b + pr - pc) * nq + pc
+        size = (2 * b + 1) * nq
+    if not dense and size <= _MARK_MAX * flat.size:
+        # the band is a small table: mark and count instead of sorting (np.unique's
+        # answer -- sorted distinct positions and the inverse -- in O(size))
+        mark = np.zeros(size, bool)
+        mark[flat] = True
+        uniq = np.flatnonzero(mark)
+        rank = np.cumsum(mark) - 1
+        inv = rank[flat]
+        del mark, rank
+    else:
+        uniq, inv = np.unique(flat, return_inverse=True)
+    n_el = len(rows)
+    return {
+        "perm": perm, "pos": pos, "bw": bw, "dense": dense, "kind": kind, "size": size,
+        "flat": uniq, "dpos": inv[n_el:],
+        "S": sp.csr_matrix((vals, (inv[:n_el], eidx)), shape=(uniq.size, ne)),
+        "perm_identity": bool(np.array_equal(perm, np.arange(nq))),
+        "_unit_ends": bool(np.all(ua == 1.0) and np.all(ub == -1.0)),
+        "_ga": _gather(ia, nq), "_gb": _gather(ib, nq)}
 
 
 def _gather(idx: np.ndarray, nq: int):

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..assembly.element_data import derived
 from ..assembly.system import System
 from ..errors import ModelError
 from ..excitation.base import HarmonicLoad
@@ -126,6 +127,17 @@ def _station_indices(system: System, names) -> np.ndarray:
 
 
 def _mean_tree(system: System):
+    """The topology for the static mean torques, or None if it is not a tree (made once
+    per system: kept with it while its element arrays, speed ratios and train are the
+    same objects; see :func:`_make_mean_tree`)."""
+    arr = system.element_arrays
+    return derived(system, "mean_tree", (arr["from"], arr["to"], arr["ratio"],
+                                         arr["stiffness"], system.speed_ratio, system.train,
+                                         system.stations),
+                   lambda: _make_mean_tree(system))
+
+
+def _make_mean_tree(system: System):
     """The topology for the static mean torques, or None if it is not a tree.
 
     Nodes are the stations and ground; edges every element (shafts, flexible meshes)

@@ -58,3 +58,34 @@ def _stress_factors(shafts, ne: int) -> np.ndarray:
         nan if (d := p.diameter) is None
         else p.scf / (pi * (d**4 - p.inner_diameter**4) / (16.0 * d)) for p in shafts]
     return factor
+
+
+def derived(system, name: str, deps: tuple, make, key=None):
+    """A value derived from parts of a system, made once and kept with it.
+
+    Kept in ``system._element_data["derived"]`` (a copy made by
+    :func:`dataclasses.replace` shares it) together with the objects it was made from
+    (``deps``, compared by identity) and ``key`` (compared by equality): a system whose
+    matrices or element arrays are other objects (a changed copy) makes its own.
+
+    Parameters
+    ----------
+    system : System
+        The assembled system.
+    name : str
+        What the value is.
+    deps : tuple
+        The objects it is made from (arrays, matrices, the train), by identity.
+    make : callable
+        ``make()`` makes the value (not to be changed by its users).
+    key : hashable, optional
+        Further inputs, by equality.
+    """
+    store = system._element_data.setdefault("derived", {})
+    got = store.get(name)
+    if (got is not None and got[1] == key and len(got[0]) == len(deps)
+            and all(a is b for a, b in zip(got[0], deps, strict=True))):
+        return got[2]
+    value = make()
+    store[name] = (tuple(deps), key, value)
+    return value
