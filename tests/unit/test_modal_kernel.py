@@ -46,7 +46,9 @@ def _same(a, b):
 
 
 def test_all_modes_of_a_long_chain_compiled_equal_numpy(monkeypatch):
-    """1,100 stations, all 1,099 modes: 1.2e6 shape numbers, above the compiled size."""
+    """1,100 stations, all 1,099 modes (1.2e6 shape numbers, the compiled size lowered to
+    2^20 for the test): the hybrid MRRR + bisection vectors, Fortran-ordered."""
+    monkeypatch.setattr(mk, "_MIN_SIZE", 1 << 20)
     system = torsion.assemble(_chain(1100))
     a, b = _both(monkeypatch, system)
     assert a.shapes.size >= mk._MIN_SIZE and mk.use_kernel(a.shapes)

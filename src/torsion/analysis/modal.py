@@ -147,9 +147,10 @@ def _modal_damping(system: System, ratio: np.ndarray, u: np.ndarray, omega: np.n
     q = u if np.all(ratio == 1.0) else ratio[:, None] * u
     if use_kernel(q):
         num, den = quad_columns(system.C, q), quad_columns(system.M, q)
-    else:
-        num = np.einsum("ij,ij->j", q, system.C @ q)
-        den = np.einsum("ij,ij->j", q, system.M @ q)
+    else:   # (one C-ordered copy for both products: scipy would make one for each)
+        qc = q if q.flags.c_contiguous else np.ascontiguousarray(q)
+        num = np.einsum("ij,ij->j", q, system.C @ qc)
+        den = np.einsum("ij,ij->j", q, system.M @ qc)
     laws = DampingAtFrequency(system, hold_tables=True)
     if laws.frequency_dependent:  # the laws at each mode's own frequency
         _, d = laws.element(omega)

@@ -11,8 +11,9 @@ forms ``diag(X^T A X)``.  The arithmetic is that of the numpy expressions (the s
 divisions; the sums in another order, so they agree to rounding).
 
 :func:`use_kernel` says whether to take these paths: numba importable, not switched off by
-``TORSION_NO_NUMBA=1``, and an array large enough (``_MIN_SIZE`` numbers) for the passes
-to matter -- small models keep the numpy expressions and never import numba.
+``TORSION_NO_NUMBA=1``, and an array large enough (``_MIN_SIZE`` numbers, 2^24: all modes
+of more than 4,096 stations) for the passes to repay numba's import -- smaller models keep
+the numpy expressions and never import numba.
 """
 
 from __future__ import annotations
@@ -21,7 +22,10 @@ import os
 
 import numpy as np
 
-_MIN_SIZE = 1 << 20   # numbers in the shapes from which the compiled passes are used
+# numbers in the shapes from which the compiled passes are used: importing numba and
+# loading the cached kernels costs ~0.5-1 s of CPU once per process, what the passes save
+# on ~10^7 numbers (all modes of ~4,000 stations); below, the numpy expressions
+_MIN_SIZE = 1 << 24
 
 
 def use_kernel(a: np.ndarray) -> bool:

@@ -337,7 +337,7 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
                                 "shape")
         twist = csr_columns(system.B, shapes)
     else:
-        shapes, m_modal, twist = _scaled(system, theta, ref, J)
+        shapes, m_modal, twist = _scaled(system, theta, ref, J, overwrite)
     nodes = _all_nodes(system, shapes)
     zeta = np.zeros(len(omega))
     if damped is not None:
@@ -353,11 +353,13 @@ def mode_result(system: System, omega: np.ndarray, theta: np.ndarray, *, method:
     )
 
 
-def _scaled(system: System, theta: np.ndarray, ref: int, J: np.ndarray):
+def _scaled(system: System, theta: np.ndarray, ref: int, J: np.ndarray,
+            overwrite: bool = False):
     """The shapes scaled as :attr:`ModeResult.shapes`, their modal inertias and element
-    twists (numpy: the path below the compiled one's size)."""
-    mag = np.abs(theta)
-    big = mag.max(axis=0) if theta.size else np.zeros(theta.shape[1])
+    twists (numpy: the path below the compiled one's size).  No ``abs`` copy of the
+    shapes; with ``overwrite`` they are scaled in place."""
+    big = (np.maximum(theta.max(axis=0), -theta.min(axis=0)) if theta.size
+           else np.zeros(theta.shape[1]))
     if np.any(big == 0):
         raise AnalysisError(f"mode {int(np.flatnonzero(big == 0)[0]) + 1} has a zero shape")
     at_ref = theta[ref]
@@ -365,9 +367,31 @@ def _scaled(system: System, theta: np.ndarray, ref: int, J: np.ndarray):
     peak = at_ref.copy()  # the largest entry, only of the modes that need it (an argmax
     cols = np.flatnonzero(~use_ref)  # down the columns of n x n shapes is slow)
     if cols.size:
-        peak[cols] = theta[np.argmax(mag[:, cols], axis=0), cols]
-    shapes = theta / np.where(use_ref, at_ref, peak)
-    return shapes, J @ shapes**2, system.B @ shapes
+        peak[cols] = theta[np.argmax(np.abs(theta[:, cols]), axis=0), cols]
+    scale = np.where(use_ref, at_ref, peak)
+    shapes = np.divide(theta, scale, out=theta) if overwrite else theta / scale
+    return shapes, J @ shapes**2, _twist(system, shapes)
+
+
+def _twist(system: System, shapes: np.ndarray) -> np.ndarray:
+    """``B @ shapes``; for Fortran-ordered shapes from the element ends (``x_from -
+    ratio x_to``, the same two products and sum as the sparse product), since scipy's
+    product would first copy them into C order."""
+    ea = system.element_arrays
+    frm, to, ratio = ea["from"], ea["to"], ea["ratio"]
+    if not shapes.flags.f_contiguous or shapes.flags.c_contiguous or np.any(frm < 0) \
+            or np.any(to < 0):
+        return system.B @ shapes
+    out = np.empty((frm.size, shapes.shape[1]), order="F")
+    np.multiply(-ratio[:, None], _rows(shapes, to), out=out)
+    return np.add(_rows(shapes, frm), out, out=out)
+
+
+def _rows(X: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """``X[idx]``, a slice (no copy) where ``idx`` is a run of consecutive rows."""
+    if idx.size and np.all(np.diff(idx) == 1):
+        return X[int(idx[0]):int(idx[-1]) + 1]
+    return X[idx]
 
 
 def _match_damping(shapes: np.ndarray, omega: np.ndarray, damped: DampedModes) -> np.ndarray:
