@@ -245,6 +245,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     pool["ab"] = op._ab
     op._ab = None
     _scratch_keep(pool)
+    if angle is None:   # (no frequency at all)
+        angle = np.empty((N, out_idx.size), complex)
     shape = (ns, no)
     mean, gmean = _mean_torque(system, op, load, W_rigid, rigid_cols, flex_cols, flex_el)
     name = model or system.train.name

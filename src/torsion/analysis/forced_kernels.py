@@ -81,8 +81,10 @@ class _Operator:
                                              self.ua, self.ub, self.Cm is not None),
                      key=self.Cm is not None)
         for name in ("perm", "pos", "bw", "dense", "kind", "size", "S", "perm_identity",
-                     "_unit_ends", "_ga", "_gb"):
+                     "_unit_ends"):
             setattr(self, name, st[name])
+        self._ga = _gather(self.ia, self.nq)   # (closures: not kept with the system, which
+        self._gb = _gather(self.ib, self.nq)   # stays picklable)
         self.flat = uniq = st["flat"]
         ne, size, dpos, perm = len(self.k0), self.size, st["dpos"], self.perm
         self.m_entries = np.zeros(uniq.size)
@@ -255,8 +257,8 @@ def _band_structure(nq: int, ne: int, ia, ib, ua, ub, dense: bool) -> dict:
     ordering (``perm``, ``pos``: reverse Cuthill-McKee where it narrows the band), the
     band width ``bw`` and ``kind``, the stored positions ``flat`` of the distinct
     entries, the map ``S`` (entries x elements) of element values onto them, the
-    entries ``dpos`` of the diagonal, and the gathers of the element ends.  Depends on
-    the structure only (made once per system)."""
+    entries ``dpos`` of the diagonal.  Depends on the structure only (made once per
+    system)."""
     # the entries u_i u_j of every element on its ends (i, j) in q, element by
     # element in the order (a, a), (a, b), (b, a), (b, b); an end at ground or
     # with a zero factor has none
@@ -314,8 +316,7 @@ def _band_structure(nq: int, ne: int, ia, ib, ua, ub, dense: bool) -> dict:
         "flat": uniq, "dpos": inv[n_el:],
         "S": sp.csr_matrix((vals, (inv[:n_el], eidx)), shape=(uniq.size, ne)),
         "perm_identity": bool(np.array_equal(perm, np.arange(nq))),
-        "_unit_ends": bool(np.all(ua == 1.0) and np.all(ub == -1.0)),
-        "_ga": _gather(ia, nq), "_gb": _gather(ib, nq)}
+        "_unit_ends": bool(np.all(ua == 1.0) and np.all(ub == -1.0))}
 
 
 def _gather(idx: np.ndarray, nq: int):
