@@ -29,8 +29,19 @@ _MIN_SIZE = 1 << 24
 
 
 def use_kernel(a: np.ndarray) -> bool:
-    """Whether the compiled passes apply to ``a``: large, 2-D, Fortran-ordered float64,
-    and numba available (not switched off by ``TORSION_NO_NUMBA=1``)."""
+    """Whether the compiled passes apply to ``a``.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        Shapes (stations or coordinates x modes).
+
+    Returns
+    -------
+    bool
+        True if ``a`` is 2-D, Fortran-ordered float64 with at least ``_MIN_SIZE``
+        numbers, and numba imports (not switched off by ``TORSION_NO_NUMBA=1``).
+    """
     if a.ndim != 2 or a.size < _MIN_SIZE or a.dtype != np.float64 \
             or not a.flags.f_contiguous:
         return False
@@ -133,9 +144,23 @@ def _ell(A):
 
 # ----------------------------------------------------------------- wrappers
 def scale_columns(theta: np.ndarray, ref: int, J: np.ndarray):
-    """Scale the columns of ``theta`` in place (see :func:`_scale_columns`); returns
-    ``(big, mass)``: each column's largest magnitude before scaling and its modal inertia
-    ``sum J theta^2`` after."""
+    """Scale the columns of ``theta`` in place (see :func:`_scale_columns`).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray, shape (n_stations, n_modes)
+        Station shapes, Fortran-ordered float64; overwritten with the scaled shapes.
+    ref : int
+        Index of the reference station.
+    J : numpy.ndarray, shape (n_stations,)
+        Station inertias, kg*m^2.
+
+    Returns
+    -------
+    big, mass : numpy.ndarray, shape (n_modes,)
+        Each column's largest magnitude before scaling (0: left unscaled) and its modal
+        inertia ``sum J theta^2`` after.
+    """
     k = theta.shape[1]
     big, mass = np.empty(k), np.empty(k)
     _kernels()[0](theta, int(ref), np.ascontiguousarray(J, float), mass, big)
@@ -143,7 +168,20 @@ def scale_columns(theta: np.ndarray, ref: int, J: np.ndarray):
 
 
 def csr_columns(A, X: np.ndarray) -> np.ndarray:
-    """``A @ X`` (``A`` sparse, ``X`` Fortran-ordered), Fortran-ordered, no copy of ``X``."""
+    """``A @ X`` without a copy of ``X``.
+
+    Parameters
+    ----------
+    A : scipy.sparse matrix, shape (m, n)
+        Any sparse format.
+    X : numpy.ndarray, shape (n, k)
+        Fortran-ordered float64.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, k)
+        Fortran-ordered; each entry summed in the order of ``A``'s CSR entries.
+    """
     idx, val = _ell(A)
     out = np.empty((idx.shape[0], X.shape[1]), order="F")
     _kernels()[1](idx, val, X, out)
@@ -151,7 +189,20 @@ def csr_columns(A, X: np.ndarray) -> np.ndarray:
 
 
 def quad_columns(A, X: np.ndarray) -> np.ndarray:
-    """``diag(X^T A X)`` (``A`` sparse, ``X`` Fortran-ordered) without ``A @ X``."""
+    """``diag(X^T A X)`` without forming ``A @ X``.
+
+    Parameters
+    ----------
+    A : scipy.sparse matrix, shape (n, n)
+        Any sparse format.
+    X : numpy.ndarray, shape (n, k)
+        Fortran-ordered float64.
+
+    Returns
+    -------
+    numpy.ndarray, shape (k,)
+        ``X[:, j] @ A @ X[:, j]`` of every column.
+    """
     idx, val = _ell(A)
     out = np.empty(X.shape[1])
     _kernels()[2](idx, val, X, out)
