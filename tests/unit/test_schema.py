@@ -7,12 +7,12 @@ from pathlib import Path
 import pytest
 
 import torsion
-from torsion.io.docs_tables import PAGES
+from torsion.io.docs_tables import PAGES, docs_table, render_docs
 from torsion.io.model_file import TABLE_KEYS
-from torsion.io.schema import SCHEMA, docs_table, render_docs
 from torsion.model.components import COMPONENTS
 from torsion.model.geometry import GeometricShaft
 from torsion.model.parts import Gear, Inertia, Shaft
+from torsion.model.schema import SCHEMA
 
 ROOT = Path(__file__).resolve().parents[2]
 CLASSES = {**COMPONENTS, "shaft_geometry": GeometricShaft, "inertia": Inertia,

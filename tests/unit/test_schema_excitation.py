@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 
 import torsion
-from torsion.io.docs_tables import PAGES, render_docs
+from torsion.excitation.schema import SOURCE_SCHEMA
+from torsion.io.docs_tables import PAGES, _classes, docs_table, render_docs
 from torsion.io.excitation_file import EXCITATION_KEYS
-from torsion.io.schema_sources import SOURCE_SCHEMA, _classes, docs_table
 
 ROOT = Path(__file__).resolve().parents[2]
 CLASSES = _classes()
@@ -137,17 +137,18 @@ def test_errors_name_the_file_line_table_and_key(table, message):
 def test_the_limit_keys_are_the_schema_keys():
     """The loader's key set of ``[[limit]]`` (``TABLE_KEYS``, which names an unknown key
     first) is exactly what the limit schema declares."""
+    from torsion.criteria.schema import LIMIT_SCHEMA
     from torsion.io.model_file import TABLE_KEYS
-    from torsion.io.schema_limits import LIMIT_SCHEMA
 
     declared = set().union(*({f.key for f in v} for v in LIMIT_SCHEMA.values()))
     assert TABLE_KEYS["limit"] == declared
 
 
 @pytest.mark.parametrize("table", [t for t in __import__(
-    "torsion.io.schema_limits", fromlist=["LIMIT_SCHEMA"]).LIMIT_SCHEMA if t != "limit"])
+    "torsion.criteria.schema", fromlist=["LIMIT_SCHEMA"]).LIMIT_SCHEMA if t != "limit"])
 def test_the_limit_schema_covers_the_criterion_fields(table):
-    from torsion.io.schema_limits import LIMIT_SCHEMA, _classes
+    from torsion.criteria.schema import LIMIT_SCHEMA
+    from torsion.io.docs_tables import _classes
 
     cls = _classes()[table]
     names = {f.name for f in dataclasses.fields(cls)}

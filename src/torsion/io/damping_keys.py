@@ -21,9 +21,9 @@ from ..model.damping import (
     RayleighDamping,
     cylinder_damping,
 )
+from ..model.schema import DAMPING_SCHEMA
 from ..units import si_text
-from .schema_damping import DAMPING_SCHEMA
-from .schema_excitation import write_source
+from .schema import write_source
 from .tables import Table
 
 _RATIO_LAWS = ("relative_damping", "dynamic_magnifier", "loss_factor")
@@ -275,7 +275,7 @@ def write_station_damping(inertia) -> dict:
 _RAYLEIGH_KEYS = tuple(f.key for f in DAMPING_SCHEMA["damping.rayleigh"][1:])
 _MODAL_KEYS = tuple(f.key for f in DAMPING_SCHEMA["damping.modal"][1:])
 #: Every key the ``[damping]`` table may hold (declared in
-#: :data:`torsion.io.schema_damping.DAMPING_SCHEMA`).
+#: :data:`torsion.model.schema.DAMPING_SCHEMA`).
 DAMPING_TABLE_KEYS = frozenset(("type", *_RAYLEIGH_KEYS, *_MODAL_KEYS))
 
 

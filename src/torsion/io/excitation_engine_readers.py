@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 from ..errors import ModelError
+from ..excitation.schema import SOURCE_SCHEMA
 from ..units import short
 from .excitation_tables import (
     REQUIRED_LIST,
@@ -27,8 +28,7 @@ from .excitation_tables import (
     _text,
     _write_card,
 )
-from .schema_excitation import read_source, write_source
-from .schema_sources import SOURCE_SCHEMA
+from .schema import read_source, write_source
 from .tables import Table
 
 

@@ -19,11 +19,11 @@ from pathlib import Path
 from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
+from ..excitation.schema import SOURCE_SCHEMA
 from ..units import short
 from . import excitation_engine_readers, excitation_source_readers
 from .excitation_tables import _call, _floats, _si, read_csv_card  # noqa: F401  (public)
-from .schema_excitation import keys, read_source, write_source
-from .schema_sources import SOURCE_SCHEMA
+from .schema import keys, read_source, write_source
 from .tables import Table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
@@ -35,7 +35,7 @@ MAX_ORDER = 1000.0
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
 #: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
 #: these is named before any other error of the table): the schema's keys of every type
-#: (:data:`torsion.io.schema_sources.SOURCE_SCHEMA`), and some keys of a compressor
+#: (:data:`torsion.excitation.schema.SOURCE_SCHEMA`), and some keys of a compressor
 #: throw, which at the table level are refused when the table is finished.
 EXCITATION_KEYS = frozenset({"type", "pressure", "action", "clearance_crank",
                              "clearance_head", "crank_angle", "piston_rod", "unloaded"}

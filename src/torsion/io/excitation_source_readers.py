@@ -2,7 +2,7 @@
 ``ripple``, ``vfd``, ``cardan``, ``motor_startup``, ``short_circuit``); re-exported by
 :mod:`torsion.io.excitation_file`, which registers them.
 
-Every plain key is declared once in :data:`torsion.io.schema_excitation.SOURCE_SCHEMA`
+Every plain key is declared once in :data:`torsion.excitation.schema.SOURCE_SCHEMA`
 and read and written from there; only the alternatives a class has no field for
 (``rated_power`` for ``rated_torque``, a rating for a base torque) are read here.
 """
@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..excitation.schema import SOURCE_SCHEMA
 from .excitation_tables import _call
-from .schema_excitation import read_source, write_source
-from .schema_sources import SOURCE_SCHEMA
+from .schema import read_source, write_source
 from .tables import Table
 
 

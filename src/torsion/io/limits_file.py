@@ -18,13 +18,12 @@ from ..criteria.coupling import CouplingLimit
 from ..criteria.endurance import GoodmanLimit
 from ..criteria.gear import GearLimit
 from ..criteria.heat import HeatLimit
+from ..criteria.schema import LIMIT_SCHEMA
 from ..criteria.stress import StressLimit
 from ..errors import did_you_mean
 from ..model.train import Train
 from ..units import si_text
-from .schema import write_fields
-from .schema_excitation import read_source
-from .schema_limits import LIMIT_SCHEMA
+from .schema import read_source, write_fields
 from .tables import Table
 
 
@@ -91,7 +90,7 @@ def _shaft(t: Table, train: Train, key: str = "element", section: bool = False):
 
 def _plain(t: Table, kind: str, cls, skip=()) -> dict:
     """The plain keys of a ``[[limit]]`` of ``kind`` (declared in
-    :data:`torsion.io.schema_limits.LIMIT_SCHEMA`), with its ``range``."""
+    :data:`torsion.criteria.schema.LIMIT_SCHEMA`), with its ``range``."""
     return {**read_source(t, LIMIT_SCHEMA[f"limit.{kind}"], cls, skip), "range": _range(t)}
 
 

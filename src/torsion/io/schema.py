@@ -1,258 +1,34 @@
-"""The declarative schema of the model file's train tables.
+"""Reading and writing a model-file table from its declared keys.
 
-Each key of a table is declared once, as a :class:`Field`: its key, its unit
-dimension (a kind of :data:`torsion.units.KINDS`, or ``string`` / ``integer`` /
-``number`` / ``bool``), its bounds, its choices and its doc string.  The default is
-the model class's own (the dataclass field's default), so it is written nowhere else.
-One schema drives
+The keys are declared once, next to the model (:data:`torsion.model.schema.SCHEMA`,
+:data:`torsion.excitation.schema.SOURCE_SCHEMA`, :data:`torsion.criteria.schema.LIMIT_SCHEMA`,
+:data:`torsion.model.schema.DAMPING_SCHEMA`): each a :class:`Field` with its key, unit
+dimension, bounds, choices and doc string, the default being the model class's own.
+This module only translates:
 
-* reading (:func:`read_fields`: every plain key of a table into the class's keyword
-  arguments, with the file:line / table / key messages of :class:`~.tables.Table`),
-* writing (:func:`write_fields`: the object's fields as model-file values, defaults
-  left out), so anything built in Python is saved as what it means,
-* the set of keys each table may hold (:data:`TABLE_KEYS`: unknown keys first), and
-* the key tables of ``docs/model-format.md`` (:func:`docs_table`; regenerate with
-  ``python -m torsion.io.docs_tables``, a test checks they are current).
+* :func:`read_fields` / :func:`read_source`: a table's plain keys into the class's
+  keyword arguments, with the file:line / table / key messages of
+  :class:`~.tables.Table` (absent optional keys left out: they keep the class default),
+* :func:`write_fields` / :func:`write_source`: an object's fields as model-file values,
+  defaults left out, so anything built in Python is saved as what it means,
+* :func:`keys`: the set of keys a table may hold (unknown keys are named first).
 
-Keys whose reading is not one value (``material`` / ``shear_modulus`` / ``density``,
-``radius`` or ``stroke``, nested stubs and bodies, ``damping = "optimum"``) are
-declared here too, with ``kind = "special"``; the table's reader in
-:mod:`torsion.io.geometry_keys` handles them.
+Besides the one-value kinds, a :class:`SourceField` may be ``"names"`` (a list of station
+names; one string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
+plain numbers), ``"KIND[]"`` (a list of quantities, of a fixed ``length`` or as long as
+another key's list, ``length_of``), ``"hz"`` (a frequency written with its unit, kept in
+Hz) or ``"torques"`` (torques, or plain fractions of the table's ``rated_torque``).  Keys
+of ``kind = "special"`` are read by the table's own reader.  The docs' key tables are
+made by :mod:`torsion.io.docs_tables`.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 
+from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, si_text
-from .schema_field import Field  # noqa: F401  (re-exported)
-from .schema_tables import COMPONENT_SCHEMA, SCENARIO_SCHEMA
-
-_MATERIAL_NAMES = ("`steel`, `stainless_steel`, `cast_iron`, `nodular_iron`, `malleable_iron`, "
-                   "`aluminium` (`aluminum`), `titanium`, `bronze`")
-
-
-def _mat(required: bool = True) -> tuple[Field, ...]:
-    return (Field("material", "special", "a name from the materials table (G and density): "
-                  + _MATERIAL_NAMES, attr="material",
-                  type_doc="string; this or `shear_modulus` is required"
-                  if required else "string"),
-            Field("shear_modulus", "special", "G, instead of `material`",
-                  attr="material", type_doc="Pa, > 0"),
-            Field("density", "special", "with `shear_modulus` (not with `material`: it sets "
-                  "the density)", attr="material", type_doc="kg/m^3, > 0"))
-
-
-#: The fields of each train table: the core tables, the component tables and a
-#: ``[[shaft]]`` given by geometry.
-SCHEMA: dict[str, tuple[Field, ...]] = {
-    "model": (
-        Field("name", "string", "the model's name, shown in every result",
-              default_doc="the file name without `.toml`"),
-        Field("description", "string", "free text", default_doc='`""`'),
-        Field("reference", "string", "the station whose shaft speed is \"the speed\" of "
-              "the train: speed ratios, referred values and excitation orders are relative "
-              "to it", default_doc="the first `[[inertia]]`"),
-        Field("format_version", "integer", "the format this file is written in; torsion "
-              "refuses a version it does not know", default_doc="`1`"),
-    ),
-    "inertia": (
-        Field("name", "string", "unique among all parts; `\"ground\"` is reserved"),
-        Field("inertia", "inertia", "mass moment of inertia about the shaft axis",
-              minimum=0.0),
-        Field("damping", "special", "absolute (to-ground) viscous damping: bearings, "
-              "windage, a propeller", type_doc="N\\*m\\*s/rad, >= 0", default_doc="`0`"),
-        Field("source", "string", "where the number came from (shown by `torsion "
-              "mass-elastic`)"),
-    ),
-    "shaft": (
-        Field("name", "string", "unique among all parts"),
-        Field("from", "string", "an inertia name, or `\"ground\"` for a fixed end"),
-        Field("to", "string", "an inertia name, or `\"ground\"`"),
-        Field("stiffness", "stiffness", "torsional stiffness (0 only for a pure damper or "
-              "a pure friction element; not given with a `characteristic`)", minimum=0.0),
-        Field("damping", "special", "relative viscous damping (acts on the twist)",
-              type_doc="N\\*m\\*s/rad, >= 0", default_doc="`0`"),
-        Field("diameter", "length", "outer diameter of the critical section, for shear "
-              "stress", positive=True, default_doc="none"),
-        Field("inner_diameter", "length", "bore of the critical section", minimum=0.0,
-              type_doc="m, >= 0, < `diameter`"),
-        Field("scf", "number", "stress-concentration factor on the nominal shear stress",
-              minimum=1.0),
-        Field("source", "string", "where the stiffness came from"),
-        Field("friction_torque", "torque", "Coulomb friction capacity in parallel with the "
-              "spring, with true sticking (time domain; the frequency-domain analyses leave "
-              "it out)", minimum=0.0),
-        Field("cubic_stiffness", "number", "`k3` of `T = k x + k3 x^3` (time domain; "
-              "linearised at zero twist: left out)", type_doc="N\\*m/rad^3"),
-        Field("cubic_damping", "number", "`c3` of `T += c3 v^3` (time domain only)",
-              minimum=0.0, type_doc="N\\*m\\*s^3/rad^3, >= 0"),
-        Field("characteristic", "special", "piecewise-linear torque-twist curve `{ twist = "
-              "[...], torque = [...] }` (rad, N\\*m; twist strictly increasing, at least two "
-              "points) replacing `stiffness * twist` in the time domain; the end segments "
-              "extend outwards (a steep end segment is a stop); `stiffness` is its slope at "
-              "zero twist (leave it out)", type_doc="table", default_doc="none"),
-    ),
-    "gear": (
-        Field("name", "string", "unique among all parts"),
-        Field("from", "string", "the gear on one side (by convention the faster)"),
-        Field("to", "string", "the gear on the other side; never `\"ground\"`"),
-        Field("ratio", "number", "speed ratio `speed(from) / speed(to)`; a step-up is < 1 "
-              "(1e-4 to 1e4)", positive=True, maximum=1e4),
-        Field("mesh_stiffness", "stiffness", "mesh stiffness referred to the `from` shaft; "
-              "absent: a **rigid** mesh", positive=True, default_doc="none (rigid)"),
-        Field("mesh_stiffness_linear", "special", "mesh stiffness on the line of action; "
-              "needs `base_radius`; exclusive with `mesh_stiffness`", type_doc="N/m, > 0",
-              default_doc="none"),
-        Field("base_radius", "special", "base radius of the `from` gear: `mesh_stiffness = "
-              "k_linear * base_radius^2`", type_doc="m, > 0", default_doc="none"),
-        Field("mesh_damping", "damping", "mesh damping referred to the `from` shaft",
-              minimum=0.0),
-        Field("source", "string", "where the data came from"),
-        Field("backlash", "angle", "total circumferential play at the `from` gear, centred "
-              "at zero twist: no torque while `abs(twist) <= backlash / 2`, mesh damping "
-              "only in contact (time domain; needs `mesh_stiffness`; the frequency-domain "
-              "analyses take the mesh in contact)", minimum=0.0),
-    ),
-    "crank": (
-        Field("name", "string", "prefix of the generated stations and springs"),
-        Field("throws", "integer", "number of throws", minimum=1),
-        *_mat(),
-        Field("radius", "length", "throw radius (or give `stroke`, exactly one)",
-              positive=True),
-        Field("stroke", "special", "instead of `radius`: twice the throw radius",
-              attr="radius", type_doc="m, > 0"),
-        Field("journal_diameter", "length", "journal diameter D_j", positive=True),
-        Field("journal_length", "length", "journal length L_j between the webs",
-              positive=True),
-        Field("pin_diameter", "length", "crankpin diameter D_c", positive=True),
-        Field("pin_length", "length", "crankpin length L_c", positive=True),
-        Field("web_thickness", "length", "axial thickness of one web L_w", positive=True),
-        Field("web_width", "length", "width of the web W", positive=True),
-        Field("journal_bore", "length", "journal bore d_j", minimum=0.0),
-        Field("pin_bore", "length", "crankpin bore d_c", minimum=0.0),
-        Field("formula", "string", "`mean` (Ker Wilson's advice), `carter` or "
-              "`ker_wilson`", choices=("mean", "carter", "ker_wilson")),
-        Field("throw_inertia", "inertia", "rotating inertia of one crank throw (value or "
-              "one per throw)", minimum=0.0, per_throw=True),
-        Field("throw_geometry", "special", "instead of `throw_inertia`: bodies as in "
-              "`[[inertia]] geometry` (the crank's `material` gives the density)",
-              type_doc="table or list of tables"),
-        Field("rod_mass", "mass", "connecting-rod mass (value or one per throw)",
-              minimum=0.0, per_throw=True),
-        Field("reciprocating_mass", "mass", "reciprocating mass besides the rod's small "
-              "end (value or one per throw)", minimum=0.0, per_throw=True),
-        Field("rod_rotating_fraction", "number", "the rod's rotating share (default 2/3)",
-              minimum=0.0),
-        Field("rod_rotating_mass", "mass", "instead of the fraction: the rod's rotating "
-              "mass (value or one per throw)", minimum=0.0, per_throw=True),
-        Field("front", "string", "station joined to the first throw"),
-        Field("rear", "string", "station joined to the last throw"),
-        Field("front_stub", "special", "`{length, diameter, inner_diameter, end_diameter, "
-              "end_inner_diameter, hub_length}`: a stub in series with twice the throw "
-              "stiffness; without it the joint is half a throw (`2 k`)",
-              type_doc="table"),
-        Field("rear_stub", "special", "as `front_stub`, at the rear", type_doc="table"),
-        Field("throw_damping", "damping", "relative damping of each throw spring",
-              minimum=0.0),
-        Field("source", "string", "your note, put before the derived sources"),
-    ),
-    "coupling": (
-        Field("name", "string", "the spring's name"),
-        Field("from", "string", "a station, or `\"ground\"`"),
-        Field("to", "string", "a station, or `\"ground\"`"),
-        Field("stiffness", "stiffness", "catalogue (nominal) dynamic stiffness; this or "
-              "`stiffness_table` is required", positive=True),
-        Field("stiffness_table", "special", "`{torque = [...], stiffness = [...]}`: dynamic "
-              "stiffness against transmitted torque at 20 deg C (maker's curve, linear "
-              "between points, constant beyond); makes the spring's characteristic "
-              "`twist(T) = integral dT/k(T)`; modal analyses use `k(0)`",
-              type_doc="table of two lists (N\\*m, N\\*m/rad)", default_doc="none"),
-        Field("temperature", "number", "rubber temperature, deg C (with "
-              "`temperature_factor`)"),
-        Field("temperature_factor", "special", "`{temperature = [...], factor = [...]}`: "
-              "the maker's stiffness factor against temperature (deg C): `k = k_20 * "
-              "factor(temperature)`", type_doc="table of two lists", default_doc="none"),
-        Field("tolerance", "special", "tolerance band, symmetric (`15`) or `[minus, plus]`",
-              type_doc="percent 0..100, or a list of two", default_doc="`0`"),
-        Field("use", "string", "which end of the tolerance band the model uses",
-              choices=("nominal", "min", "max")),
-        Field("relative_damping", "number", "psi, with `frequency`: `c = psi k/(2 pi w)`",
-              positive=True),
-        Field("dynamic_magnifier", "number", "M, with `frequency`: `c = k/(M w)`",
-              positive=True),
-        Field("damping", "damping", "a damping coefficient instead", minimum=0.0),
-        Field("frequency", "frequency", "where psi or M applies", positive=True),
-        Field("scf", "number", "stress-concentration factor", minimum=1.0),
-        Field("source", "string", "your note"),
-    ),
-    "damper": (
-        Field("name", "string", "housing station `NAME`, ring `NAME.ring`, fluid "
-              "`NAME[fluid]`"),
-        Field("housing_inertia", "inertia", "I_h", minimum=0.0),
-        Field("ring_inertia", "inertia", "I_d (the seismic ring)", positive=True),
-        Field("damping", "special", "fluid damping c, or `\"optimum\"` (Den "
-              "Hartog, `c = I_d w`, needs `frequency`)", required=True,
-              type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`"),
-        Field("frequency", "frequency", "w for the optimum and for the lumped model",
-              positive=True),
-        Field("stiffness", "stiffness", "fluid stiffness (two-mass model only)",
-              minimum=0.0),
-        Field("model", "string", "`two_mass`: housing and ring stations; `lumped`: one "
-              "inertia `I_d/(1 + (I_d w/c)^2) + I_h`", choices=("two_mass", "lumped")),
-        Field("attach", "string", "an existing station the housing is bolted to (its "
-              "inertia is added there)"),
-        Field("source", "string", "your note"),
-    ),
-    "rotor": (
-        Field("name", "string", "stations `NAME.1 ... NAME.<masses>`, springs `NAME[1-2]` "
-              "..."),
-        *_mat(),
-        Field("inertia", "inertia", "total core inertia", positive=True),
-        Field("masses", "integer", "number of masses", minimum=1),
-        Field("core_length", "length", "core length", positive=True),
-        Field("shaft_diameter", "length", "base shaft diameter", positive=True),
-        Field("inner_diameter", "length", "base shaft bore", minimum=0.0),
-        Field("stiffening", "number", "factor on the base-shaft stiffness (webbed or "
-              "spider cores 1.1-1.4)", positive=True),
-        Field("equivalent_diameter", "length", "instead of `stiffening`: an equivalent "
-              "diameter", positive=True),
-        Field("source", "string", "your note"),
-    ),
-    **SCENARIO_SCHEMA,
-    "shaft_geometry": (
-        Field("name", "string", "unique among all parts"),
-        Field("from", "string", "an inertia name, or `\"ground\"`"),
-        Field("to", "string", "an inertia name, or `\"ground\"`"),
-        *_mat(),
-        Field("length", "special", "a uniform (or tapered) shaft: its length",
-              type_doc="m, > 0"),
-        Field("diameter", "length", "outer diameter (with `length`: also the stress "
-              "section; with `sections`: only the stress section)", positive=True),
-        Field("inner_diameter", "length", "bore", minimum=0.0),
-        Field("end_diameter", "special", "outer diameter at the `to` end (a linear taper)",
-              type_doc="m, > 0", default_doc="`diameter`"),
-        Field("end_inner_diameter", "special", "bore at the `to` end", type_doc="m, >= 0",
-              default_doc="`inner_diameter`"),
-        Field("sections", "special", "instead of `length`: a list of `{length, diameter, "
-              "inner_diameter, end_diameter, end_inner_diameter}` from `from` to `to`",
-              type_doc="list of tables"),
-        Field("hub_length_from", "length", "engaged length of a shrink-fitted hub at the "
-              "`from` end: one third of it is added at the end diameter", positive=True),
-        Field("hub_length_to", "length", "the same at the `to` end", positive=True),
-        Field("own_inertia", "bool", "lump the shaft's own inertia to its ends (half each)"),
-        Field("elements", "integer", "split into `n` lumped-mass finite elements: "
-              "stations `NAME.1 ...`, springs `NAME[1] ... NAME[n]`", minimum=1),
-        Field("scf", "number", "stress-concentration factor", minimum=1.0),
-        Field("damping", "special", "relative damping (or a ratio law with "
-              "`damping_frequency`, docs/model-format-damping.md), shared among the "
-              "elements in proportion to their stiffness", type_doc="N\\*m\\*s/rad, >= 0",
-              default_doc="`0`"),
-        Field("source", "string", "your note, put before the geometry's description"),
-    ),
-    **COMPONENT_SCHEMA,
-}
+from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
 
 
 def _default(cls, attr: str):
@@ -375,107 +151,124 @@ def write_material(mat) -> dict:
     return out
 
 
-def keys(table: str) -> frozenset:
-    """Every key a table may hold (its schema's keys).
+def keys(table) -> frozenset:
+    """Every key a table may hold (its declared keys).
 
     Parameters
     ----------
-    table : str
-        A key of :data:`SCHEMA`.
+    table : str or sequence of Field
+        A key of :data:`SCHEMA`, or a table's fields.
     """
-    return frozenset(f.key for f in SCHEMA[table])
+    return frozenset(f.key for f in (SCHEMA[table] if isinstance(table, str) else table))
 
 
-# --------------------------------------------------------------------------- docs
-def _type(f: Field, cls) -> str:
-    if f.type_doc:
-        text = f.type_doc
-    elif f.kind == "special":
-        text = "see meaning"
-    elif f.kind in KINDS:
-        unit = KINDS[f.kind][0].replace("*", "\\*")
-        text = unit or "number"
-    else:
-        text = f.kind
-    bound = (" > 0" if f.positive else "" if f.minimum is None else
-             f" >= {f.minimum:g}")
-    if f.kind not in ("special", "string", "bool") and not f.type_doc:
-        text += "," + bound if bound else ""
-    if f.per_throw:
-        text += ", or a list (one per throw)"
-    required = f.required or (f.kind != "special" and cls is not None
-                              and _default(cls, f.name) is dataclasses.MISSING)
-    return text + (", required" if required else "")
+_LISTS = ("names", "numbers", "integers", "hz", "torques")
 
 
-def _shown_default(f: Field, cls) -> str:
-    if f.default_doc or cls is None or f.kind == "special":
-        return f.default_doc
-    d = _default(cls, f.name)
-    if d is dataclasses.MISSING or d is None:
-        return ""
-    if isinstance(d, bool):
-        return f"`{str(d).lower()}`"
-    if isinstance(d, str):
-        return f'`"{d}"`'
-    if isinstance(d, float) and math.isfinite(d):
-        return f"`{d:g}`"
-    return f"`{d}`"
+def _is_list_kind(kind: str) -> bool:
+    return kind in _LISTS or kind.endswith("[]")
 
 
-def _classes() -> dict:
-    from ..excitation.load import Load
-    from ..model.components import COMPONENTS
-    from ..model.geometry import GeometricShaft
-    from ..model.parts import Gear, Inertia, Shaft
-    from ..model.scenario import Drive, Scenario, ScenarioEvent
-
-    return {**COMPONENTS, "shaft_geometry": GeometricShaft, "model": None,
-            "inertia": Inertia, "shaft": Shaft, "gear": Gear,
-            "scenario": Scenario, "scenario.initial": None, "scenario.drive": Drive,
-            "scenario.load": Load, "scenario.event": ScenarioEvent}
-
-
-def docs_table(table: str) -> str:
-    """The markdown key table of one schema table (as in ``docs/model-format.md``).
+def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
+    """The plain keys of an excitation table as keyword arguments of ``cls``.
 
     Parameters
     ----------
-    table : str
-        A key of :data:`SCHEMA`.
+    t : torsion.io.tables.Table
+        The table being read.
+    fields : sequence of SourceField
+        Its schema (in reading order).
+    cls : type
+        The source class (a field without default is a required key).
+    skip : iterable of str, optional
+        Keys the caller reads itself.
+    rated : float, optional
+        The table's ``rated_torque``, N*m, for ``"torques"`` given as fractions.
+    given : dict, optional
+        Values read before (``attr -> value``), for a list as long as one of them.
 
     Returns
     -------
-    str
+    dict
+        ``attr -> SI value`` (lists as tuples); absent optional keys left out, so that
+        they keep the class's default.
     """
-    cls = _classes()[table]
-    rows = ["| key | type / unit | default | meaning |", "| --- | --- | --- | --- |"]
-    for f in SCHEMA[table]:
-        rows.append(f"| `{f.key}` | {_type(f, cls)} | {_shown_default(f, cls)} | {f.doc} |")
-    return "\n".join(rows)
-
-
-BEGIN = "<!-- schema:{} (generated by `python -m torsion.io.docs_tables`) -->"
-END = "<!-- /schema:{} -->"
-
-
-def render_docs(text: str) -> str:
-    """``text`` with every generated key table replaced by the current one.
-
-    Parameters
-    ----------
-    text : str
-        A docs page holding ``BEGIN``/``END`` markers.
-
-    Returns
-    -------
-    str
-    """
-    for table in SCHEMA:
-        b, e = BEGIN.format(table), END.format(table)
-        if b not in text:
+    out: dict = {}
+    for f in fields:
+        if f.kind == "special" or f.key in skip:
             continue
-        i = text.index(b) + len(b)
-        j = text.index(e, i)
-        text = text[:i] + "\n" + docs_table(table) + "\n" + text[j:]
-    return text
+        if not _is_list_kind(f.kind):
+            out.update(read_fields(t, (f,), cls))
+            continue
+        required = _default(cls, f.name) is dataclasses.MISSING
+        if not required and not t.has(f.key):
+            continue
+        if f.kind == "hz":
+            out[f.name] = _hz(t, f.key)
+            continue
+        if required and f.key not in t.data and f.missing:
+            raise t.error(f"is missing ({f.missing})", f.key)
+        if f.kind == "names":
+            v = _strings(t, f.key)
+        elif f.kind in ("numbers", "integers"):
+            v = _numbers(t, f.key, None, integer=f.kind == "integers", positive=f.positive)
+            if v is None:
+                raise t.error("is missing", f.key)
+        elif f.kind == "torques":
+            v = _amplitudes(t, f.key, rated)
+        else:
+            n = f.length if f.length_of is None else len(
+                {**(given or {}), **out}[f.length_of])
+            v = t.quantity_list(f.key, f.kind[:-2], length=n)
+        out[f.name] = tuple(v)
+    return out
+
+
+def write_source(obj, fields, skip=()) -> dict:
+    """The plain fields of a source as model-file values (defaults left out).
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        The source (or a part of it: a throw, a synthetic cycle).
+    fields : sequence of SourceField
+        Its schema.
+    skip : iterable of str, optional
+        Keys the caller writes itself.
+
+    Returns
+    -------
+    dict
+        ``key -> value``: quantities as SI text (``"0.14 m"``) that reads back to the
+        same float, frequencies in Hz as ``"50.0 Hz"``.
+    """
+    out: dict = {}
+    for f in fields:
+        if f.kind == "special" or f.key in skip:
+            continue
+        v = getattr(obj, f.name)
+        d = _default(type(obj), f.name)
+        if v is None or (d is not dataclasses.MISSING and _same(v, d)):
+            continue
+        if f.kind == "hz":
+            out[f.key] = _hz_text(v)
+        elif f.kind == "torques":
+            out[f.key] = [si_text(x, "torque") for x in v]
+        elif f.kind.endswith("[]"):
+            out[f.key] = [si_text(x, f.kind[:-2]) for x in v]
+        elif f.kind == "names":
+            out[f.key] = list(v)
+        elif f.kind in ("numbers", "integers"):
+            out[f.key] = [int(x) if f.kind == "integers" else float(x) for x in v]
+        elif f.kind in KINDS:
+            out[f.key] = si_text(v, f.kind)
+        else:
+            out.update(write_fields(obj, (f,)))
+    return out
+
+
+def _same(v, d) -> bool:
+    try:
+        return bool(v == d)
+    except ValueError:   # an array field against its default
+        return False

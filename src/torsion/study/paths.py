@@ -7,7 +7,7 @@ as written in that table: ``HP-LP.stiffness``, ``GEN.inertia``, ``TVA.ring_inert
 ``CRANK.journal_diameter``.  The name is everything before the last dot (station names
 may hold dots; keys never do).
 
-The key's unit is the kind its table's schema declares (:data:`torsion.io.schema.SCHEMA`),
+The key's unit is the kind its table's schema declares (:data:`torsion.model.schema.SCHEMA`),
 so ``set_values(model, {"GEN.inertia": "2200 kg*m^2"})`` checks the dimension, and a
 changed component is rebuilt with :func:`dataclasses.replace` and expanded again into
 its stations and springs: the result is the model a user editing the file would load.
@@ -26,9 +26,9 @@ import math
 from dataclasses import dataclass
 
 from ..errors import ModelError, did_you_mean
-from ..io.schema import SCHEMA
 from ..model.geometry import GeometricShaft
 from ..model.parts import Gear, Inertia, Shaft
+from ..model.schema import SCHEMA
 from ..units import KINDS, si_text, to_si
 
 # keys the schema reads itself ("special") that hold one plain SI number on the object

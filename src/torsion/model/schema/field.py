@@ -1,4 +1,4 @@
-"""One key of a model-file table: :class:`Field` (see :mod:`torsion.io.schema`)."""
+"""One key of a model-file table: :class:`Field`, and :class:`SourceField` (with lists)."""
 
 from __future__ import annotations
 
@@ -56,3 +56,29 @@ class Field:
     def name(self) -> str:
         """The model attribute."""
         return self.attr or ("from_" if self.key == "from" else self.key)
+
+
+@dataclass(frozen=True)
+class SourceField(Field):
+    """A key of an excitation table (a :class:`Field` with lists).
+
+    Parameters
+    ----------
+    key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
+    type_doc, default_doc
+        As for :class:`Field` (``kind`` may also be one of the list
+        kinds of this module).
+    length : int, optional
+        A list of exactly this many values.
+    length_of : str, optional
+        A list of as many values as the (already read) list of this key.
+    missing : str, optional
+        Added to the "is missing" message of a required list.
+    alternative : str, optional
+        The key that may stand instead of this required one (docs: not "required").
+    """
+
+    length: int | None = None
+    length_of: str | None = None
+    missing: str = ""
+    alternative: str = ""

@@ -1,6 +1,6 @@
 """The schema of the model file's component and scenario tables.
 
-Split from :mod:`torsion.io.schema` (which merges them into ``SCHEMA``): the
+Split from :mod:`.train` (which merges them into ``SCHEMA``): the
 nonlinear components (``[[dmf]]``, ``[[clutch]]``, ``[[broadband_damper]]``) and the
 transient scenarios (``[[scenario]]`` with its sub-tables; read by
 :mod:`torsion.io.scenario_file`, docs/model-format-scenario.md).
@@ -8,7 +8,7 @@ transient scenarios (``[[scenario]]`` with its sub-tables; read by
 
 from __future__ import annotations
 
-from .schema_field import Field
+from .field import Field
 
 #: The fields of the scenario tables.
 SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {

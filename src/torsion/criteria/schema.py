@@ -1,20 +1,18 @@
-"""The keys of the ``[[limit]]`` tables, declared once (:data:`LIMIT_SCHEMA`), and the
-key tables of ``docs/model-format-limits.md`` made from them (:func:`docs_table`;
-regenerate with ``python -m torsion.io.docs_tables``, a test checks they are current).
+"""The keys of the ``[[limit]]`` tables, declared once (:data:`LIMIT_SCHEMA`) next to the
+criteria; the default of a key is the criterion class's own.
 
-The same :class:`~torsion.io.schema_excitation.SourceField` pattern as the excitation
-tables; the default of a key is the criterion class's own.  The reader of each type
-(:mod:`torsion.io.limits_file`) reads the plain keys through
-:func:`~torsion.io.schema_excitation.read_source` and writes them back through
-:func:`~torsion.io.schema.write_fields`; the keys marked ``special`` (names checked
-against the train, alternatives, a design feature for ``ck``) it reads itself.
+:mod:`torsion.io.limits_file` reads the plain keys through
+:func:`torsion.io.schema.read_source` and writes them through
+:func:`torsion.io.schema.write_fields`; the keys marked ``special`` (names checked against
+the train, alternatives, a design feature for ``ck``) it reads itself.
+:mod:`torsion.io.docs_tables` makes the key tables of ``docs/model-format-limits.md``.
 """
 
 from __future__ import annotations
 
-from ..criteria.angle import PARTS
-from ..criteria.endurance import SURFACE_FINISH
-from .schema_excitation import SourceField
+from ..model.schema.field import SourceField
+from .angle import PARTS
+from .endurance import SURFACE_FINISH
 
 F = SourceField
 
@@ -132,53 +130,3 @@ LIMIT_SCHEMA: dict[str, tuple[SourceField, ...]] = {
           positive=True),
     ),
 }
-
-
-def _classes() -> dict:
-    from ..criteria.angle import AngleLimit, TwistLimit
-    from ..criteria.classification import IacsM68Limit
-    from ..criteria.coupling import CouplingLimit
-    from ..criteria.endurance import GoodmanLimit
-    from ..criteria.gear import GearLimit
-    from ..criteria.heat import HeatLimit
-    from ..criteria.stress import StressLimit
-
-    return {"limit": None, "limit.angle": AngleLimit, "limit.twist": TwistLimit,
-            "limit.stress": StressLimit, "limit.dema": StressLimit,
-            "limit.uts_goodman": GoodmanLimit, "limit.iacs_m68": IacsM68Limit,
-            "limit.coupling": CouplingLimit, "limit.gear": GearLimit,
-            "limit.heat": HeatLimit}
-
-
-def docs_table(table: str) -> str:
-    """The markdown key table of one ``[[limit]]`` schema table.
-
-    Parameters
-    ----------
-    table : str
-        A key of :data:`LIMIT_SCHEMA`.
-
-    Returns
-    -------
-    str
-    """
-    from .schema_sources import _table
-
-    return _table(LIMIT_SCHEMA[table], _classes()[table])
-
-
-def render_docs(text: str) -> str:
-    """``text`` with every generated ``[[limit]]`` key table replaced by the current one.
-
-    Parameters
-    ----------
-    text : str
-        A docs page holding ``<!-- schema:TABLE ... -->`` markers.
-
-    Returns
-    -------
-    str
-    """
-    from .schema_sources import _render
-
-    return _render(text, LIMIT_SCHEMA, docs_table)

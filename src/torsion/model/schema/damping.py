@@ -1,15 +1,15 @@
 """The keys of the system-level ``[damping]`` table, declared once (:data:`DAMPING_SCHEMA`,
 one table per ``type``), and its key tables in ``docs/model-format-damping.md``
-(:func:`docs_table`; regenerate with ``python -m torsion.io.docs_tables``).
+(made by :mod:`torsion.io.docs_tables`).
 
 :mod:`torsion.io.damping_keys` reads the table against these keys (a key of the other
 type is an error) and writes a modal table through
-:func:`~torsion.io.schema_excitation.write_source`.
+:func:`~torsion.io.schema.write_source`.
 """
 
 from __future__ import annotations
 
-from .schema_excitation import SourceField
+from .field import SourceField
 
 F = SourceField
 _TYPE = F("type", "special", "`\"rayleigh\"` or `\"modal\"`", type_doc="string",
@@ -37,43 +37,3 @@ DAMPING_SCHEMA: dict[str, tuple[SourceField, ...]] = {
           "`ratio` the list must cover every elastic mode", default_doc="none"),
     ),
 }
-
-
-def _classes() -> dict:
-    from ..model.damping import ModalDamping, RayleighDamping
-
-    return {"damping.rayleigh": RayleighDamping, "damping.modal": ModalDamping}
-
-
-def docs_table(table: str) -> str:
-    """The markdown key table of one ``[damping]`` type.
-
-    Parameters
-    ----------
-    table : str
-        A key of :data:`DAMPING_SCHEMA`.
-
-    Returns
-    -------
-    str
-    """
-    from .schema_sources import _table
-
-    return _table(DAMPING_SCHEMA[table], _classes()[table])
-
-
-def render_docs(text: str) -> str:
-    """``text`` with every generated ``[damping]`` key table replaced by the current one.
-
-    Parameters
-    ----------
-    text : str
-        A docs page holding ``<!-- schema:TABLE ... -->`` markers.
-
-    Returns
-    -------
-    str
-    """
-    from .schema_sources import _render
-
-    return _render(text, DAMPING_SCHEMA, docs_table)

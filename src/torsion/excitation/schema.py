@@ -1,17 +1,13 @@
-"""The keys of the ``[operating]`` and ``[[excitation]]`` tables, declared once
-(:data:`SOURCE_SCHEMA`, read and written by :mod:`torsion.io.schema_excitation`), and
-the key tables of ``docs/model-format-excitation.md`` made from them
-(:func:`docs_table`; regenerate with ``python -m torsion.io.docs_tables``).
+"""The keys of the ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables, declared
+once (:data:`SOURCE_SCHEMA`) next to the source classes; :mod:`torsion.io.schema` reads and
+writes them and :mod:`torsion.io.docs_tables` makes the key tables of
+``docs/model-format-excitation.md`` from them.
 """
 
 from __future__ import annotations
 
-import dataclasses
-
-from ..excitation.load import LAWS
-from ..units import KINDS
-from .schema import _shown_default
-from .schema_excitation import SourceField, _is_list_kind
+from ..model.schema.field import SourceField
+from .load import LAWS
 
 F = SourceField
 
@@ -266,115 +262,3 @@ SOURCE_SCHEMA["load"] = (
       default_doc="required for those two"),
     F("name", "string", "label"),
 )
-
-# --------------------------------------------------------------------------- docs
-def _classes() -> dict:
-    from ..excitation.cardan import CardanSource
-    from ..excitation.compressor import CompressorSource, Throw
-    from ..excitation.electric import MotorStartup, ShortCircuit, VFDHarmonics
-    from ..excitation.engine import EngineSource
-    from ..excitation.harmonic import HarmonicSource
-    from ..excitation.load import Load
-    from ..excitation.operating import Operating
-    from ..excitation.pressure import SyntheticPressure
-    from ..excitation.propeller import PropellerSource, RippleSource
-
-    return {"operating": Operating, "excitation.harmonic": HarmonicSource,
-            "excitation.propeller": PropellerSource, "excitation.ripple": RippleSource,
-            "excitation.vfd": VFDHarmonics, "excitation.cardan": CardanSource,
-            "excitation.motor_startup": MotorStartup,
-            "excitation.short_circuit": ShortCircuit, "excitation.engine": EngineSource,
-            "excitation.synthetic": SyntheticPressure,
-            "excitation.compressor": CompressorSource, "excitation.throw": Throw,
-            "load": Load}
-
-
-def _unit(kind: str) -> str:
-    return (KINDS[kind][0] or "number").replace("*", "\\*")
-
-
-def _default(cls, attr: str):
-    """The class default of ``attr``; MISSING if required or no field of the class."""
-    field = {f.name: f for f in dataclasses.fields(cls)}.get(attr)
-    return dataclasses.MISSING if field is None else field.default
-
-
-def _type(f: SourceField, cls) -> str:
-    from .schema import _type as plain_type
-
-    if f.kind == "special":
-        return plain_type(f, cls)
-    if not _is_list_kind(f.kind):
-        text = plain_type(f, cls)
-        if f.alternative or f.default_doc:      # required by the class, not by the file
-            text = text.removesuffix(", required")
-        return text
-    if f.type_doc:
-        text = f.type_doc
-    elif f.kind == "names":
-        text = "list of strings"
-    elif f.kind in ("numbers", "integers"):
-        text = "list of " + f.kind + (", > 0" if f.positive else "")
-    else:
-        text = f"list of {_unit(f.kind[:-2])}"
-        if f.length is not None:
-            text += f", {f.length} values"
-        elif f.length_of is not None:
-            text += f", one per `{f.length_of}`"
-    required = _default(cls, f.name) is dataclasses.MISSING
-    return text + (", required" if required else "")
-
-
-def _table(fields, cls) -> str:
-    rows = ["| key | type / unit | default | meaning |", "| --- | --- | --- | --- |"]
-    for f in fields:
-        shown = "" if _is_list_kind(f.kind) and not f.default_doc else None
-        if shown is None:
-            shown = f.default_doc if f.kind == "special" else _shown_default(f, cls)
-        elif _default(cls, f.name) not in (dataclasses.MISSING, None, ()):
-            shown = f"`{_default(cls, f.name)}`"
-        rows.append(f"| `{f.key}` | {_type(f, cls)} | {shown or f.default_doc} | {f.doc} |")
-    return "\n".join(rows)
-
-
-def docs_table(table: str) -> str:
-    """The markdown key table of one excitation schema table.
-
-    Parameters
-    ----------
-    table : str
-        A key of :data:`SOURCE_SCHEMA`.
-
-    Returns
-    -------
-    str
-    """
-    return _table(SOURCE_SCHEMA[table], _classes()[table])
-
-
-def _render(text: str, schema: dict, table) -> str:
-    from .schema import BEGIN, END
-
-    for name in schema:
-        b, e = BEGIN.format(name), END.format(name)
-        if b not in text:
-            continue
-        i = text.index(b) + len(b)
-        j = text.index(e, i)
-        text = text[:i] + "\n" + table(name) + "\n" + text[j:]
-    return text
-
-
-def render_docs(text: str) -> str:
-    """``text`` with every generated excitation key table replaced by the current one.
-
-    Parameters
-    ----------
-    text : str
-        A docs page holding ``<!-- schema:TABLE ... -->`` markers.
-
-    Returns
-    -------
-    str
-    """
-    return _render(text, SOURCE_SCHEMA, docs_table)

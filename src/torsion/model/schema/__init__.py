@@ -1,0 +1,14 @@
+"""The model file's keys, declared once next to the model they mean.
+
+:data:`SCHEMA` (train, component and scenario tables) and :data:`DAMPING_SCHEMA`
+(``[damping]``); the excitation and limit keys are declared beside their classes
+(:data:`torsion.excitation.schema.SOURCE_SCHEMA`,
+:data:`torsion.criteria.schema.LIMIT_SCHEMA`).  :mod:`torsion.io` only translates: it
+reads, writes and documents a table from these declarations.
+"""
+
+from .damping import DAMPING_SCHEMA
+from .field import Field, SourceField
+from .train import SCHEMA
+
+__all__ = ["DAMPING_SCHEMA", "SCHEMA", "Field", "SourceField"]
