@@ -94,3 +94,31 @@ def test_saved_large_file_is_in_the_quick_subset():
     text = torsion.dumps(m)
     assert parse(text) is not None
     assert torsion.loads(text) == m
+
+
+def _with_sections(text: str, inner: str) -> str:
+    """Every 7th shaft of a chain with a stress section (and one bore)."""
+    parts = text.split("[[ shaft ]]\n")
+    for i in range(1, len(parts), 7):
+        parts[i] = f"diameter = 0.1\ninner_diameter = {inner}\nscf = 1.5\n" + parts[i]
+    return "[[ shaft ]]\n".join(parts)
+
+
+def test_quick_shafts_with_sections_equal_the_table_readers(monkeypatch):
+    """The array-level checks of the quick path take the same parts as the readers: some
+    shafts with a section and some without (the diameters line up with their bores)."""
+    text = _with_sections(chain_text(300, 4), "0.05")
+    calls = []
+    real = model_file._quick
+    monkeypatch.setattr(model_file, "_quick", lambda *a: calls.append(r := real(*a)) or r)
+    quick = torsion.loads(text)
+    assert all(r is not None for r in calls) and len(calls) == 2   # both lists taken quick
+    monkeypatch.setattr(model_file, "_quick", lambda *a: None)
+    assert torsion.loads(text) == quick
+    assert sum(s.diameter is not None for s in quick.train.shafts) == 43
+
+
+def test_a_bore_too_large_in_a_large_file_gets_the_readers_message():
+    with pytest.raises(torsion.ModelError, match=r"\[\[shaft\]\] #1 's0', key "
+                                                 r"'inner_diameter': must be smaller"):
+        torsion.loads(_with_sections(chain_text(300, 4), "0.1"), source="m.toml")

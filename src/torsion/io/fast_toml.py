@@ -26,6 +26,8 @@ _LINE = re.compile(
     r"|(?P<num>-?(?:0|[1-9][0-9]*)(?P<frac>(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?))"
     r"|(?P<bool>true|false))"
     r")?[ \t]*(?:#[^\x00-\x08\x0a-\x1f\x7f]*)?\r?")
+_BARE_KEY = re.compile(_KEY)
+_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)((?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)")
 _BAD_CHARS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
 
 
@@ -51,24 +53,35 @@ def parse(text: str) -> tuple[dict, dict[str, list[int]]] | None:
     lines: dict[str, list[int]] = {}
     current = doc
     arrays: set[str] = set()
-    match = _LINE.fullmatch
-    for n, line in enumerate(text.split("\n"), start=1):
+    match, bare, number = _LINE.fullmatch, _BARE_KEY.fullmatch, _NUMBER.fullmatch
+    n = 0
+    for line in text.split("\n"):
+        n += 1
+        if not line:
+            continue
+        key, eq, v = line.partition(" = ")  # the quick case: key = "text" or key = number
+        if eq and "#" not in line and bare(key):
+            if key in current:
+                return None
+            if v[:1] == '"':
+                s = v[1:-1]
+                if v[-1] == '"' and s and '"' not in s and "\\" not in s:
+                    current[key] = s
+                    continue
+            else:
+                m = number(v)
+                if m is not None:
+                    current[key] = float(v) if m.group(1) else int(v)
+                    continue
         m = match(line)
         if m is None:
             return None
-        key, text, num, frac, flag, array, table = m.group(
-            "key", "str", "num", "frac", "bool", "array", "table")
+        array, table, key, s, num, frac, flag = m.groups()
         if key is not None:
             if key in current:
                 return None
-            if text is not None:
-                current[key] = text
-            elif flag is not None:
-                current[key] = flag == "true"
-            elif frac:
-                current[key] = float(num)
-            else:
-                current[key] = int(num)
+            current[key] = (s if s is not None else flag == "true" if flag is not None
+                            else float(num) if frac else int(num))
         elif array is not None:
             if array in doc and array not in arrays:
                 return None

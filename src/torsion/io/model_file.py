@@ -13,6 +13,8 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
@@ -319,60 +321,68 @@ _QUICK_KEYS = {"inertia": frozenset(("name", "inertia", "damping", "source")),
 def _quick(data: dict, kind: str, make) -> list | None:
     """All the ``[[kind]]`` tables as parts, if every one is plain and within bounds.
 
-    The quick path of large files: no Table per part, no messages.  It only accepts;
-    any table it is not sure of (another key, a string quantity, a value out of
-    bounds, a bad name) sends the whole list back to the table readers, which give the
-    message.
+    The quick path of large files: no Table per part, no messages; each key is checked
+    over the whole list at once.  It only accepts; any table it is not sure of (another
+    key, a string quantity, a value out of bounds, a bad name) sends the whole list back
+    to the table readers, which give the message.
     """
     items = data.get(kind)
-    if not isinstance(items, list) or len(items) < 64:
+    if (not isinstance(items, list) or len(items) < 64
+            or not all(type(d) is dict for d in items)
+            or not all(map(_QUICK_KEYS[kind].issuperset, items))):
         return None
-    plain = _QUICK_KEYS[kind]
-    out = []
-    for d in items:
-        if not isinstance(d, dict) or not d.keys() <= plain:
-            return None
-        part = make(d)
-        if part is None:
-            return None
-        out.append(part)
-    return out
+    return make(items)
 
 
-def _num(v, kind: str, minimum: float = 0.0, positive: bool = False) -> bool:
-    """True if ``v`` is a bare number that :meth:`Table.quantity` accepts as is."""
-    if type(v) is not float and type(v) is not int:
-        return False
+def _column(items, key, default=None) -> list:
+    return [d.get(key, default) for d in items]
+
+
+def _nums(v: list, kind: str, positive: bool = False) -> np.ndarray | None:
+    """``v`` as floats if every one is a bare number :meth:`Table.quantity` accepts."""
+    if not {type(x) for x in v} <= {float, int}:
+        return None
+    x = np.array(v, dtype=float)
+    a = np.abs(x)
     lo, hi = LIMITS[kind]
-    a = abs(v)
-    return (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
-        v > 0 if positive else v >= minimum)
+    ok = (a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))
+    return x if ok.all() and ((x > 0) if positive else (x >= 0)).all() else None
 
 
-def _text(v) -> bool:
-    return type(v) is str and bool(v.strip())
+def _texts(v: list) -> bool:
+    return {type(x) for x in v} <= {str} and all(map(str.strip, v))
 
 
-def _quick_inertia(d: dict) -> Inertia | None:
-    j, c, src = d.get("inertia"), d.get("damping", 0.0), d.get("source", "given")
-    if not (_text(d.get("name")) and _num(j, "inertia") and _num(c, "damping")
-            and _text(src)):
+def _quick_inertia(items) -> list | None:
+    name, src = _column(items, "name"), _column(items, "source", "given")
+    j, c = _nums(_column(items, "inertia"), "inertia"), _nums(_column(items, "damping", 0.0),
+                                                             "damping")
+    if j is None or c is None or not (_texts(name) and _texts(src)):
         return None
-    return Inertia(d["name"], float(j), float(c), src)
+    return list(map(Inertia, name, j.tolist(), c.tolist(), src))
 
 
-def _quick_shaft(d: dict) -> Shaft | None:
-    k, c, src = d.get("stiffness"), d.get("damping", 0.0), d.get("source", "given")
-    dia, inner, scf = d.get("diameter"), d.get("inner_diameter", 0.0), d.get("scf", 1.0)
-    if not (_text(d.get("name")) and _text(d.get("from")) and _text(d.get("to"))
-            and _num(k, "stiffness") and _num(c, "damping") and _text(src)
-            and (k or c) and _num(inner, "length")
-            and (dia is None or (_num(dia, "length", positive=True) and inner < dia))
-            and type(scf) in (float, int) and 1.0 <= scf <= MAX_NUMBER):
+def _quick_shaft(items) -> list | None:
+    name, a, b = _column(items, "name"), _column(items, "from"), _column(items, "to")
+    src, scf, dia = _column(items, "source", "given"), _column(items, "scf", 1.0), \
+        _column(items, "diameter")
+    k = _nums(_column(items, "stiffness"), "stiffness")
+    c = _nums(_column(items, "damping", 0.0), "damping")
+    inner = _nums(_column(items, "inner_diameter", 0.0), "length")
+    if (k is None or c is None or inner is None or not ((k > 0) | (c > 0)).all()
+            or not {type(x) for x in scf} <= {float, int}
+            or not all(1.0 <= x <= MAX_NUMBER for x in scf)
+            or not (_texts(name) and _texts(a) and _texts(b) and _texts(src))):
         return None
-    return Shaft(d["name"], d["from"], d["to"], float(k), float(c),
-                 diameter=None if dia is None else float(dia), inner_diameter=float(inner),
-                 scf=float(scf), source=src)
+    given = [x is not None for x in dia]
+    if any(given):
+        d = _nums([x for x in dia if x is not None], "length", positive=True)
+        if d is None or not (inner[given] < d).all():
+            return None
+    return [Shaft(n, f, to, kk, cc, diameter=None if dd is None else float(dd),
+                  inner_diameter=ii, scf=float(s), source=so)
+            for n, f, to, kk, cc, dd, ii, s, so in zip(
+                name, a, b, k.tolist(), c.tolist(), dia, inner.tolist(), scf, src, strict=True)]
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
