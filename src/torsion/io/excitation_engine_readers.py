@@ -9,23 +9,15 @@ from pathlib import Path
 
 from ..errors import ModelError
 from ..excitation.schema import SOURCE_SCHEMA
-from ..units import short
+from ..units import short, si_text
 from .excitation_tables import (
     REQUIRED_LIST,
     _call,
     _card,
     _coef,
-    _floats,
     _numbers,
-    _of,
-    _opt,
-    _plain,
-    _positive,
-    _put,
-    _si,
     _strings,
     _sub,
-    _text,
     _write_card,
 )
 from .schema import read_source, write_source
@@ -48,7 +40,8 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
         if imep is not None:
             raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
                           "not both", "imep")
-    eta = _opt(s, mechanical_efficiency=_positive)
+    eta = ({"mechanical_efficiency": s.number("mechanical_efficiency", positive=True)}
+           if s.has("mechanical_efficiency") else {})
     cr = kw.pop("compression_ratio")
     s.finish()
     if ("peak_pressure" in kw) == (imep is not None or rating):
@@ -99,14 +92,14 @@ def _tangential(s: Table, cycle: int):
 
 
 def _write_tangential(te, cycle: int) -> dict:
-    d: dict = {"orders": _floats(te.orders),
-               "coefficients": [_si(c, "pressure") for c in te.coefficients]}
+    d: dict = {"orders": [float(x) for x in te.orders],
+               "coefficients": [si_text(c, "pressure") for c in te.coefficients]}
     if te.imep is not None:
-        d["imep"] = _si(te.imep, "pressure")
+        d["imep"] = si_text(te.imep, "pressure")
     elif te.mean:  # built in Python with a mean and no IMEP: the IMEP that gives it
-        d["imep"] = _si(te.mean * (math.pi if cycle == 2 else 2 * math.pi), "pressure")
+        d["imep"] = si_text(te.mean * (math.pi if cycle == 2 else 2 * math.pi), "pressure")
     if te.phases:
-        d["phases"] = [_si(x, "angle") for x in te.phases]
+        d["phases"] = [si_text(x, "angle") for x in te.phases]
     return d
 
 
@@ -164,10 +157,11 @@ def _write_engine(e) -> dict:
     from ..excitation.pressure import PressureCard, SyntheticPressure
 
     d = write_source(e, SOURCE_SCHEMA["excitation.engine"], skip=("compression_ratio",))
-    d["firing_angles"] = _text("angle")(e.firing)
+    d["firing_angles"] = [si_text(x, "angle") for x in e.firing]
     p = e.pressure
     if e.compression_ratio != getattr(p, "compression_ratio", None):
-        _put(d, e, "compression_ratio")
+        d.update(write_source(e, [f for f in SOURCE_SCHEMA["excitation.engine"]
+                                  if f.key == "compression_ratio"]))
     if isinstance(p, PressureCard):
         d.update(_write_card(p))
     elif isinstance(p, SyntheticPressure):
@@ -188,8 +182,8 @@ _THROW_SHARED = ("suction_pressure", "discharge_pressure", "exponent")
 def _read_compressor(t: Table, base: Path):
     from ..excitation.compressor import CompressorSource, Throw
 
-    p = _of("pressure", positive=True)
-    shared = _opt(t, suction_pressure=p, discharge_pressure=p, exponent=_plain)
+    shared = {k: t.quantity(k, "pressure", positive=True) if k != "exponent" else
+              t.number(k) for k in _THROW_SHARED if t.has(k)}
     raw = t.raw("throw")
     if isinstance(raw, dict):
         raise t.error("write each throw as [[excitation.throw]] (an array of tables)",
@@ -217,8 +211,8 @@ def _read_compressor(t: Table, base: Path):
 def _write_throw(th) -> dict:
     d = write_source(th, SOURCE_SCHEMA["excitation.throw"], skip=_THROW_SHARED)
     # the pressures are written on every throw (not as the compressor-level defaults)
-    d.update({"suction_pressure": _si(th.suction_pressure, "pressure"),
-              "discharge_pressure": _si(th.discharge_pressure, "pressure"),
+    d.update({"suction_pressure": si_text(th.suction_pressure, "pressure"),
+              "discharge_pressure": si_text(th.discharge_pressure, "pressure"),
               "exponent": float(th.exponent)})
     if th.head_card is not None:
         d.update(_write_card(th.head_card, "head_card"))

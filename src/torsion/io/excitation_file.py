@@ -20,9 +20,9 @@ from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
 from ..excitation.schema import SOURCE_SCHEMA
-from ..units import short
+from ..units import short, si_text
 from . import excitation_engine_readers, excitation_source_readers
-from .excitation_tables import _call, _floats, _si, read_csv_card  # noqa: F401  (public)
+from .excitation_tables import _call, read_csv_card  # noqa: F401  (public)
 from .schema import keys, read_source, write_source
 from .tables import Table
 
@@ -284,7 +284,7 @@ def write_operating(op: Operating) -> dict:
     d = write_source(op, SOURCE_SCHEMA["operating"])
     d["margin"] = float(op.margin)          # written even at its default: it is a verdict
     if op.orders is not None:
-        d["orders"] = _floats(op.orders)
+        d["orders"] = [float(x) for x in op.orders]
     return d
 
 
@@ -302,12 +302,12 @@ def write_load(ld) -> dict:
     """
     d: dict = {"at": ld.at, "law": ld.law}
     if ld.law == "table":
-        d["torque"] = [_si(x, "torque") for x in ld.torque]
-        d["speed"] = [_si(x, "speed") for x in ld.speed]
+        d["torque"] = [si_text(x, "torque") for x in ld.torque]
+        d["speed"] = [si_text(x, "speed") for x in ld.speed]
     elif ld.law != "balance":
-        d["torque"] = _si(ld.torque, "torque")
+        d["torque"] = si_text(ld.torque, "torque")
         if ld.law == "quadratic":
-            d["speed"] = _si(ld.speed, "speed")
+            d["speed"] = si_text(ld.speed, "speed")
     return d | write_source(ld, SOURCE_SCHEMA["load"][-1:])
 
 
@@ -316,6 +316,8 @@ for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", 
               "motor_startup", "short_circuit"):
     _mod = (excitation_engine_readers if _type in ("engine", "compressor")
             else excitation_source_readers)
-    register_file_format(_type, getattr(_mod, f"_read_{_type}"),
-                         getattr(_mod, f"_write_{_type}"))
+    register_file_format(_type, getattr(_mod, f"_read_{_type}", None)
+                         or excitation_source_readers.reader(_type),
+                         getattr(_mod, f"_write_{_type}", None)
+                         or excitation_source_readers.writer(_type))
 del _type, _mod

@@ -1,6 +1,7 @@
 """The readers and writers of the other excitation tables (``harmonic``, ``propeller``,
-``ripple``, ``vfd``, ``cardan``, ``motor_startup``, ``short_circuit``); re-exported by
-:mod:`torsion.io.excitation_file`, which registers them.
+``ripple``, ``vfd``, ``cardan``, ``motor_startup``, ``short_circuit``), registered by
+:mod:`torsion.io.excitation_file`: :func:`reader` / :func:`writer` for a type whose keys
+are all declared, a function of its own for the rest.
 
 Every plain key is declared once in :data:`torsion.excitation.schema.SOURCE_SCHEMA`
 and read and written from there; only the alternatives a class has no field for
@@ -21,15 +22,36 @@ def _rated(t: Table):
     return t.quantity("rated_torque", "torque", None, positive=True)
 
 
-def _read_harmonic(t: Table, base: Path):
-    from ..excitation.harmonic import HarmonicSource
+def reader(kind: str):
+    """The reader of a type whose keys are all declared (``excitation.KIND``): the class
+    called with the declared keys (torque lists as fractions of ``rated_torque`` if the
+    type has that key).
 
-    return HarmonicSource(**read_source(t, SOURCE_SCHEMA["excitation.harmonic"],
-                                        HarmonicSource))
+    Parameters
+    ----------
+    kind : str
+        The excitation type.
+    """
+    from ..excitation.registry import source_entry
+
+    fields = SOURCE_SCHEMA[f"excitation.{kind}"]
+    rated = any(f.key == "rated_torque" for f in fields)
+
+    def read(t: Table, base: Path):
+        cls = source_entry(kind).cls
+        return cls(**read_source(t, fields, cls, rated=_rated(t) if rated else None))
+    return read
 
 
-def _write_harmonic(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.harmonic"])
+def writer(kind: str):
+    """The writer of a type whose fields are all declared: the fields, defaults left out.
+
+    Parameters
+    ----------
+    kind : str
+        The excitation type.
+    """
+    return lambda src: write_source(src, SOURCE_SCHEMA[f"excitation.{kind}"])
 
 
 def _read_propeller(t: Table, base: Path):
@@ -49,10 +71,6 @@ def _read_propeller(t: Table, base: Path):
     return PropellerSource(rated_torque=tq, **kw)
 
 
-def _write_propeller(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.propeller"])
-
-
 def _read_ripple(t: Table, base: Path):
     from ..excitation.propeller import RippleSource
 
@@ -60,42 +78,6 @@ def _read_ripple(t: Table, base: Path):
     if len(kw["amplitudes"]) != len(kw["orders"]):
         raise t.error(f"expected {len(kw['orders'])} values (one per order)", "amplitudes")
     return RippleSource(**kw)
-
-
-def _write_ripple(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.ripple"])
-
-
-def _read_vfd(t: Table, base: Path):
-    from ..excitation.electric import VFDHarmonics
-
-    return VFDHarmonics(**read_source(t, SOURCE_SCHEMA["excitation.vfd"], VFDHarmonics,
-                                      rated=_rated(t)))
-
-
-def _write_vfd(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.vfd"])
-
-
-def _read_cardan(t: Table, base: Path):
-    from ..excitation.cardan import CardanSource
-
-    return CardanSource(**read_source(t, SOURCE_SCHEMA["excitation.cardan"], CardanSource))
-
-
-def _write_cardan(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.cardan"])
-
-
-def _read_motor_startup(t: Table, base: Path):
-    from ..excitation.electric import MotorStartup
-
-    return MotorStartup(**read_source(t, SOURCE_SCHEMA["excitation.motor_startup"],
-                                      MotorStartup, rated=_rated(t)))
-
-
-def _write_motor_startup(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.motor_startup"])
 
 
 def _read_short_circuit(t: Table, base: Path):
@@ -118,7 +100,3 @@ def _read_short_circuit(t: Table, base: Path):
         raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
                       "not both", "base_torque")
     return ShortCircuit(base_torque=base_t, **kw)
-
-
-def _write_short_circuit(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA["excitation.short_circuit"])

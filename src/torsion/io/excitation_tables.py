@@ -3,7 +3,6 @@ sub-tables, pressure cards) for :mod:`torsion.io.excitation_file`, which re-expo
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import re
 from pathlib import Path
@@ -25,70 +24,8 @@ def _call(t: Table, fn, *args, **kw):
         raise t.error(str(exc), getattr(exc, "key", None)) from None
 
 
-def _si(value: float, kind: str) -> str:
-    return si_text(value, kind)
-
-
 def _hz_text(f: float) -> str:
     return f"{float(f)!r} Hz"
-
-
-def _put(d: dict, obj, key: str, text=None, value=None) -> None:
-    """Set ``d[key]`` to the field ``key`` of ``obj`` unless it is the field's default.
-
-    The default is the dataclass's (an absent key reads back as it): defaults are
-    written once, in the class.
-    """
-    v = getattr(obj, key) if value is None else value
-    field = {f.name: f for f in dataclasses.fields(obj)}[key]
-    if v is None or (field.default is not dataclasses.MISSING and v == field.default):
-        return
-    if text is None and str(field.type).startswith("float") and isinstance(v, int | float):
-        v = float(v)  # a float field given as an int (15) is written as 15.0
-    d[key] = text(v) if text is not None else v
-
-
-def _floats(values) -> list[float]:
-    return [float(x) for x in values]
-
-
-def _opt(t: Table, **read) -> dict:
-    """Keyword arguments for the optional keys present in ``t``.
-
-    ``read`` maps a key to ``fn(t, key)`` that reads it.  An absent key is not passed,
-    so it keeps the class's default: defaults are written once, in the dataclass.
-    """
-    return {k: fn(t, k) for k, fn in read.items() if t.has(k)}
-
-
-def _angle(t: Table, key: str) -> float:
-    return t.quantity(key, "angle")
-
-
-def _name(t: Table, key: str) -> str:
-    return t.string(key)
-
-
-def _plain(t: Table, key: str) -> float:
-    return t.number(key)
-
-
-def _positive(t: Table, key: str) -> float:
-    return t.number(key, positive=True)
-
-
-def _of(kind: str, **limits):
-    """A reader of one quantity of ``kind`` (with ``minimum``/``positive``)."""
-    return lambda t, key: t.quantity(key, kind, **limits)
-
-
-def _text(kind: str):
-    """A writer of one SI quantity (or of a list of them) of ``kind``."""
-    def write(v):
-        if isinstance(v, tuple | list):
-            return [_si(x, kind) for x in v]
-        return _si(v, kind)
-    return write
 
 
 # ------------------------------------------------------------------------ readers
@@ -237,8 +174,6 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
         raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
 
 
-
-
 def _coef(x, rel: bool, where: str, s: Table) -> float:
     from ..units import to_si
 
@@ -251,8 +186,6 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
         return to_si(x, "pressure", where)
     except ModelError as exc:
         raise ModelFileError(str(exc)) from None
-
-
 
 
 def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
@@ -285,5 +218,5 @@ def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
 
 
 def _write_card(card, prefix: str = "card") -> dict:
-    return {f"{prefix}_angle": [_si(x, "angle") for x in card.angle],
-            f"{prefix}_pressure": [_si(x, "pressure") for x in card.pressure]}
+    return {f"{prefix}_angle": [si_text(x, "angle") for x in card.angle],
+            f"{prefix}_pressure": [si_text(x, "pressure") for x in card.pressure]}
