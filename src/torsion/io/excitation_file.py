@@ -24,7 +24,7 @@ from ..units import short, si_text
 from . import excitation_engine_readers, excitation_source_readers
 from .excitation_tables import _call, read_csv_card  # noqa: F401  (public)
 from .schema import keys, read_source, write_source
-from .tables import Table
+from .tables import array_tables, plain_table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
@@ -64,11 +64,7 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     """
     if "operating" not in data:
         return None
-    raw = data["operating"]
-    if not isinstance(raw, dict):
-        raise ModelFileError(f"{source}: 'operating' must be a table [operating]")
-    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0],
-              keys=OPERATING_KEYS)
+    t = plain_table(data, "operating", source, lines, OPERATING_KEYS)
     kw = read_source(t, SOURCE_SCHEMA["operating"], Operating)
     orders = t.raw("orders", None)
     if orders is not None:
@@ -103,18 +99,9 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     tuple
         Source objects, in file order.
     """
-    v = data.get("excitation", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'excitation' must be an array of tables: write "
-                             "[[excitation]], not [excitation]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'excitation' must be an array of tables")
-    at = lines.get("excitation", [])
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
-    for i, item in enumerate(v):
-        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
-                  keys=EXCITATION_KEYS)
+    for t in array_tables(data, "excitation", source, lines, EXCITATION_KEYS, hint=False):
         kind = t.string("type")
         try:
             read = source_entry(kind).read
@@ -153,19 +140,10 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     """
     from ..excitation.load import Load
 
-    v = data.get("load", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'load' must be an array of tables: write "
-                             "[[load]], not [load]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'load' must be an array of tables [[load]]")
-    at = lines.get("load", [])
     names = set(train.station_names)
     out = []
     balance = None
-    for i, item in enumerate(v):
-        t = Table(item, "load", i, source, at[i] if i < len(at) else None,
-                  keys=LOAD_KEYS)
+    for i, t in enumerate(array_tables(data, "load", source, lines, LOAD_KEYS)):
         st = t.string("at")
         if st not in names:
             more = did_you_mean(st, sorted(names))

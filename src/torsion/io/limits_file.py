@@ -110,10 +110,8 @@ def _rolling_stations(t, train):
     names = set(train.station_names)
     for x in v:
         if x not in names:
-            import difflib
-            hint = difflib.get_close_matches(x, sorted(names), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise t.error(f"no station called {x!r}{more}", "rolling_stations")
+            raise t.error(f"no station called {x!r}{did_you_mean(x, sorted(names))}",
+                          "rolling_stations")
     if t.data.get("part", "absolute") != "vibratory":
         raise t.error("rolling_stations needs part = \"vibratory\"", "rolling_stations")
     return tuple(v)

@@ -50,7 +50,7 @@ from .model_writer import (  # noqa: F401  (re-exported)
 )
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
 from .schema import SCHEMA, keys, read_fields, write_fields  # noqa: F401  (importable here before the split)
-from .tables import MAX_NUMBER, Table, header_lines
+from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -209,16 +209,7 @@ def loads(text: str, source: str = "<model>") -> Model:
 
 
 def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
-    v = data.get(key, [])
-    at = lines.get(key, [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables: write "
-                             f"[[{key}]], not [{key}]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
-    return [Table(item, key, i, source, at[i] if i < len(at) else None,
-                  keys=TABLE_KEYS.get(key))
-            for i, item in enumerate(v)]
+    return array_tables(data, key, source, lines, TABLE_KEYS.get(key))
 
 
 _TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
@@ -245,11 +236,7 @@ def _build(data: dict, source: str, lines) -> Model:
             raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
                                  "; valid tables: "
                                  + ", ".join(TOP_LEVEL))
-    mt = data.get("model", {})
-    if not isinstance(mt, dict):
-        raise ModelFileError(f"{source}: 'model' must be a table [model]")
-    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0],
-                 keys=TABLE_KEYS["model"])
+    meta = plain_table(data, "model", source, lines, TABLE_KEYS["model"])
     version = meta.number("format_version", FORMAT_VERSION, integer=True)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "

@@ -25,7 +25,7 @@ from ..model.scenario import (
 )
 from ..units import short, si_text
 from .schema import SCHEMA, keys
-from .tables import SubTable, Table
+from .tables import SubTable, Table, array_tables
 
 #: The keys of each scenario table (unknown keys are named first, with a did-you-mean).
 SCENARIO_KEYS = {t: keys(t) for t in ("scenario", "scenario.initial", "scenario.drive",
@@ -108,19 +108,12 @@ def read_scenarios(data: dict, source: str, lines, model) -> tuple:
     ModelFileError
         For a bad key or value, naming file:line, scenario, table and key.
     """
-    v = data.get("scenario", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'scenario' must be an array of tables: write "
-                             "[[scenario]], not [scenario]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'scenario' must be an array of tables [[scenario]]")
     at = lines.get("scenario", [])
     out = []
     seen: dict = {}
-    for i, item in enumerate(v):
-        line = at[i] if i < len(at) else None
-        nxt = at[i + 1] if i + 1 < len(at) else None
-        t = Table(item, "scenario", i, source, line, keys=SCENARIO_KEYS["scenario"])
+    for i, t in enumerate(array_tables(data, "scenario", source, lines,
+                                       SCENARIO_KEYS["scenario"])):
+        line, nxt = t.line, at[i + 1] if i + 1 < len(at) else None
         sc = _read_one(t, lines, line, nxt)
         if sc.name in seen:
             raise t.error(f"a second scenario called {sc.name!r} (the first is "

@@ -411,3 +411,43 @@ class SubTable(Table):
         ModelFileError or None
         """
         return self._parent.unknown_key_error()
+
+
+def array_tables(data: dict, key: str, source: str, lines, keys=None,
+                 hint: bool = True) -> list[Table]:
+    """The ``[[key]]`` tables of a parsed file, each a :class:`Table` at its header line.
+
+    Parameters
+    ----------
+    data, key, source, lines : dict, str, str, dict
+        The parsed file, the array's name, the file name for messages and the header
+        lines (:func:`header_lines`).
+    keys : iterable of str, optional
+        Every key each table may hold (see :class:`Table`).
+    hint : bool, optional
+        End the not-an-array message with `` [[key]]``.
+    """
+    v = data.get(key, [])
+    if isinstance(v, dict):
+        raise ModelFileError(f"{source}: '{key}' must be an array of tables: write "
+                             f"[[{key}]], not [{key}]")
+    if not isinstance(v, list):
+        raise ModelFileError(f"{source}: '{key}' must be an array of tables"
+                             + (f" [[{key}]]" if hint else ""))
+    at = lines.get(key, [])
+    return [Table(item, key, i, source, at[i] if i < len(at) else None, keys=keys)
+            for i, item in enumerate(v)]
+
+
+def plain_table(data: dict, key: str, source: str, lines, keys=None) -> Table:
+    """The ``[key]`` table of a parsed file (empty if absent) at its header line.
+
+    Parameters
+    ----------
+    data, key, source, lines, keys
+        As for :func:`array_tables` (``key`` names one table).
+    """
+    v = data.get(key, {})
+    if not isinstance(v, dict):
+        raise ModelFileError(f"{source}: '{key}' must be a table [{key}]")
+    return Table(v, key, None, source, (lines.get(key) or [None])[0], keys=keys)
