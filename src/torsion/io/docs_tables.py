@@ -34,22 +34,12 @@ END = "<!-- /schema:{} -->"
 
 def _classes() -> dict:
     """The class of each declared table (None: a table of no class)."""
-    from ..criteria.angle import AngleLimit, TwistLimit
-    from ..criteria.classification import IacsM68Limit
-    from ..criteria.coupling import CouplingLimit
-    from ..criteria.endurance import GoodmanLimit
-    from ..criteria.gear import GearLimit
-    from ..criteria.heat import HeatLimit
-    from ..criteria.stress import StressLimit
-    from ..excitation.cardan import CardanSource
-    from ..excitation.compressor import CompressorSource, Throw
-    from ..excitation.electric import MotorStartup, ShortCircuit, VFDHarmonics
-    from ..excitation.engine import EngineSource
-    from ..excitation.harmonic import HarmonicSource
+    from ..criteria import CRITERIA
+    from ..excitation.compressor import Throw
     from ..excitation.load import Load
     from ..excitation.operating import Operating
     from ..excitation.pressure import SyntheticPressure
-    from ..excitation.propeller import PropellerSource, RippleSource
+    from ..excitation.registry import source_entry, source_types
     from ..model.components import COMPONENTS
     from ..model.damping import ModalDamping, RayleighDamping
     from ..model.geometry import GeometricShaft
@@ -60,19 +50,10 @@ def _classes() -> dict:
             "inertia": Inertia, "shaft": Shaft, "gear": Gear,
             "scenario": Scenario, "scenario.initial": None, "scenario.drive": Drive,
             "scenario.load": Load, "scenario.event": ScenarioEvent,
-            "operating": Operating, "excitation.harmonic": HarmonicSource,
-            "excitation.propeller": PropellerSource, "excitation.ripple": RippleSource,
-            "excitation.vfd": VFDHarmonics, "excitation.cardan": CardanSource,
-            "excitation.motor_startup": MotorStartup,
-            "excitation.short_circuit": ShortCircuit, "excitation.engine": EngineSource,
-            "excitation.synthetic": SyntheticPressure,
-            "excitation.compressor": CompressorSource, "excitation.throw": Throw,
-            "load": Load,
-            "limit": None, "limit.angle": AngleLimit, "limit.twist": TwistLimit,
-            "limit.stress": StressLimit, "limit.dema": StressLimit,
-            "limit.uts_goodman": GoodmanLimit, "limit.iacs_m68": IacsM68Limit,
-            "limit.coupling": CouplingLimit, "limit.gear": GearLimit,
-            "limit.heat": HeatLimit,
+            "operating": Operating, "load": Load, "excitation.synthetic": SyntheticPressure,
+            "excitation.throw": Throw, "limit": None,
+            **{f"excitation.{k}": source_entry(k).cls for k in source_types()},
+            **{f"limit.{k}": cls for k, cls in CRITERIA.items()},
             "damping.rayleigh": RayleighDamping, "damping.modal": ModalDamping}
 
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, Piece, material
-from ..units import si_text
 from .material_keys import (  # noqa: F401  (re-exported)
     _make,
     _need_material,
@@ -167,16 +166,19 @@ def write_shaft(s: GeometricShaft) -> dict:
     plain.pop("from", None)
     plain.pop("to", None)
     out.update(plain)
-    law = s.damping_law
-    if law is not None:
-        out[law.kind] = law.value
-        out["damping_frequency"] = si_text(law.frequency, "frequency")
-    elif s.damping:
-        out["damping"] = s.damping
-    return out
+    from .damping_keys import write_shaft_damping
+
+    return {**out, **write_shaft_damping(s)}
 
 
 # ---------------------------------------------------------------------- inertias
+#: The dimensions each body shape needs.
+_SHAPE_KEYS = {"disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
+               "ring": ("diameter", "inner_diameter", "length"),
+               "block": ("width", "height", "thickness"),
+               "web": ("width", "height", "thickness"), "point": ()}
+
+
 def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     """One body of an ``[[inertia]] geometry`` entry.
 
@@ -191,17 +193,14 @@ def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     -------
     Body
     """
-    shape = st.string("shape", choices=("disc", "cylinder", "ring", "block", "web", "point"))
+    shape = st.string("shape", choices=tuple(_SHAPE_KEYS))
     mass = st.quantity("mass", "mass", None, positive=True)
     if "density" in st.data and not ({"material", "shear_modulus"} & set(st.data)):
         mat = Material(0.0, st.quantity("density", "density", positive=True), "given density")
     else:
         mat = read_material(st, need_density=False) or parent_material
     kw: dict = {}
-    need = {"disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
-            "ring": ("diameter", "inner_diameter", "length"),
-            "block": ("width", "height", "thickness"), "web": ("width", "height", "thickness"),
-            "point": ()}[shape]
+    need = _SHAPE_KEYS[shape]
     for key in ("diameter", "inner_diameter", "length", "width", "height", "thickness"):
         if key in need:
             if mass is not None and key in ("length", "thickness"):
@@ -394,10 +393,7 @@ READERS = {"crank": read_crank, "coupling": read_coupling, "damper": read_damper
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
-    need = {"disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
-            "ring": ("diameter", "inner_diameter", "length"),
-            "block": ("width", "height", "thickness"), "web": ("width", "height", "thickness"),
-            "point": ()}[b.shape]
+    need = _SHAPE_KEYS[b.shape]
     out: dict = {"shape": b.shape}
     if b.mass is not None:
         out["mass"] = b.mass

@@ -20,16 +20,13 @@ from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
 from ..units import LIMITS
-from .damping_keys import (  # noqa: F401  (importable here before the split)
+from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
     read_damping,
     shaft_damping,
     station_damping,
     station_law,
-    write_damping,
-    write_shaft_damping,
-    write_station_damping,
 )
 from .geometry_keys import (
     COMPONENT_KEYS,
@@ -38,18 +35,9 @@ from .geometry_keys import (
     SHAFT_GEOMETRY_KEYS,
 )
 from .measurement_file import MEASUREMENT_KEYS
-from .model_writer import (  # noqa: F401  (re-exported)
-    _literal,
-    _toml_key,
-    _toml_text,
-    _train_tables,
-    _write_inertia,
-    _write_shaft,
-    dumps,
-    save_model,
-)
+from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, keys, read_fields, write_fields  # noqa: F401  (importable here before the split)
+from .schema import SCHEMA, keys, read_fields
 from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -66,9 +54,6 @@ TOP_LEVEL = {
     "scenario": "transient scenarios (docs/model-format-scenario.md)",
 }
 TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
-# Transient scenarios (issue 11): read by io/scenario_file.py (helper T2); until it is
-# merged a [[scenario]] table is accepted and not read.
-TOP_LEVEL.setdefault("scenario", "transient scenarios (docs/model-format-scenario.md)")
 TOP_LEVEL["measurement"] = "measured records compared in the report (docs/measurements.md)"
 TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file.py
 

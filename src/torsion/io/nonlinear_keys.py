@@ -13,7 +13,7 @@ from __future__ import annotations
 from ..model.clutch import BroadbandDamper, Clutch, DamperRing
 from ..model.dmf import DualMassFlywheel
 from .material_keys import _make
-from .schema import SCHEMA, write_fields
+from .schema import SCHEMA, read_fields, write_fields
 from .tables import SubTable, Table
 
 #: The tables of this module, with what they are for.
@@ -107,7 +107,7 @@ def read_dmf(t: Table) -> DualMassFlywheel:
     t : Table
         The table being read.
     """
-    kw = read_fields(t)
+    kw = read_fields(t, SCHEMA["dmf"], DualMassFlywheel)
     raw = t.raw("stages")
     if not isinstance(raw, list) or not raw:
         raise t.error("expected a non-empty list of tables {stiffness = ..., angle = ...}",
@@ -123,27 +123,6 @@ def read_dmf(t: Table) -> DualMassFlywheel:
     return _make(t, DualMassFlywheel, kw)
 
 
-def read_fields(t: Table, table: str = "dmf") -> dict:
-    """The plain keys of one of this module's tables.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    table : str, optional
-        Its schema's name.
-
-    Returns
-    -------
-    dict
-    """
-    from .schema import read_fields as _read
-
-    cls = {"dmf": DualMassFlywheel, "clutch": Clutch,
-           "broadband_damper": BroadbandDamper}[table]
-    return _read(t, SCHEMA[table], cls)
-
-
 def read_clutch(t: Table) -> Clutch:
     """A ``[[clutch]]`` table as a :class:`~torsion.model.clutch.Clutch`.
 
@@ -152,14 +131,9 @@ def read_clutch(t: Table) -> Clutch:
     t : Table
         The table being read.
     """
-    kw = read_fields(t, "clutch")
+    kw = read_fields(t, SCHEMA["clutch"], Clutch)
     t.finish()
     return _make(t, Clutch, kw)
-
-
-_RING_KEYS = (("inertia", "inertia"), ("stiffness", "stiffness"),
-              ("cubic_stiffness", "cubic_stiffness"), ("damping", "damping"),
-              ("cubic_damping", "cubic_damping"))
 
 
 def read_broadband_damper(t: Table) -> BroadbandDamper:
@@ -170,7 +144,7 @@ def read_broadband_damper(t: Table) -> BroadbandDamper:
     t : Table
         The table being read.
     """
-    kw = read_fields(t, "broadband_damper")
+    kw = read_fields(t, SCHEMA["broadband_damper"], BroadbandDamper)
     raw = t.raw("rings")
     if not isinstance(raw, list) or not 1 <= len(raw) <= 3:
         raise t.error("expected a list of one to three tables {inertia = ..., ...}",
@@ -215,7 +189,7 @@ def write_nonlinear(c) -> dict:
             d = {"inertia": r.inertia}
             if r.on:
                 d["on"] = r.on
-            for key, _ in _RING_KEYS[1:]:
+            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping"):
                 if getattr(r, key):
                     d[key] = getattr(r, key)
             rings.append(d)
