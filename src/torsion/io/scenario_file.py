@@ -16,7 +16,6 @@ import re
 
 from ..errors import ModelError, ModelFileError
 from ..model.scenario import (
-    EVENT_KINDS,
     SCENARIO_LAWS,
     Drive,
     Scenario,
@@ -24,7 +23,7 @@ from ..model.scenario import (
     check_scenario,
 )
 from ..units import short, si_text
-from .schema import SCHEMA, keys
+from .schema import SCHEMA, keys, read_fields, write_fields
 from .tables import SubTable, Table, array_tables
 
 #: The keys of each scenario table (unknown keys are named first, with a did-you-mean).
@@ -237,13 +236,7 @@ def _read_load(t: Table):
 
 
 def _read_event(t: Table) -> list:
-    kind = t.string("kind", choices=EVENT_KINDS)
-    time = t.quantity("time", "time", minimum=0.0)
-    at = t.string("at", "")
-    element = t.string("element", "")
-    duration = t.quantity("duration", "time", 0.0, minimum=0.0)
-    torque = t.quantity("torque", "torque", None)
-    name = t.string("name", "")
+    kw = read_fields(t, SCHEMA["scenario.event"], ScenarioEvent)
     cyl = t.raw("cylinder", None)
     if isinstance(cyl, list):
         if not cyl:
@@ -259,7 +252,7 @@ def _read_event(t: Table) -> list:
     out = []
     for c in cylinders:
         try:
-            ev = ScenarioEvent(kind, time, at, element, duration, torque, c, name)
+            ev = ScenarioEvent(**kw, cylinder=c)
         except ModelError as exc:
             raise _located(t, exc) from None
         object.__setattr__(ev, "_table", t.index)  # not a field: not compared
@@ -328,13 +321,5 @@ def _write_load(ld) -> dict:
 
 
 def _write_event(ev: ScenarioEvent) -> dict:
-    d: dict = {"kind": ev.kind, "time": float(ev.time)}
-    for f in SCHEMA["scenario.event"]:
-        if f.key in ("kind", "time"):
-            continue
-        v = getattr(ev, f.key)
-        if v is None or v == "" or (f.key == "duration" and v == 0.0):
-            continue
-        d[f.key] = int(v) if f.key == "cylinder" else (float(v) if f.key in (
-            "duration", "torque") else v)
-    return d
+    return write_fields(ev, SCHEMA["scenario.event"]) | (
+        {} if ev.cylinder is None else {"cylinder": int(ev.cylinder)})
