@@ -190,20 +190,11 @@ def station_damping(t: Table) -> float:
         return 0.0
     if not t.has("cylinder_damping"):
         return t.quantity("damping", "damping", 0.0, minimum=0.0)
-    spec = t.raw("cylinder_damping")
-    if not isinstance(spec, dict):
-        raise t.error("expected an inline table {coefficient = ..., bore = ..., "
-                      "stroke = ...}", "cylinder_damping")
-    unknown = set(spec) - {"coefficient", "bore", "stroke"}
-    if unknown:
-        raise t.error(f"unknown key {sorted(unknown)[0]!r}; valid keys: bore, "
-                      "coefficient, stroke", "cylinder_damping")
-    for key in ("coefficient", "bore", "stroke"):
-        if key not in spec:
-            raise t.error(f"is missing {key!r}", "cylinder_damping")
     from .tables import SubTable
 
-    sub = SubTable(spec, t, "cylinder_damping")
+    sub = SubTable(_inline(t, "cylinder_damping", ("coefficient", "bore", "stroke"),
+                           "{coefficient = ..., bore = ..., stroke = ...}"),
+                   t, "cylinder_damping")
     a = sub.quantity("coefficient", "damping_per_volume")
     bore = sub.quantity("bore", "length", positive=True)
     stroke = sub.quantity("stroke", "length", positive=True)
@@ -228,17 +219,8 @@ def station_law(t: Table) -> PropellerDamping | None:
     """
     if not t.has("propeller_damping"):
         return None
-    spec = t.raw("propeller_damping")
-    if not isinstance(spec, dict):
-        raise t.error("expected an inline table {torque = ..., speed = ..., exponent = 2}",
-                      "propeller_damping")
-    unknown = set(spec) - {"torque", "speed", "exponent"}
-    if unknown:
-        raise t.error(f"unknown key {sorted(unknown)[0]!r}; valid keys: exponent, speed, "
-                      "torque", "propeller_damping")
-    for key in ("torque", "speed"):
-        if key not in spec:
-            raise t.error(f"is missing {key!r}", "propeller_damping")
+    spec = _inline(t, "propeller_damping", ("torque", "speed"),
+                   "{torque = ..., speed = ..., exponent = 2}", optional=("exponent",))
     sub = Table(dict(spec), t.section, t.index, t.file, t.line)
     try:
         law = PropellerDamping(sub.quantity("torque", "torque", positive=True),
@@ -249,6 +231,21 @@ def station_law(t: Table) -> PropellerDamping | None:
             raise
         raise t.error(str(exc), "propeller_damping") from None
     return law
+
+
+def _inline(t: Table, key: str, required, shape: str, optional=()) -> dict:
+    """The inline table ``key = {...}`` of ``t``, its keys checked (before reading)."""
+    spec = t.raw(key)
+    if not isinstance(spec, dict):
+        raise t.error(f"expected an inline table {shape}", key)
+    unknown = set(spec) - {*required, *optional}
+    if unknown:
+        raise t.error(f"unknown key {sorted(unknown)[0]!r}; valid keys: "
+                      + ", ".join(sorted((*required, *optional))), key)
+    for k in required:
+        if k not in spec:
+            raise t.error(f"is missing {k!r}", key)
+    return spec
 
 
 def write_station_damping(inertia) -> dict:
