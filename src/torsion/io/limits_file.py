@@ -257,22 +257,15 @@ def limits_to_tables(limits) -> list[dict]:
     """
     out = []
     for lim in limits:
-        d: dict = {"type": lim.type}
-        if isinstance(lim, AngleLimit):
-            d.update(at=lim.at, rolling_stations=(list(lim.rolling_stations)
-                                                  if lim.rolling_stations else None))
-        elif isinstance(lim, TwistLimit):
-            d["between"] = list(lim.between)
-        elif isinstance(lim, HeatLimit):
-            d.update(element=lim.element, at=lim.at)
-        elif isinstance(lim, IacsM68Limit):
-            d.update(element=lim.element, ck=lim.feature if lim.feature else lim.ck)
-        elif isinstance(lim, GearLimit):
-            d["gear"] = lim.gear
-        elif isinstance(lim, StressLimit | GoodmanLimit | CouplingLimit):
-            d["element"] = lim.element
-        else:
+        if not isinstance(lim, CRITERIA.get(getattr(lim, "type", None), ())):
             raise TypeError(f"cannot write a limit of type {type(lim).__name__}")
+        d: dict = {"type": lim.type}
+        for f in LIMIT_SCHEMA[f"limit.{lim.type}"]:  # the names checked against the train
+            if f.kind == "special" and f.name in type(lim).__dataclass_fields__:
+                v = getattr(lim, f.name)
+                d[f.key] = (list(v) or None) if isinstance(v, tuple) else v
+        if isinstance(lim, IacsM68Limit) and lim.feature:
+            d["ck"] = lim.feature
         d.update(write_fields(lim, LIMIT_SCHEMA[f"limit.{lim.type}"]))
         if lim.range is not None:
             d["range"] = [si_text(lim.range[0], "speed"), si_text(lim.range[1], "speed")]
