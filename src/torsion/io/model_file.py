@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..criteria.schema import LIMIT_SCHEMA
 from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
@@ -68,14 +69,7 @@ TABLE_KEYS: dict[str, frozenset] = {
     "shaft": keys("shaft") | SHAFT_DAMPING_KEYS | SHAFT_GEOMETRY_KEYS,
     "gear": keys("gear"),
     **COMPONENT_KEYS,
-    # [[limit]], over all the types of torsion.io.limits_file (keep in step with it)
-    "limit": frozenset((
-        "type", "element", "at", "range", "label", "max", "basis", "per_order",
-        "combined", "nominal", "uts", "finish", "surface_factor", "size_factor",
-        "reliability", "misc_factor", "safety_factor", "mean_stress", "sigma_b", "ck",
-        "rated_speed", "diameter", "tkw", "pkw", "tkmax", "frequency_factor",
-        "temperature_factor", "gear", "rated_torque", "fraction", "transmitted_torque",
-        "part", "between", "from", "to", "speeds", "rolling_stations")),
+    "limit": frozenset().union(*map(keys, LIMIT_SCHEMA.values())),  # over all the types
     "measurement": MEASUREMENT_KEYS,
     **ROTOR_KEYS,
 }
