@@ -55,12 +55,13 @@ def parse(text: str) -> tuple[dict, dict[str, list[int]]] | None:
     arrays: set[str] = set()
     match, bare, number = _LINE.fullmatch, _BARE_KEY.fullmatch, _NUMBER.fullmatch
     n = 0
+    known: set[str] = set()     # keys seen bare already
     for line in text.split("\n"):
         n += 1
         if not line:
             continue
         key, eq, v = line.partition(" = ")  # the quick case: key = "text" or key = number
-        if eq and "#" not in line and bare(key):
+        if eq and "#" not in line and (key in known or bare(key) and not known.add(key)):
             if key in current:
                 return None
             if v[:1] == '"':
