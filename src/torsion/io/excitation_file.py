@@ -24,7 +24,7 @@ from ..units import short, si_text
 from . import excitation_engine_readers, excitation_source_readers
 from .excitation_tables import _call, read_csv_card  # noqa: F401  (public)
 from .schema import keys, read_source, write_source
-from .tables import array_tables, plain_table
+from .tables import Table, array_tables, plain_table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
@@ -150,21 +150,8 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
             raise t.error(f"no inertia is called {st!r}{more}", "at")
         kw = read_source(t, SOURCE_SCHEMA["load"], Load)
         law = kw["law"]
-        torque = speed = None
-        if law == "table":
-            if not isinstance(t.raw("torque"), list):
-                raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]",
-                              "torque")
-            torque = t.quantity_list("torque", "torque")
-            if not isinstance(t.raw("speed"), list):
-                raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
-                              "speed")
-            speed = t.quantity_list("speed", "speed", length=len(torque))
-        elif law in ("constant", "quadratic"):
-            torque = t.quantity("torque", "torque", minimum=0.0)
-            if law == "quadratic":
-                speed = t.quantity("speed", "speed", positive=True)
-        elif law == "balance":
+        torque, speed = load_law(t, law)
+        if law == "balance":
             torque = t.quantity("torque", "torque", None)
             speed = t.quantity("speed", "speed", None)
             if balance is not None:
@@ -173,12 +160,34 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                               "them is not defined; keep one", "law")
             balance = i
         t.finish()
-        out.append(_call(t, Load, at=st, torque=None if torque is None else
-                         (tuple(torque) if isinstance(torque, list) else torque),
-                         speed=None if speed is None else
-                         (tuple(speed) if isinstance(speed, list) else speed),
-                         where=t.where(), **kw))
+        out.append(_call(t, Load, at=st, torque=torque, speed=speed, where=t.where(), **kw))
     return tuple(out)
+
+
+def load_law(t: Table, law: str) -> tuple:
+    """The ``torque`` and ``speed`` of a load table of ``law`` (lists as tuples; None
+    for a key the law does not read).
+
+    Parameters
+    ----------
+    t : Table
+        A ``[[load]]`` or ``[[scenario.load]]`` table.
+    law : str
+        Its law (``"balance"`` reads neither key).
+    """
+    torque = speed = None
+    if law == "table":
+        if not isinstance(t.raw("torque"), list):
+            raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]", "torque")
+        torque = tuple(t.quantity_list("torque", "torque"))
+        if not isinstance(t.raw("speed"), list):
+            raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]", "speed")
+        speed = tuple(t.quantity_list("speed", "speed", length=len(torque)))
+    elif law in ("constant", "quadratic"):
+        torque = t.quantity("torque", "torque", minimum=0.0)
+        if law == "quadratic":
+            speed = t.quantity("speed", "speed", positive=True)
+    return torque, speed
 
 
 def check_stations(excitations, train, source: str, lines) -> None:

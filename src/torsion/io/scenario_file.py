@@ -214,20 +214,9 @@ def _read_load(t: Table):
                       "holds the speed); laws: " + ", ".join(SCENARIO_LAWS), "law")
     law = t.string("law", choices=SCENARIO_LAWS)
     name = t.string("name", "")
-    torque = speed = None
-    if law == "table":
-        if not isinstance(t.raw("torque"), list):
-            raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]",
-                          "torque")
-        torque = tuple(t.quantity_list("torque", "torque"))
-        if not isinstance(t.raw("speed"), list):
-            raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
-                          "speed")
-        speed = tuple(t.quantity_list("speed", "speed", length=len(torque)))
-    else:
-        torque = t.quantity("torque", "torque", minimum=0.0)
-        if law == "quadratic":
-            speed = t.quantity("speed", "speed", positive=True)
+    from .excitation_file import load_law
+
+    torque, speed = load_law(t, law)
     t.finish()
     try:
         return Load(at, law, torque, speed, name, where=t.where())
