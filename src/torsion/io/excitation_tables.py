@@ -8,7 +8,7 @@ import re
 from pathlib import Path
 
 from ..errors import ModelError, ModelFileError
-from ..units import short, si_text
+from ..units import short, si_text, to_si
 from .tables import Table
 
 REQUIRED_LIST = object()
@@ -112,8 +112,6 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
     """
     import csv
 
-    from ..units import to_si
-
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -175,8 +173,6 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
 
 
 def _coef(x, rel: bool, where: str, s: Table) -> float:
-    from ..units import to_si
-
     if rel:
         if isinstance(x, bool) or not isinstance(x, int | float):
             raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
@@ -191,7 +187,6 @@ def _coef(x, rel: bool, where: str, s: Table) -> float:
 def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
     """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
     from ..excitation._common import of_rated
-    from ..units import to_si
 
     v = t.raw(key)
     if not isinstance(v, list) or not v:

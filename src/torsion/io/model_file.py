@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 
@@ -263,14 +264,10 @@ def _build(data: dict, source: str, lines) -> Model:
     model = Model(train=train, operating=operating, excitations=excitations,
                   damping=damping, limits=limits, source=source, loads=loads, rotor=rotor)
     if "scenario" in data:
-        from dataclasses import replace
-
         from .scenario_file import read_scenarios
 
         model = replace(model, scenarios=read_scenarios(data, source, lines, model))
     if "measurement" in data:
-        from dataclasses import replace
-
         from .measurement_file import read_measurements
 
         model = replace(model, measurements=read_measurements(

@@ -6,6 +6,8 @@ the format is described in ``docs/model-format.md``.
 
 from __future__ import annotations
 
+import json
+import re
 from pathlib import Path
 
 from ..errors import ModelError
@@ -100,20 +102,11 @@ def _toml_text(doc: dict) -> str:
 #: blocks (``[[scenario.load]]``, ``[[scenario.event]]``).
 _NESTED = frozenset(("scenario",))
 
-_BARE = None
+_BARE = re.compile(r"[A-Za-z0-9_\-]+")
 
 
 def _toml_key(k: str) -> str:
-    global _BARE
-    if _BARE is None:
-        import re
-
-        _BARE = re.compile(r"[A-Za-z0-9_\-]+")
-    if _BARE.fullmatch(k):
-        return k
-    import json
-
-    return json.dumps(k)
+    return k if _BARE.fullmatch(k) else json.dumps(k)
 
 
 def _literal(v) -> str:
