@@ -305,14 +305,8 @@ def _bodies(t: Table, key: str, mat: Material | None) -> tuple:
     return tuple(out)
 
 
-def read_crank(t: Table) -> comp.Crank:
-    """A ``[[crank]]`` table as a :class:`~torsion.model.components.Crank`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_crank(t: Table) -> comp.Crank:
+    """A ``[[crank]]`` table as a :class:`~torsion.model.components.Crank`."""
     t.string("name")
     t.number("throws", integer=True, minimum=1)
     mat = _need_material(t)
@@ -333,14 +327,8 @@ def read_crank(t: Table) -> comp.Crank:
     return _make(t, comp.Crank, kw)
 
 
-def read_coupling(t: Table) -> comp.Coupling:
-    """A ``[[coupling]]`` table as a :class:`~torsion.model.components.Coupling`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_coupling(t: Table) -> comp.Coupling:
+    """A ``[[coupling]]`` table as a :class:`~torsion.model.components.Coupling`."""
     kw = read_fields(t, SCHEMA["coupling"], comp.Coupling)
     if t.has("tolerance"):
         tol = t.raw("tolerance")
@@ -350,14 +338,8 @@ def read_coupling(t: Table) -> comp.Coupling:
     return _make(t, comp.Coupling, kw)
 
 
-def read_damper(t: Table) -> comp.ViscousDamper:
-    """A ``[[damper]]`` table as a :class:`~torsion.model.components.ViscousDamper`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_damper(t: Table) -> comp.ViscousDamper:
+    """A ``[[damper]]`` table as a :class:`~torsion.model.components.ViscousDamper`."""
     kw = read_fields(t, SCHEMA["damper"], comp.ViscousDamper)
     raw_c = t.raw("damping", None)
     if raw_c == "optimum":
@@ -370,14 +352,8 @@ def read_damper(t: Table) -> comp.ViscousDamper:
     return _make(t, comp.ViscousDamper, kw)
 
 
-def read_rotor(t: Table) -> comp.MotorRotor:
-    """A ``[[rotor]]`` table as a :class:`~torsion.model.components.MotorRotor`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_rotor(t: Table) -> comp.MotorRotor:
+    """A ``[[rotor]]`` table as a :class:`~torsion.model.components.MotorRotor`."""
     mat = read_material(t, need_density=False)
     kw = read_fields(t, SCHEMA["rotor"], comp.MotorRotor)
     if mat is None:
@@ -388,8 +364,8 @@ def read_rotor(t: Table) -> comp.MotorRotor:
 
 
 #: The reader of each component table.
-READERS = {"crank": read_crank, "coupling": read_coupling, "damper": read_damper,
-           "rotor": read_rotor, **NONLINEAR_READERS}
+READERS = {"crank": _read_crank, "coupling": _read_coupling, "damper": _read_damper,
+           "rotor": _read_rotor, **NONLINEAR_READERS}
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:

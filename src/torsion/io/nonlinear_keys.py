@@ -99,14 +99,8 @@ def write_coupling_tables(c) -> dict:
     return out
 
 
-def read_dmf(t: Table) -> DualMassFlywheel:
-    """A ``[[dmf]]`` table as a :class:`~torsion.model.dmf.DualMassFlywheel`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_dmf(t: Table) -> DualMassFlywheel:
+    """A ``[[dmf]]`` table as a :class:`~torsion.model.dmf.DualMassFlywheel`."""
     kw = read_fields(t, SCHEMA["dmf"], DualMassFlywheel)
     raw = t.raw("stages")
     if not isinstance(raw, list) or not raw:
@@ -123,27 +117,15 @@ def read_dmf(t: Table) -> DualMassFlywheel:
     return _make(t, DualMassFlywheel, kw)
 
 
-def read_clutch(t: Table) -> Clutch:
-    """A ``[[clutch]]`` table as a :class:`~torsion.model.clutch.Clutch`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_clutch(t: Table) -> Clutch:
+    """A ``[[clutch]]`` table as a :class:`~torsion.model.clutch.Clutch`."""
     kw = read_fields(t, SCHEMA["clutch"], Clutch)
     t.finish()
     return _make(t, Clutch, kw)
 
 
-def read_broadband_damper(t: Table) -> BroadbandDamper:
-    """A ``[[broadband_damper]]`` table as a :class:`~torsion.model.clutch.BroadbandDamper`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
+def _read_broadband_damper(t: Table) -> BroadbandDamper:
+    """A ``[[broadband_damper]]`` table as a :class:`~torsion.model.clutch.BroadbandDamper`."""
     kw = read_fields(t, SCHEMA["broadband_damper"], BroadbandDamper)
     raw = t.raw("rings")
     if not isinstance(raw, list) or not 1 <= len(raw) <= 3:
@@ -198,5 +180,5 @@ def write_nonlinear(c) -> dict:
 
 
 #: The reader of each table of this module.
-NONLINEAR_READERS = {"dmf": read_dmf, "clutch": read_clutch,
-                     "broadband_damper": read_broadband_damper}
+NONLINEAR_READERS = {"dmf": _read_dmf, "clutch": _read_clutch,
+                     "broadband_damper": _read_broadband_damper}
