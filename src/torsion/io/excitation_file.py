@@ -19,12 +19,12 @@ from pathlib import Path
 from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
-from ..units import short
+from ..excitation.schema import SOURCE_SCHEMA
+from ..units import short, si_text
 from . import excitation_engine_readers, excitation_source_readers
-from .excitation_tables import _call, _floats, _si, read_csv_card  # noqa: F401  (public)
-from .schema_excitation import keys, read_source, write_source
-from .schema_sources import SOURCE_SCHEMA
-from .tables import Table
+from .excitation_tables import _call, read_csv_card  # noqa: F401  (public)
+from .schema import keys, read_source, write_source
+from .tables import Table, array_tables, plain_table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
@@ -35,7 +35,7 @@ MAX_ORDER = 1000.0
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
 #: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
 #: these is named before any other error of the table): the schema's keys of every type
-#: (:data:`torsion.io.schema_sources.SOURCE_SCHEMA`), and some keys of a compressor
+#: (:data:`torsion.excitation.schema.SOURCE_SCHEMA`), and some keys of a compressor
 #: throw, which at the table level are refused when the table is finished.
 EXCITATION_KEYS = frozenset({"type", "pressure", "action", "clearance_crank",
                              "clearance_head", "crank_angle", "piston_rod", "unloaded"}
@@ -64,11 +64,7 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     """
     if "operating" not in data:
         return None
-    raw = data["operating"]
-    if not isinstance(raw, dict):
-        raise ModelFileError(f"{source}: 'operating' must be a table [operating]")
-    t = Table(raw, "operating", None, source, (lines.get("operating") or [None])[0],
-              keys=OPERATING_KEYS)
+    t = plain_table(data, "operating", source, lines, OPERATING_KEYS)
     kw = read_source(t, SOURCE_SCHEMA["operating"], Operating)
     orders = t.raw("orders", None)
     if orders is not None:
@@ -103,18 +99,9 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     tuple
         Source objects, in file order.
     """
-    v = data.get("excitation", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'excitation' must be an array of tables: write "
-                             "[[excitation]], not [excitation]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'excitation' must be an array of tables")
-    at = lines.get("excitation", [])
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
-    for i, item in enumerate(v):
-        t = Table(item, "excitation", i, source, at[i] if i < len(at) else None,
-                  keys=EXCITATION_KEYS)
+    for t in array_tables(data, "excitation", source, lines, EXCITATION_KEYS, hint=False):
         kind = t.string("type")
         try:
             read = source_entry(kind).read
@@ -153,40 +140,18 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     """
     from ..excitation.load import Load
 
-    v = data.get("load", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'load' must be an array of tables: write "
-                             "[[load]], not [load]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'load' must be an array of tables [[load]]")
-    at = lines.get("load", [])
     names = set(train.station_names)
     out = []
     balance = None
-    for i, item in enumerate(v):
-        t = Table(item, "load", i, source, at[i] if i < len(at) else None,
-                  keys=LOAD_KEYS)
+    for i, t in enumerate(array_tables(data, "load", source, lines, LOAD_KEYS)):
         st = t.string("at")
         if st not in names:
             more = did_you_mean(st, sorted(names))
             raise t.error(f"no inertia is called {st!r}{more}", "at")
         kw = read_source(t, SOURCE_SCHEMA["load"], Load)
         law = kw["law"]
-        torque = speed = None
-        if law == "table":
-            if not isinstance(t.raw("torque"), list):
-                raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]",
-                              "torque")
-            torque = t.quantity_list("torque", "torque")
-            if not isinstance(t.raw("speed"), list):
-                raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
-                              "speed")
-            speed = t.quantity_list("speed", "speed", length=len(torque))
-        elif law in ("constant", "quadratic"):
-            torque = t.quantity("torque", "torque", minimum=0.0)
-            if law == "quadratic":
-                speed = t.quantity("speed", "speed", positive=True)
-        elif law == "balance":
+        torque, speed = load_law(t, law)
+        if law == "balance":
             torque = t.quantity("torque", "torque", None)
             speed = t.quantity("speed", "speed", None)
             if balance is not None:
@@ -195,12 +160,34 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                               "them is not defined; keep one", "law")
             balance = i
         t.finish()
-        out.append(_call(t, Load, at=st, torque=None if torque is None else
-                         (tuple(torque) if isinstance(torque, list) else torque),
-                         speed=None if speed is None else
-                         (tuple(speed) if isinstance(speed, list) else speed),
-                         where=t.where(), **kw))
+        out.append(_call(t, Load, at=st, torque=torque, speed=speed, where=t.where(), **kw))
     return tuple(out)
+
+
+def load_law(t: Table, law: str) -> tuple:
+    """The ``torque`` and ``speed`` of a load table of ``law`` (lists as tuples; None
+    for a key the law does not read).
+
+    Parameters
+    ----------
+    t : Table
+        A ``[[load]]`` or ``[[scenario.load]]`` table.
+    law : str
+        Its law (``"balance"`` reads neither key).
+    """
+    torque = speed = None
+    if law == "table":
+        if not isinstance(t.raw("torque"), list):
+            raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]", "torque")
+        torque = tuple(t.quantity_list("torque", "torque"))
+        if not isinstance(t.raw("speed"), list):
+            raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]", "speed")
+        speed = tuple(t.quantity_list("speed", "speed", length=len(torque)))
+    elif law in ("constant", "quadratic"):
+        torque = t.quantity("torque", "torque", minimum=0.0)
+        if law == "quadratic":
+            speed = t.quantity("speed", "speed", positive=True)
+    return torque, speed
 
 
 def check_stations(excitations, train, source: str, lines) -> None:
@@ -284,7 +271,7 @@ def write_operating(op: Operating) -> dict:
     d = write_source(op, SOURCE_SCHEMA["operating"])
     d["margin"] = float(op.margin)          # written even at its default: it is a verdict
     if op.orders is not None:
-        d["orders"] = _floats(op.orders)
+        d["orders"] = [float(x) for x in op.orders]
     return d
 
 
@@ -302,12 +289,12 @@ def write_load(ld) -> dict:
     """
     d: dict = {"at": ld.at, "law": ld.law}
     if ld.law == "table":
-        d["torque"] = [_si(x, "torque") for x in ld.torque]
-        d["speed"] = [_si(x, "speed") for x in ld.speed]
+        d["torque"] = [si_text(x, "torque") for x in ld.torque]
+        d["speed"] = [si_text(x, "speed") for x in ld.speed]
     elif ld.law != "balance":
-        d["torque"] = _si(ld.torque, "torque")
+        d["torque"] = si_text(ld.torque, "torque")
         if ld.law == "quadratic":
-            d["speed"] = _si(ld.speed, "speed")
+            d["speed"] = si_text(ld.speed, "speed")
     return d | write_source(ld, SOURCE_SCHEMA["load"][-1:])
 
 
@@ -316,6 +303,8 @@ for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", 
               "motor_startup", "short_circuit"):
     _mod = (excitation_engine_readers if _type in ("engine", "compressor")
             else excitation_source_readers)
-    register_file_format(_type, getattr(_mod, f"_read_{_type}"),
-                         getattr(_mod, f"_write_{_type}"))
+    register_file_format(_type, getattr(_mod, f"_read_{_type}", None)
+                         or excitation_source_readers.reader(_type),
+                         getattr(_mod, f"_write_{_type}", None)
+                         or excitation_source_readers.writer(_type))
 del _type, _mod

@@ -18,13 +18,12 @@ from ..criteria.coupling import CouplingLimit
 from ..criteria.endurance import GoodmanLimit
 from ..criteria.gear import GearLimit
 from ..criteria.heat import HeatLimit
+from ..criteria.schema import LIMIT_SCHEMA
 from ..criteria.stress import StressLimit
 from ..errors import did_you_mean
 from ..model.train import Train
 from ..units import si_text
-from .schema import write_fields
-from .schema_excitation import read_source
-from .schema_limits import LIMIT_SCHEMA
+from .schema import read_source, write_fields
 from .tables import Table
 
 
@@ -91,7 +90,7 @@ def _shaft(t: Table, train: Train, key: str = "element", section: bool = False):
 
 def _plain(t: Table, kind: str, cls, skip=()) -> dict:
     """The plain keys of a ``[[limit]]`` of ``kind`` (declared in
-    :data:`torsion.io.schema_limits.LIMIT_SCHEMA`), with its ``range``."""
+    :data:`torsion.criteria.schema.LIMIT_SCHEMA`), with its ``range``."""
     return {**read_source(t, LIMIT_SCHEMA[f"limit.{kind}"], cls, skip), "range": _range(t)}
 
 
@@ -111,10 +110,8 @@ def _rolling_stations(t, train):
     names = set(train.station_names)
     for x in v:
         if x not in names:
-            import difflib
-            hint = difflib.get_close_matches(x, sorted(names), n=1)
-            more = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise t.error(f"no station called {x!r}{more}", "rolling_stations")
+            raise t.error(f"no station called {x!r}{did_you_mean(x, sorted(names))}",
+                          "rolling_stations")
     if t.data.get("part", "absolute") != "vibratory":
         raise t.error("rolling_stations needs part = \"vibratory\"", "rolling_stations")
     return tuple(v)
@@ -260,22 +257,15 @@ def limits_to_tables(limits) -> list[dict]:
     """
     out = []
     for lim in limits:
-        d: dict = {"type": lim.type}
-        if isinstance(lim, AngleLimit):
-            d.update(at=lim.at, rolling_stations=(list(lim.rolling_stations)
-                                                  if lim.rolling_stations else None))
-        elif isinstance(lim, TwistLimit):
-            d["between"] = list(lim.between)
-        elif isinstance(lim, HeatLimit):
-            d.update(element=lim.element, at=lim.at)
-        elif isinstance(lim, IacsM68Limit):
-            d.update(element=lim.element, ck=lim.feature if lim.feature else lim.ck)
-        elif isinstance(lim, GearLimit):
-            d["gear"] = lim.gear
-        elif isinstance(lim, StressLimit | GoodmanLimit | CouplingLimit):
-            d["element"] = lim.element
-        else:
+        if not isinstance(lim, CRITERIA.get(getattr(lim, "type", None), ())):
             raise TypeError(f"cannot write a limit of type {type(lim).__name__}")
+        d: dict = {"type": lim.type}
+        for f in LIMIT_SCHEMA[f"limit.{lim.type}"]:  # the names checked against the train
+            if f.kind == "special" and f.name in type(lim).__dataclass_fields__:
+                v = getattr(lim, f.name)
+                d[f.key] = (list(v) or None) if isinstance(v, tuple) else v
+        if isinstance(lim, IacsM68Limit) and lim.feature:
+            d["ck"] = lim.feature
         d.update(write_fields(lim, LIMIT_SCHEMA[f"limit.{lim.type}"]))
         if lim.range is not None:
             d["range"] = [si_text(lim.range[0], "speed"), si_text(lim.range[1], "speed")]

@@ -10,24 +10,25 @@ from __future__ import annotations
 
 import math
 import tomllib
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
+from ..criteria.schema import LIMIT_SCHEMA
 from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
 from ..units import LIMITS
-from .damping_keys import (  # noqa: F401  (importable here before the split)
+from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
     read_damping,
     shaft_damping,
     station_damping,
     station_law,
-    write_damping,
-    write_shaft_damping,
-    write_station_damping,
 )
 from .geometry_keys import (
     COMPONENT_KEYS,
@@ -36,19 +37,10 @@ from .geometry_keys import (
     SHAFT_GEOMETRY_KEYS,
 )
 from .measurement_file import MEASUREMENT_KEYS
-from .model_writer import (  # noqa: F401  (re-exported)
-    _literal,
-    _toml_key,
-    _toml_text,
-    _train_tables,
-    _write_inertia,
-    _write_shaft,
-    dumps,
-    save_model,
-)
+from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, keys, read_fields, write_fields  # noqa: F401  (importable here before the split)
-from .tables import MAX_NUMBER, Table, header_lines
+from .schema import SCHEMA, keys, read_fields
+from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -64,9 +56,6 @@ TOP_LEVEL = {
     "scenario": "transient scenarios (docs/model-format-scenario.md)",
 }
 TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
-# Transient scenarios (issue 11): read by io/scenario_file.py (helper T2); until it is
-# merged a [[scenario]] table is accepted and not read.
-TOP_LEVEL.setdefault("scenario", "transient scenarios (docs/model-format-scenario.md)")
 TOP_LEVEL["measurement"] = "measured records compared in the report (docs/measurements.md)"
 TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file.py
 
@@ -81,14 +70,7 @@ TABLE_KEYS: dict[str, frozenset] = {
     "shaft": keys("shaft") | SHAFT_DAMPING_KEYS | SHAFT_GEOMETRY_KEYS,
     "gear": keys("gear"),
     **COMPONENT_KEYS,
-    # [[limit]], over all the types of torsion.io.limits_file (keep in step with it)
-    "limit": frozenset((
-        "type", "element", "at", "range", "label", "max", "basis", "per_order",
-        "combined", "nominal", "uts", "finish", "surface_factor", "size_factor",
-        "reliability", "misc_factor", "safety_factor", "mean_stress", "sigma_b", "ck",
-        "rated_speed", "diameter", "tkw", "pkw", "tkmax", "frequency_factor",
-        "temperature_factor", "gear", "rated_torque", "fraction", "transmitted_torque",
-        "part", "between", "from", "to", "speeds", "rolling_stations")),
+    "limit": frozenset().union(*map(keys, LIMIT_SCHEMA.values())),  # over all the types
     "measurement": MEASUREMENT_KEYS,
     **ROTOR_KEYS,
 }
@@ -207,16 +189,7 @@ def loads(text: str, source: str = "<model>") -> Model:
 
 
 def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
-    v = data.get(key, [])
-    at = lines.get(key, [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables: write "
-                             f"[[{key}]], not [{key}]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
-    return [Table(item, key, i, source, at[i] if i < len(at) else None,
-                  keys=TABLE_KEYS.get(key))
-            for i, item in enumerate(v)]
+    return array_tables(data, key, source, lines, TABLE_KEYS.get(key))
 
 
 _TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
@@ -243,11 +216,7 @@ def _build(data: dict, source: str, lines) -> Model:
             raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
                                  "; valid tables: "
                                  + ", ".join(TOP_LEVEL))
-    mt = data.get("model", {})
-    if not isinstance(mt, dict):
-        raise ModelFileError(f"{source}: 'model' must be a table [model]")
-    meta = Table(mt, "model", None, source, (lines.get("model") or [None])[0],
-                 keys=TABLE_KEYS["model"])
+    meta = plain_table(data, "model", source, lines, TABLE_KEYS["model"])
     version = meta.number("format_version", FORMAT_VERSION, integer=True)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "
@@ -295,14 +264,10 @@ def _build(data: dict, source: str, lines) -> Model:
     model = Model(train=train, operating=operating, excitations=excitations,
                   damping=damping, limits=limits, source=source, loads=loads, rotor=rotor)
     if "scenario" in data:
-        from dataclasses import replace
-
         from .scenario_file import read_scenarios
 
         model = replace(model, scenarios=read_scenarios(data, source, lines, model))
     if "measurement" in data:
-        from dataclasses import replace
-
         from .measurement_file import read_measurements
 
         model = replace(model, measurements=read_measurements(
@@ -319,60 +284,68 @@ _QUICK_KEYS = {"inertia": frozenset(("name", "inertia", "damping", "source")),
 def _quick(data: dict, kind: str, make) -> list | None:
     """All the ``[[kind]]`` tables as parts, if every one is plain and within bounds.
 
-    The quick path of large files: no Table per part, no messages.  It only accepts;
-    any table it is not sure of (another key, a string quantity, a value out of
-    bounds, a bad name) sends the whole list back to the table readers, which give the
-    message.
+    The quick path of large files: no Table per part, no messages; each key is checked
+    over the whole list at once.  It only accepts; any table it is not sure of (another
+    key, a string quantity, a value out of bounds, a bad name) sends the whole list back
+    to the table readers, which give the message.
     """
     items = data.get(kind)
-    if not isinstance(items, list) or len(items) < 64:
+    if (not isinstance(items, list) or len(items) < 64
+            or not all(type(d) is dict for d in items)
+            or not all(map(_QUICK_KEYS[kind].issuperset, items))):
         return None
-    plain = _QUICK_KEYS[kind]
-    out = []
-    for d in items:
-        if not isinstance(d, dict) or not d.keys() <= plain:
-            return None
-        part = make(d)
-        if part is None:
-            return None
-        out.append(part)
-    return out
+    return make(items)
 
 
-def _num(v, kind: str, minimum: float = 0.0, positive: bool = False) -> bool:
-    """True if ``v`` is a bare number that :meth:`Table.quantity` accepts as is."""
-    if type(v) is not float and type(v) is not int:
-        return False
+def _column(items, key, default=None) -> list:
+    return [d.get(key, default) for d in items]
+
+
+def _nums(v: list, kind: str, positive: bool = False) -> np.ndarray | None:
+    """``v`` as floats if every one is a bare number :meth:`Table.quantity` accepts."""
+    if not {type(x) for x in v} <= {float, int}:
+        return None
+    x = np.array(v, dtype=float)
+    a = np.abs(x)
     lo, hi = LIMITS[kind]
-    a = abs(v)
-    return (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
-        v > 0 if positive else v >= minimum)
+    ok = (a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))
+    return x if ok.all() and ((x > 0) if positive else (x >= 0)).all() else None
 
 
-def _text(v) -> bool:
-    return type(v) is str and bool(v.strip())
+def _texts(v: list) -> bool:
+    return {type(x) for x in v} <= {str} and all(map(str.strip, v))
 
 
-def _quick_inertia(d: dict) -> Inertia | None:
-    j, c, src = d.get("inertia"), d.get("damping", 0.0), d.get("source", "given")
-    if not (_text(d.get("name")) and _num(j, "inertia") and _num(c, "damping")
-            and _text(src)):
+def _quick_inertia(items) -> list | None:
+    name, src = _column(items, "name"), _column(items, "source", "given")
+    j, c = _nums(_column(items, "inertia"), "inertia"), _nums(_column(items, "damping", 0.0),
+                                                             "damping")
+    if j is None or c is None or not (_texts(name) and _texts(src)):
         return None
-    return Inertia(d["name"], float(j), float(c), src)
+    return list(map(Inertia, name, j.tolist(), c.tolist(), src))
 
 
-def _quick_shaft(d: dict) -> Shaft | None:
-    k, c, src = d.get("stiffness"), d.get("damping", 0.0), d.get("source", "given")
-    dia, inner, scf = d.get("diameter"), d.get("inner_diameter", 0.0), d.get("scf", 1.0)
-    if not (_text(d.get("name")) and _text(d.get("from")) and _text(d.get("to"))
-            and _num(k, "stiffness") and _num(c, "damping") and _text(src)
-            and (k or c) and _num(inner, "length")
-            and (dia is None or (_num(dia, "length", positive=True) and inner < dia))
-            and type(scf) in (float, int) and 1.0 <= scf <= MAX_NUMBER):
+def _quick_shaft(items) -> list | None:
+    name, a, b = _column(items, "name"), _column(items, "from"), _column(items, "to")
+    src, scf, dia = _column(items, "source", "given"), _column(items, "scf", 1.0), \
+        _column(items, "diameter")
+    k = _nums(_column(items, "stiffness"), "stiffness")
+    c = _nums(_column(items, "damping", 0.0), "damping")
+    inner = _nums(_column(items, "inner_diameter", 0.0), "length")
+    if (k is None or c is None or inner is None or not ((k > 0) | (c > 0)).all()
+            or not {type(x) for x in scf} <= {float, int}
+            or not all(1.0 <= x <= MAX_NUMBER for x in scf)
+            or not (_texts(name) and _texts(a) and _texts(b) and _texts(src))):
         return None
-    return Shaft(d["name"], d["from"], d["to"], float(k), float(c),
-                 diameter=None if dia is None else float(dia), inner_diameter=float(inner),
-                 scf=float(scf), source=src)
+    given = [x is not None for x in dia]
+    if any(given):
+        d = _nums([x for x in dia if x is not None], "length", positive=True)
+        if d is None or not (inner[given] < d).all():
+            return None
+    return [Shaft(n, f, to, kk, cc, diameter=None if dd is None else float(dd),
+                  inner_diameter=ii, scf=float(s), source=so)
+            for n, f, to, kk, cc, dd, ii, s, so in zip(
+                name, a, b, k.tolist(), c.tolist(), dia, inner.tolist(), scf, src, strict=True)]
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from ..model.clutch import BroadbandDamper, Clutch, DamperRing
 from ..model.dmf import DualMassFlywheel
 from .material_keys import _make
-from .schema import SCHEMA, write_fields
+from .schema import SCHEMA, read_fields, write_fields
 from .tables import SubTable, Table
 
 #: The tables of this module, with what they are for.
@@ -99,15 +99,9 @@ def write_coupling_tables(c) -> dict:
     return out
 
 
-def read_dmf(t: Table) -> DualMassFlywheel:
-    """A ``[[dmf]]`` table as a :class:`~torsion.model.dmf.DualMassFlywheel`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    kw = read_fields(t)
+def _read_dmf(t: Table) -> DualMassFlywheel:
+    """A ``[[dmf]]`` table as a :class:`~torsion.model.dmf.DualMassFlywheel`."""
+    kw = read_fields(t, SCHEMA["dmf"], DualMassFlywheel)
     raw = t.raw("stages")
     if not isinstance(raw, list) or not raw:
         raise t.error("expected a non-empty list of tables {stiffness = ..., angle = ...}",
@@ -123,54 +117,16 @@ def read_dmf(t: Table) -> DualMassFlywheel:
     return _make(t, DualMassFlywheel, kw)
 
 
-def read_fields(t: Table, table: str = "dmf") -> dict:
-    """The plain keys of one of this module's tables.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    table : str, optional
-        Its schema's name.
-
-    Returns
-    -------
-    dict
-    """
-    from .schema import read_fields as _read
-
-    cls = {"dmf": DualMassFlywheel, "clutch": Clutch,
-           "broadband_damper": BroadbandDamper}[table]
-    return _read(t, SCHEMA[table], cls)
-
-
-def read_clutch(t: Table) -> Clutch:
-    """A ``[[clutch]]`` table as a :class:`~torsion.model.clutch.Clutch`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    kw = read_fields(t, "clutch")
+def _read_clutch(t: Table) -> Clutch:
+    """A ``[[clutch]]`` table as a :class:`~torsion.model.clutch.Clutch`."""
+    kw = read_fields(t, SCHEMA["clutch"], Clutch)
     t.finish()
     return _make(t, Clutch, kw)
 
 
-_RING_KEYS = (("inertia", "inertia"), ("stiffness", "stiffness"),
-              ("cubic_stiffness", "cubic_stiffness"), ("damping", "damping"),
-              ("cubic_damping", "cubic_damping"))
-
-
-def read_broadband_damper(t: Table) -> BroadbandDamper:
-    """A ``[[broadband_damper]]`` table as a :class:`~torsion.model.clutch.BroadbandDamper`.
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    kw = read_fields(t, "broadband_damper")
+def _read_broadband_damper(t: Table) -> BroadbandDamper:
+    """A ``[[broadband_damper]]`` table as a :class:`~torsion.model.clutch.BroadbandDamper`."""
+    kw = read_fields(t, SCHEMA["broadband_damper"], BroadbandDamper)
     raw = t.raw("rings")
     if not isinstance(raw, list) or not 1 <= len(raw) <= 3:
         raise t.error("expected a list of one to three tables {inertia = ..., ...}",
@@ -215,7 +171,7 @@ def write_nonlinear(c) -> dict:
             d = {"inertia": r.inertia}
             if r.on:
                 d["on"] = r.on
-            for key, _ in _RING_KEYS[1:]:
+            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping"):
                 if getattr(r, key):
                     d[key] = getattr(r, key)
             rings.append(d)
@@ -224,5 +180,5 @@ def write_nonlinear(c) -> dict:
 
 
 #: The reader of each table of this module.
-NONLINEAR_READERS = {"dmf": read_dmf, "clutch": read_clutch,
-                     "broadband_damper": read_broadband_damper}
+NONLINEAR_READERS = {"dmf": _read_dmf, "clutch": _read_clutch,
+                     "broadband_damper": _read_broadband_damper}

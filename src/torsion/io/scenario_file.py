@@ -16,7 +16,6 @@ import re
 
 from ..errors import ModelError, ModelFileError
 from ..model.scenario import (
-    EVENT_KINDS,
     SCENARIO_LAWS,
     Drive,
     Scenario,
@@ -24,8 +23,8 @@ from ..model.scenario import (
     check_scenario,
 )
 from ..units import short, si_text
-from .schema import SCHEMA, keys
-from .tables import SubTable, Table
+from .schema import SCHEMA, keys, read_fields, write_fields
+from .tables import SubTable, Table, array_tables
 
 #: The keys of each scenario table (unknown keys are named first, with a did-you-mean).
 SCENARIO_KEYS = {t: keys(t) for t in ("scenario", "scenario.initial", "scenario.drive",
@@ -108,19 +107,12 @@ def read_scenarios(data: dict, source: str, lines, model) -> tuple:
     ModelFileError
         For a bad key or value, naming file:line, scenario, table and key.
     """
-    v = data.get("scenario", [])
-    if isinstance(v, dict):
-        raise ModelFileError(f"{source}: 'scenario' must be an array of tables: write "
-                             "[[scenario]], not [scenario]")
-    if not isinstance(v, list):
-        raise ModelFileError(f"{source}: 'scenario' must be an array of tables [[scenario]]")
     at = lines.get("scenario", [])
     out = []
     seen: dict = {}
-    for i, item in enumerate(v):
-        line = at[i] if i < len(at) else None
-        nxt = at[i + 1] if i + 1 < len(at) else None
-        t = Table(item, "scenario", i, source, line, keys=SCENARIO_KEYS["scenario"])
+    for i, t in enumerate(array_tables(data, "scenario", source, lines,
+                                       SCENARIO_KEYS["scenario"])):
+        line, nxt = t.line, at[i + 1] if i + 1 < len(at) else None
         sc = _read_one(t, lines, line, nxt)
         if sc.name in seen:
             raise t.error(f"a second scenario called {sc.name!r} (the first is "
@@ -222,20 +214,9 @@ def _read_load(t: Table):
                       "holds the speed); laws: " + ", ".join(SCENARIO_LAWS), "law")
     law = t.string("law", choices=SCENARIO_LAWS)
     name = t.string("name", "")
-    torque = speed = None
-    if law == "table":
-        if not isinstance(t.raw("torque"), list):
-            raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]",
-                          "torque")
-        torque = tuple(t.quantity_list("torque", "torque"))
-        if not isinstance(t.raw("speed"), list):
-            raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]",
-                          "speed")
-        speed = tuple(t.quantity_list("speed", "speed", length=len(torque)))
-    else:
-        torque = t.quantity("torque", "torque", minimum=0.0)
-        if law == "quadratic":
-            speed = t.quantity("speed", "speed", positive=True)
+    from .excitation_file import load_law
+
+    torque, speed = load_law(t, law)
     t.finish()
     try:
         return Load(at, law, torque, speed, name, where=t.where())
@@ -244,13 +225,7 @@ def _read_load(t: Table):
 
 
 def _read_event(t: Table) -> list:
-    kind = t.string("kind", choices=EVENT_KINDS)
-    time = t.quantity("time", "time", minimum=0.0)
-    at = t.string("at", "")
-    element = t.string("element", "")
-    duration = t.quantity("duration", "time", 0.0, minimum=0.0)
-    torque = t.quantity("torque", "torque", None)
-    name = t.string("name", "")
+    kw = read_fields(t, SCHEMA["scenario.event"], ScenarioEvent)
     cyl = t.raw("cylinder", None)
     if isinstance(cyl, list):
         if not cyl:
@@ -266,7 +241,7 @@ def _read_event(t: Table) -> list:
     out = []
     for c in cylinders:
         try:
-            ev = ScenarioEvent(kind, time, at, element, duration, torque, c, name)
+            ev = ScenarioEvent(**kw, cylinder=c)
         except ModelError as exc:
             raise _located(t, exc) from None
         object.__setattr__(ev, "_table", t.index)  # not a field: not compared
@@ -335,13 +310,5 @@ def _write_load(ld) -> dict:
 
 
 def _write_event(ev: ScenarioEvent) -> dict:
-    d: dict = {"kind": ev.kind, "time": float(ev.time)}
-    for f in SCHEMA["scenario.event"]:
-        if f.key in ("kind", "time"):
-            continue
-        v = getattr(ev, f.key)
-        if v is None or v == "" or (f.key == "duration" and v == 0.0):
-            continue
-        d[f.key] = int(v) if f.key == "cylinder" else (float(v) if f.key in (
-            "duration", "torque") else v)
-    return d
+    return write_fields(ev, SCHEMA["scenario.event"]) | (
+        {} if ev.cylinder is None else {"cylinder": int(ev.cylinder)})
