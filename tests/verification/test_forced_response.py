@@ -122,7 +122,9 @@ def test_modal_damping_matrix_gives_the_ratios():
     A = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
     ev = np.linalg.eigvals(A)
-    ev = ev[ev.imag > 1e-6]
+    # the free-free chain's rigid-body pair is a defective double zero: rounding moves it
+    # off zero by about sqrt(eps) of the spectrum, in any direction, so drop it by size
+    ev = ev[(ev.imag > 0) & (np.abs(ev) > 1e-4 * np.abs(ev).max())]
     ev = ev[np.argsort(np.abs(ev))]
     z = -ev.real / np.abs(ev)
     np.testing.assert_allclose(z, list(zetas) + [0.02] * (n - 1 - 3), rtol=1e-9)
