@@ -177,7 +177,7 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         r = w.size
         Fs = F_all[sl]
         Fq = Fs if op.identity_T else (Tt @ Fs.T).T
-        k, d = op.element_z(w, out=work("d", r, ne))
+        k, d = op.element_z(w, out=work("d", r, ne), speed=sp_all[sl])
         cs_x, cq_x = op.station_extra(sp_all[sl])
         q = (solver.solve(w, Fq, k, d, cq_x) if solver is not None
              else op.solve(w, Fq, k, d, cq_x))

@@ -67,6 +67,16 @@ class _Operator:
                    or p.dynamic_table is not None]
         self.varying = sorted(((system.element_index(p.name), p) for p in varying),
                               key=lambda v: v[0]) if varying else []
+        # speed-dependent stiffness (pendulum absorbers): per-row elements too
+        from ..assembly.speed import speed_elements
+
+        self.speed = speed_elements(system)
+        if self.speed:
+            seen = {e for e, _ in self.varying}
+            shafts = {p.name: p for p in system.train.shafts}
+            self.varying = sorted(self.varying + [
+                (e, shafts[system.element_names[e]]) for e, _ in self.speed
+                if e not in seen], key=lambda v: v[0])
         # station-coordinate inertia and damping (diagonal in q)
         self.mq = np.bincount(self.col, J * self.fac**2, minlength=nq)
         self.cq = np.bincount(self.col, cabs * self.fac**2, minlength=nq)
@@ -183,12 +193,17 @@ class _Operator:
         return cs, cq
 
     # ------------------------------------------------------------ element values
-    def element_z(self, w: np.ndarray, out: np.ndarray | None = None):
+    def element_z(self, w: np.ndarray, out: np.ndarray | None = None, speed=None):
         """Stiffness k (N, n_e) and loss stiffness d = w c (N, n_e) at frequencies w
-        (``d`` written into ``out`` if given)."""
+        (``d`` written into ``out`` if given), with the speed-dependent stiffness at
+        each row's reference ``speed`` (N,) when given."""
         from ..assembly.damping import element_values
+        from ..assembly.speed import add_speed_stiffness
 
-        return element_values(w, self.k0, self.c0, self.varying, out=out)
+        k, d = element_values(w, self.k0, self.c0, self.varying, out=out)
+        if self.speed and speed is not None:
+            k = add_speed_stiffness(k, self.speed, speed)
+        return k, d
 
     # ------------------------------------------------------------------- solve
     def solve(self, w: np.ndarray, Fq: np.ndarray, k: np.ndarray, d: np.ndarray,

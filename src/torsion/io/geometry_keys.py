@@ -41,6 +41,7 @@ COMPONENT_TABLES = {
     "coupling": "a coupling from catalogue data (stiffness tolerance, psi or M)",
     "damper": "a viscous (Houdaille) damper: housing, ring and fluid",
     "rotor": "a motor/generator rotor core as several masses",
+    "pendulum_absorber": "a centrifugal pendulum absorber tuned to an order",
     **NONLINEAR_TABLES,  # [[dmf]], [[clutch]], [[broadband_damper]]
 }
 
@@ -388,9 +389,23 @@ def read_rotor(t: Table) -> comp.MotorRotor:
     return _make(t, comp.MotorRotor, kw)
 
 
+def read_pendulum_absorber(t: Table) -> comp.PendulumAbsorber:
+    """A ``[[pendulum_absorber]]`` table as a :class:`~torsion.model.pendulum.PendulumAbsorber`.
+
+    Parameters
+    ----------
+    t : Table
+        The table being read.
+    """
+    kw = read_fields(t, SCHEMA["pendulum_absorber"], comp.PendulumAbsorber)
+    t.finish()
+    return _make(t, comp.PendulumAbsorber, kw)
+
+
 #: The reader of each component table.
 READERS = {"crank": read_crank, "coupling": read_coupling, "damper": read_damper,
-           "rotor": read_rotor, **NONLINEAR_READERS}
+           "rotor": read_rotor, "pendulum_absorber": read_pendulum_absorber,
+           **NONLINEAR_READERS}
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:

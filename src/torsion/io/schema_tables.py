@@ -135,4 +135,24 @@ COMPONENT_SCHEMA: dict[str, tuple[Field, ...]] = {
               "there)"),
         Field("source", "string", "your note"),
     ),
+    "pendulum_absorber": (
+        Field("name", "string", "pendulum station `NAME.pendulum`, its centrifugal spring "
+              "`NAME[pendulum]` from `attach`"),
+        Field("attach", "string", "the hub station the pendulums hang from (its "
+              "inertia excludes them)"),
+        Field("mass", "mass", "mass of one pendulum", positive=True),
+        Field("radius", "length", "R: radius of the pivot (the centre of the pendulum's "
+              "path) from the shaft axis", positive=True),
+        Field("length", "length", "r: distance of the mass centre from the pivot; this "
+              "or `order`", positive=True, default_doc="none"),
+        Field("order", "number", "the tuning order `n = sqrt(R / r)` (so `r = R / "
+              "n^2`); this or `length`", positive=True, default_doc="none"),
+        Field("damping", "damping", "viscous damping of the absorber relative to the hub "
+              "(all pendulums)", minimum=0.0),
+        Field("count", "integer", "number of identical pendulums (their masses add)",
+              minimum=1),
+        Field("own_inertia", "inertia", "rotary inertia of one bifilar pendulum about its "
+              "mass centre (it turns with the hub: added to `attach`)", minimum=0.0),
+        Field("source", "string", "your note"),
+    ),
 }

@@ -14,10 +14,12 @@ from .dmf import DualMassFlywheel
 from .geometry import GeometricShaft, Material, Piece, ShaftGeometry, material
 from .model import FORMAT_VERSION, Model
 from .parts import GROUND, Gear, Inertia, Shaft
+from .pendulum import PendulumAbsorber
 from .train import Train
 
 __all__ = ["FORMAT_VERSION", "GROUND", "Body", "BodyInertia", "Coupling", "Crank", "Gear",
            "GeometricShaft", "Inertia", "Material", "Model", "MotorRotor", "Piece", "Shaft",
            "ShaftGeometry", "Stub", "Train", "ViscousDamper", "material",
            # components with nonlinear laws (issue 11)
-           "BroadbandDamper", "Clutch", "DamperRing", "DualMassFlywheel"]
+           "BroadbandDamper", "Clutch", "DamperRing", "DualMassFlywheel",
+           "PendulumAbsorber"]

@@ -70,11 +70,12 @@ from .drive_formulas import (  # noqa: F401  (re-exported)
     rotor_masses,
     tolerance_band,
 )
+from .pendulum import PendulumAbsorber
 
 #: The component classes by their model-file table.
 COMPONENTS = {"crank": Crank, "coupling": Coupling, "damper": ViscousDamper,
               "rotor": MotorRotor, "dmf": DualMassFlywheel, "clutch": Clutch,
-              "broadband_damper": BroadbandDamper}
+              "broadband_damper": BroadbandDamper, "pendulum_absorber": PendulumAbsorber}
 
 
 @dataclass(frozen=True)

@@ -97,6 +97,13 @@ class Shaft:
         A piecewise-linear torque-twist curve that replaces ``stiffness * twist`` in the
         time domain; ``stiffness`` is then its slope at zero twist (the linearisation
         the frequency-domain analyses use).
+    speed_stiffness : float, optional
+        A stiffness that grows with the square of the running speed, N*m*s^2/rad:
+        ``k(Omega) = stiffness + speed_stiffness * Omega**2`` with ``Omega`` the angular
+        speed (rad/s) of the ``from`` station -- the centrifugal restoring stiffness of
+        a pendulum absorber (:class:`torsion.model.pendulum.PendulumAbsorber`).  The
+        analyses that run at a speed evaluate it there
+        (:mod:`torsion.assembly.speed`); ``stiffness`` is the value at standstill.
     """
 
     name: str
@@ -114,6 +121,7 @@ class Shaft:
     cubic_stiffness: float = 0.0
     cubic_damping: float = 0.0
     characteristic: Any = None
+    speed_stiffness: float = 0.0
 
     def __post_init__(self):
         if (self.friction_torque or self.cubic_stiffness or self.cubic_damping

@@ -283,6 +283,7 @@ class Train:
                     if (part.stiffness == 0 and part.damping == 0
                             and getattr(part, "dynamic_table", None) is None
                             and not getattr(part, "friction_torque", 0.0)
+                            and not getattr(part, "speed_stiffness", 0.0)
                             and getattr(part, "characteristic", None) is None):
                         raise ModelError(f"{where}: stiffness and damping are both zero, "
                                          "so it connects nothing; remove it or give a value")
