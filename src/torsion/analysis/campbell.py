@@ -70,6 +70,7 @@ from .campbell_result import (  # noqa: F401  (re-exported: public names of this
     Crossing,
     Margin,
 )
+from .campbell_speed import absorber_modes, absorber_note, is_absorber_crossing, prepare
 
 
 def separation_margin(critical_speed: float, operating_range) -> tuple[float, str]:
@@ -182,6 +183,9 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
                             "sweep=(lo, hi)) (rad/s)")
     if system is None:
         system = assemble(model.train)
+    speedy = None if frequencies is not None else prepare(model, system, op)
+    if speedy is not None:  # pendulum absorbers: per-speed frequencies (campbell_speed)
+        op, system, per_speed = speedy
     grid = op.speed_grid()
     rng = op.range
     top = rng[1] if rng is not None else op.sweep[1]
@@ -213,6 +217,8 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     # the significance reference runs over all modes (up to 20) whatever ``count``
     modes = natural_modes(system, count=max(count, min(20, n_el)))
     nm = min(count, len(modes))
+    if speedy is not None:
+        frequencies, share = per_speed(nm)
     if frequencies is None:
         freq = np.tile(modes.omega[:nm], (len(grid), 1))
     else:
@@ -307,6 +313,13 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
             info["element_references"][modes.elements[e]] = {
                 "mode": mm + 1, "order": items[j][0], "speed_rpm": items[j][2] / RPM,
                 "resonant_torque_n_m_per_q": float(e_ref[e])}
+    if speedy is not None:
+        info["absorbers"] = absorber_modes(model.train, share)
+        info["absorber_crossings"] = []
+        for i, (n, m, sp_, _fr, _) in enumerate(raw):
+            if is_absorber_crossing(grid, share, m, sp_):
+                sig[i] = False
+                info["absorber_crossings"].append(absorber_note(n, m, sp_))
     crossings = []
     for (n, m, sp, fr, in_sweep), s_, r_, g_, t_, e_ in zip(raw, strengths, rel, sig,
                                                              torques, names, strict=True):

@@ -60,7 +60,7 @@ from .modal_undamped import _DENSE_LIMIT, _golub_kahan, _solve  # noqa: F401  (r
 
 # ============================================================================ solvers
 def natural_modes(system: System, count: int | None = None, *, damped: bool | None = None,
-                  solver: str = "auto") -> ModeResult:
+                  solver: str = "auto", speed: float | None = None) -> ModeResult:
     """Undamped natural frequencies and modes of an assembled system.
 
     Parameters
@@ -78,6 +78,11 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
         order in the damping otherwise) and ``method`` says so.
     solver : {"auto", "tridiagonal", "dense", "sparse"}
         Force a solver (see the module notes).
+    speed : float, optional
+        Reference speed, rad/s, at which speed-dependent stiffness (a pendulum
+        absorber's, :mod:`torsion.assembly.speed`) is evaluated.  Default: the system as
+        assembled, i.e. at standstill, where a pendulum swings freely (a zero-frequency
+        mode counted with the rigid-body modes).  Ignored without such elements.
 
     Returns
     -------
@@ -97,6 +102,14 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
     >>> round(float(natural_modes(assemble(t)).omega[0]), 12)  # sqrt(k (1/J_A + 1/J_B))
     2.0
     """
+    if speed is not None:
+        from ..assembly.speed import has_speed_stiffness, system_at_speed
+
+        if has_speed_stiffness(system.train):
+            result = natural_modes(system_at_speed(system, speed), count, damped=damped,
+                                   solver=solver)
+            return dataclasses.replace(result, method=result.method + (
+                f"; speed-dependent stiffness at {speed * 30 / np.pi:.6g} rpm"))
     graph, ratio = system.graph
     reduced, keep, E_u = system.reduced_graph
     n = reduced.n_nodes

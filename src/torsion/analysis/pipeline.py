@@ -141,15 +141,23 @@ class Analysis:
         Returns
         -------
         ModeResult
+            A train with speed-dependent stiffness (pendulum absorbers) at
+            :func:`torsion.assembly.speed.modal_speed`: the top of the operating range
+            (of the sweep without one; standstill without ``[operating]``).
         """
         def compute():
+            from ..assembly.speed import modal_speed
+
+            speed = modal_speed(self.model)  # None: the modes do not depend on it
             if method == "eigen":
                 from .modal import natural_modes
 
-                return natural_modes(self.system, count=count, damped=damped)
+                return natural_modes(self.system, count=count, damped=damped, speed=speed)
+            from ..assembly.speed import system_at_speed
             from .methods import modes_by
 
-            return modes_by(method, self.system, count=count, damped=damped)
+            system = self.system if speed is None else system_at_speed(self.system, speed)
+            return modes_by(method, system, count=count, damped=damped)
 
         return self._once(("modes", count, method, damped), compute)
 

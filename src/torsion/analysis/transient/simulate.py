@@ -276,6 +276,9 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
     if method not in METHODS:
         raise ModelError(f"unknown method {method!r}: expected one of "
                          + ", ".join(map(repr, METHODS)))
+    from ...assembly.speed import refuse_in_time_domain
+
+    refuse_in_time_domain(train)   # pendulum absorbers: frequency domain only
     if system is None:
         system = assemble(train, damping=getattr(model, "damping", None))
     from .equivalent import equivalent_system

@@ -1,0 +1,171 @@
+"""The Campbell diagram of a train with speed-dependent stiffness (pendulum absorbers).
+
+A centrifugal pendulum absorber's stiffness grows with the square of the speed
+(:mod:`torsion.assembly.speed`), so the natural frequencies depend on the speed: each
+speed of the grid is solved on its own, ``K(Omega) = K_0 + Omega^2 K_2`` against ``M``
+(one dense symmetric eigen-solve per speed in the reduced coordinates; a train with
+massless coordinates is re-assembled at each speed and solved by
+:func:`~torsion.analysis.modal.natural_modes`).  The mode shapes used for the crossings'
+strengths are those at :func:`~torsion.assembly.speed.modal_speed` (top of the operating
+range).
+
+The absorber's own mode runs along ``n x speed`` (its tuning order; exactly so on a
+rigid hub, nearly so when the absorber is light).  It is not a structural resonance of
+concern: a mode whose kinetic energy at a crossing lies mostly (> 1/2) in pendulum
+stations is labelled the *absorber mode* -- its crossings are listed in
+``significance["absorber_crossings"]`` and never significant, and
+``significance["absorbers"]`` names each absorber with its order and, per grid speed,
+the absorber mode's number (:func:`absorber_modes`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..assembly.speed import has_speed_stiffness, modal_speed, speed_elements, system_at_speed
+from ..units import RPM
+
+#: A mode is the absorber's where this share of its kinetic energy is in pendulum stations.
+ABSORBER_SHARE = 0.5
+
+
+def prepare(model, system, op):
+    """What :func:`torsion.analysis.campbell.campbell` needs for a speed-dependent train.
+
+    Parameters
+    ----------
+    model : Model
+    system : System
+        Assembled at standstill (the speed terms not in ``K``).
+    op : Operating
+
+    Returns
+    -------
+    None or (Operating, System, callable)
+        None without speed-dependent elements.  Else the operating conditions with the
+        sweep widened to cover the margin band, the system linearised at the modal
+        speed, and ``frequencies(nm) -> (freq, share)`` on the widened grid (rad/s and
+        pendulum share of each mode's kinetic energy, shape (n_speeds, nm)).
+    """
+    if not has_speed_stiffness(system.train):
+        return None
+    from dataclasses import replace
+
+    lo, hi = op.sweep
+    if op.range is not None:
+        lo = min(lo, max(0.0, op.range[0] * (1 - op.margin / 100)))
+        hi = max(hi, op.range[1] * (1 + op.margin / 100))
+    if (lo, hi) != tuple(op.sweep):
+        op = replace(op, sweep=(lo, hi))
+    ref = system_at_speed(system, modal_speed(model, op))
+
+    def frequencies(nm: int):
+        return speed_frequencies(system, op.speed_grid(), nm, ref.rigid_body_count)
+
+    return op, ref, frequencies
+
+
+def _pendulum_coordinates(system) -> np.ndarray:
+    ea = system.element_arrays
+    st = np.array([ea["to"][e] for e, _ in speed_elements(system)], dtype=int)
+    return st[st >= 0]
+
+
+def speed_frequencies(system, speeds, nm: int, n_rigid: int):
+    """Natural frequencies and pendulum energy shares at each speed.
+
+    Parameters
+    ----------
+    system : System
+        At standstill.
+    speeds : numpy.ndarray
+        Reference speeds, rad/s.
+    nm : int
+        Number of lowest elastic modes.
+    n_rigid : int
+        Rigid-body modes of the running train (dropped; at standstill a pendulum's
+        zero frequency is kept: its absorber line starts at 0).
+
+    Returns
+    -------
+    freq, share : numpy.ndarray, shape (n_speeds, nm)
+        rad/s, and the fraction of each mode's kinetic energy in pendulum stations.
+    """
+    from scipy.linalg import eigh
+
+    speeds = np.asarray(speeds, float)
+    pend = _pendulum_coordinates(system)
+    J = np.asarray(system.station_inertia, float)
+    freq = np.full((speeds.size, nm), np.nan)
+    share = np.zeros((speeds.size, nm))
+    M = system.M.toarray()
+    if np.all(np.diag(M) > 0):
+        els = speed_elements(system)
+        BT = (system.B @ system.T).tocsr()
+        K0 = system.K.toarray()
+        K2 = np.zeros_like(K0)
+        for e, c in els:
+            b = BT[e].toarray().ravel()
+            K2 += c * np.outer(b, b)
+        T = system.T.tocsr()
+        for i, s in enumerate(speeds):
+            lam, v = eigh(K0 + s * s * K2, M)
+            lam, v = lam[n_rigid:n_rigid + nm], v[:, n_rigid:n_rigid + nm]
+            freq[i, :lam.size] = np.sqrt(np.maximum(lam, 0.0))
+            th = T @ v
+            ke = J[:, None] * th * th
+            share[i, :lam.size] = ke[pend].sum(axis=0) / ke.sum(axis=0)
+        return freq, share
+    from .modal import natural_modes  # massless coordinates: condensed per speed
+
+    for i, s in enumerate(speeds):
+        sy = system_at_speed(system, s)
+        md = natural_modes(sy, count=nm + max(0, sy.rigid_body_count - n_rigid),
+                           damped=False)
+        om = np.concatenate([np.zeros(max(0, sy.rigid_body_count - n_rigid)), md.omega])
+        sh = np.asarray(md.shapes, float)
+        ke = J[:, None] * sh * sh
+        sh_p = ke[pend].sum(axis=0) / ke.sum(axis=0)
+        sh_p = np.concatenate([np.ones(om.size - md.omega.size), sh_p])
+        k = min(nm, om.size)
+        freq[i, :k], share[i, :k] = om[:k], sh_p[:k]
+    return freq, share
+
+
+def absorber_modes(train, share) -> list[dict]:
+    """Per absorber: its name, tuning order and absorber mode (1-based) at each speed.
+
+    Parameters
+    ----------
+    train : Train
+        The model's train (with its components).
+    share : numpy.ndarray, shape (n_speeds, nm)
+        From :func:`speed_frequencies`.
+
+    Returns
+    -------
+    list of dict
+        ``{"name", "order", "mode"}`` (``mode``: a list, 0 where no mode is mostly the
+        absorbers').
+    """
+    best = np.argmax(share, axis=1)
+    on = share[np.arange(share.shape[0]), best] > ABSORBER_SHARE
+    modes = [int(m) + 1 if ok else 0 for m, ok in zip(best, on, strict=True)]
+    out = []
+    for c in train.components:
+        if getattr(c, "table", "") == "pendulum_absorber":
+            out.append({"name": c.name, "order": float(c.tuning_order), "mode": modes})
+    return out
+
+
+def is_absorber_crossing(grid, share, mode: int, speed: float) -> bool:
+    """True if mode ``mode`` (0-based) is mostly the absorbers' at ``speed``."""
+    i = int(np.argmin(np.abs(np.asarray(grid) - speed)))
+    return bool(share[i, mode] > ABSORBER_SHARE)
+
+
+def absorber_note(order: float, mode: int, speed: float) -> dict:
+    """The JSON entry of an absorber-mode crossing."""
+    return {"order": float(order), "mode": mode + 1, "speed_rpm": float(speed / RPM),
+            "note": "absorber mode (the pendulum's own line, n x speed): not a "
+                    "structural resonance"}
