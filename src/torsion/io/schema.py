@@ -93,6 +93,9 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "points) replacing `stiffness * twist` in the time domain; the end segments "
               "extend outwards (a steep end segment is a stop); `stiffness` is its slope at "
               "zero twist (leave it out)", type_doc="table", default_doc="none"),
+        Field("speed_stiffness", "number", "centrifugal stiffness: `k = stiffness + "
+              "speed_stiffness * Omega^2`, `Omega` the `from` station's speed in rad/s (a "
+              "`[[pendulum_absorber]]` makes it)", minimum=0.0, type_doc="N\\*m\\*s^2/rad"),
     ),
     "gear": (
         Field("name", "string", "unique among all parts"),

@@ -1,11 +1,14 @@
-"""Model parameters addressed by path: ``NAME.KEY``.
+"""Model parameters addressed by path: ``NAME.KEY``, ``NAME.KEY[i]``, ``NAME.KEY[i].SUBKEY``.
 
 A path names a part or component as the model file names it (an ``[[inertia]]``,
 ``[[shaft]]``, ``[[gear]]``, ``[[coupling]]``, ``[[crank]]``, ``[[damper]]``,
 ``[[rotor]]``, ``[[dmf]]``, ``[[clutch]]``, ``[[broadband_damper]]``) and one of its keys
 as written in that table: ``HP-LP.stiffness``, ``GEN.inertia``, ``TVA.ring_inertia``,
 ``CRANK.journal_diameter``.  The name is everything before the last dot (station names
-may hold dots; keys never do).
+may hold dots; keys never do).  An item of a list-valued key is ``NAME.KEY[i]`` (0 is
+the first), a key of a table in a list ``NAME.KEY[i].SUBKEY`` (a shaft's sections, a
+damper's rings; :mod:`torsion.study.list_paths`); an index out of range is refused
+with the list's length.
 
 The key's unit is the kind its table's schema declares (:data:`torsion.io.schema.SCHEMA`),
 so ``set_values(model, {"GEN.inertia": "2200 kg*m^2"})`` checks the dimension, and a
@@ -30,6 +33,7 @@ from ..io.schema import SCHEMA
 from ..model.geometry import GeometricShaft
 from ..model.parts import Gear, Inertia, Shaft
 from ..units import KINDS, si_text, to_si
+from .list_paths import list_keys, number_item, split, table_item
 
 # keys the schema reads itself ("special") that hold one plain SI number on the object
 _SPECIAL_KINDS = {("inertia", "damping"): "damping", ("shaft", "damping"): "damping",
@@ -121,10 +125,19 @@ class _Index:
             self.by_name.setdefault(o.name, (slot, k, o))
 
     def resolve(self, path: str):
+        """``(slot, index, object, attribute, kind, get, put)`` of ``path``: ``get(whole)``
+        is the value addressed in the attribute's value, ``put(whole, value)`` the new
+        attribute value (the identity for ``NAME.KEY``)."""
         if not isinstance(path, str) or "." not in path:
             raise ModelError(f"parameter {path!r}: expected NAME.KEY, e.g. "
-                             "'HP-LP.stiffness' or 'GEN.inertia'")
+                             "'HP-LP.stiffness' or 'GEN.inertia' (or NAME.KEY[i], "
+                             "NAME.KEY[i].SUBKEY for an item of a list)")
+        parts = split(path)
         name, _, key = path.rpartition(".")
+        if parts is not None and (parts[0] in self.by_name or name not in self.by_name):
+            if parts[0] in self.by_name:
+                return self._item(path, *parts)
+            name = parts[0]
         hit = self.by_name.get(name)
         if hit is None:
             names = list(self.by_name)
@@ -139,13 +152,41 @@ class _Index:
         slot, k, obj = hit
         keys = _keys(obj)
         if key not in keys:
-            table = _table(obj)
-            raise ModelError(f"parameter {path!r}: [[{table.replace('shaft_geometry', 'shaft')}]]"
-                             f" {name!r} has no numeric key {key!r}"
-                             f"{did_you_mean(key, keys)}; keys: "
-                             f"{', '.join(keys) or '(none)'}")
+            raise self._no_key(path, obj, key, keys)
         kind, field = keys[key]
-        return slot, k, obj, key, kind, field
+        return slot, k, obj, field.name, kind, _whole, _replace
+
+    def _no_key(self, path, obj, key, keys):
+        table = _table(obj)
+        lists = [f"{k}[i].KEY" for k, a in list_keys(table).items() if hasattr(obj, a)]
+        return ModelError(f"parameter {path!r}: [[{table.replace('shaft_geometry', 'shaft')}]]"
+                          f" {obj.name!r} has no numeric key {key!r}"
+                          f"{did_you_mean(key, list(keys) + lists)}; keys: "
+                          f"{', '.join(list(keys) + lists) or '(none)'}")
+
+    def _item(self, path, name, key, _text, _sub):
+        """``NAME.KEY[i]`` and ``NAME.KEY[i].SUBKEY`` (:mod:`torsion.study.list_paths`)."""
+        slot, k, obj = self.by_name[name]
+        table = _table(obj)
+        attr = list_keys(table).get(key)
+        if attr is not None and hasattr(obj, attr):
+            kind, get, put = table_item(path, table, key, getattr(obj, attr))
+            return slot, k, obj, attr, kind, get, put
+        keys = _keys(obj)
+        if key not in keys:
+            raise self._no_key(path, obj, key, keys)
+        kind, field = keys[key]
+        n = getattr(obj, "throws", None) if field.per_throw else None
+        get, put = number_item(path, key, getattr(obj, field.name), n)
+        return slot, k, obj, field.name, kind, get, put
+
+
+def _whole(v):
+    return v
+
+
+def _replace(_old, new):
+    return new
 
 
 def _value_si(v) -> float:
@@ -178,8 +219,8 @@ def parameter(model, path: str) -> Parameter:
     >>> parameter(m, "GEN.inertia")
     Parameter(path='GEN.inertia', value_si=2000.0, kind='inertia', unit_text='kg*m^2')
     """
-    _, _, obj, _, kind, field = _Index(model).resolve(path)
-    return Parameter(path, _value_si(getattr(obj, field.name)), kind, KINDS[kind][0])
+    _, _, obj, attr, kind, get, _ = _Index(model).resolve(path)
+    return Parameter(path, _value_si(get(getattr(obj, attr))), kind, KINDS[kind][0])
 
 
 def get(model, path: str) -> float:
@@ -226,9 +267,9 @@ def _apply(model, updates) -> object:
     index = _Index(model)
     pending: dict = {}
     for path, fn in updates:
-        slot, k, obj, key, kind, field = index.resolve(path)
-        current = pending.get((slot, k), {}).get(field.name, getattr(obj, field.name))
-        pending.setdefault((slot, k), {})[field.name] = fn(current, kind, path)
+        slot, k, obj, attr, kind, get, put = index.resolve(path)
+        whole = pending.get((slot, k), {}).get(attr, getattr(obj, attr))
+        pending.setdefault((slot, k), {})[attr] = put(whole, fn(get(whole), kind, path))
     changed = {}
     for (slot, k), kw in pending.items():
         obj = index.objects[(slot, k)]
