@@ -38,7 +38,9 @@ from .list_paths import list_keys, number_item, split, table_item
 # keys the schema reads itself ("special") that hold one plain SI number on the object
 _SPECIAL_KINDS = {("inertia", "damping"): "damping", ("shaft", "damping"): "damping",
                   ("shaft_geometry", "damping"): "damping",
-                  ("damper", "damping"): "damping"}
+                  ("damper", "damping"): "damping",
+                  # plain numbers with a meaning: varied as dimensionless values
+                  ("pendulum_absorber", "order"): "dimensionless"}
 # keys whose attribute is not what the file's key means (a geometric shaft's
 # `diameter` with `length` is also its section: not addressable by path)
 _EXCLUDED = {("shaft_geometry", "diameter"), ("shaft_geometry", "inner_diameter")}
