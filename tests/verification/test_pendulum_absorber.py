@@ -5,7 +5,7 @@ References
 ----------
 * The 2x2 closed form: a hub ``J`` on ``K`` to ground with the pendulum absorber
   ``J_a = m (R + r)^2`` on ``z = k(Omega) + i w c``, ``k(Omega) = m R (R + r)^2 Omega^2 / r``
-  (Den Hartog, *Mechanical Vibrations*, sec. 5.8, re-derived in
+  (Den Hartog, *Mechanical Vibrations*, on the centrifugal pendulum; re-derived in
   :mod:`torsion.model.pendulum`), driven by a unit torque of order ``n_x`` at the hub
   (``w = n_x Omega``): ``theta = (z - w^2 J_a) / ((K + z - w^2 J)(z - w^2 J_a) - z^2)``
   by Cramer's rule.  Tolerance 1e-10 relative: a banded LU of a 2x2 matrix against the

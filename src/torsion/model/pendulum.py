@@ -17,8 +17,9 @@ field).  With the absorber coordinate ``beta = theta + r phi / (R + r)`` this is
 
 so its natural frequency on a fixed hub is ``sqrt(k / J_a) = Omega sqrt(R / r)``: it is
 tuned to the *order* ``n = sqrt(R / r)`` at every speed (Den Hartog, *Mechanical
-Vibrations*, 4th ed. 1956, sec. 5.8; Ker Wilson, *Practical Solution of Torsional
-Vibration Problems*, vol. 4, ch. 30).  ``count`` identical pendulums swinging together
+Vibrations*, 4th ed. 1956, on the centrifugal pendulum absorber; Ker Wilson,
+*Practical Solution of Torsional Vibration Problems*, 3rd ed., vol. 4, on vibration
+dampers and absorbers).  ``count`` identical pendulums swinging together
 add their masses.  A *bifilar* pendulum (the mass on two rollers or pins) translates
 along its path without turning relative to the hub, so its own rotary inertia is a part
 of the hub's (``own_inertia``, added to ``attach``) and the formulas above hold with
