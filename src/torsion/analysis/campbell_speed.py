@@ -159,13 +159,44 @@ def absorber_modes(train, share) -> list[dict]:
 
 
 def is_absorber_crossing(grid, share, mode: int, speed: float) -> bool:
-    """True if mode ``mode`` (0-based) is mostly the absorbers' at ``speed``."""
+    """True if mode ``mode`` is mostly the absorbers' at ``speed``.
+
+    Parameters
+    ----------
+    grid : numpy.ndarray
+        The speeds of ``share``, rad/s.
+    share : numpy.ndarray, shape (n_speeds, nm)
+        From :func:`speed_frequencies`.
+    mode : int
+        Mode index, 0-based.
+    speed : float
+        Speed of the crossing, rad/s (the nearest grid speed is used).
+
+    Returns
+    -------
+    bool
+    """
     i = int(np.argmin(np.abs(np.asarray(grid) - speed)))
     return bool(share[i, mode] > ABSORBER_SHARE)
 
 
 def absorber_note(order: float, mode: int, speed: float) -> dict:
-    """The JSON entry of an absorber-mode crossing."""
+    """The JSON entry of an absorber-mode crossing.
+
+    Parameters
+    ----------
+    order : float
+        The crossing's order.
+    mode : int
+        Mode index, 0-based (reported 1-based).
+    speed : float
+        Its speed, rad/s.
+
+    Returns
+    -------
+    dict
+        ``order``, ``mode``, ``speed_rpm`` and ``note``.
+    """
     return {"order": float(order), "mode": mode + 1, "speed_rpm": float(speed / RPM),
             "note": "absorber mode (the pendulum's own line, n x speed): not a "
                     "structural resonance"}

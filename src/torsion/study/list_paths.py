@@ -72,6 +72,21 @@ def split(path: str):
 def index_of(path: str, text: str, key: str, n: int) -> int:
     """The item number ``text`` of a list of ``n`` items (0-based), checked.
 
+    Parameters
+    ----------
+    path : str
+        The whole path (for the message).
+    text : str
+        What is between the brackets.
+    key : str
+        The list's key.
+    n : int
+        Its length.
+
+    Returns
+    -------
+    int
+
     Raises
     ------
     ModelError
@@ -186,5 +201,15 @@ def table_item(path, table, key, items):
 
 
 def list_keys(table: str) -> dict:
-    """``key -> attribute`` of the lists of tables of ``table``."""
+    """``key -> attribute`` of the lists of tables of ``table``.
+
+    Parameters
+    ----------
+    table : str
+        A schema table name.
+
+    Returns
+    -------
+    dict
+    """
     return {k: a for (t, k), (a, _) in ITEM_KEYS.items() if t == table}
