@@ -120,6 +120,10 @@ def campbell_text(result) -> str:
                        f"{g['order']:.6g} (within 0.1 %)")
     f0 = result.frequencies[0] / (2 * np.pi)
     out.append("modes (Hz): " + ", ".join(f"{i + 1}: {f:.5g}" for i, f in enumerate(f0)))
+    for a in result.significance.get("absorbers", ()):
+        out.append(f"speed-dependent modes (pendulum absorber {a['name']!r}, order "
+                   f"{a['order']:.4g}): frequencies above at {sw[0] / RPM:g} rpm; "
+                   "crossings on its own mode are not significant")
     if result.operating_range is None:
         out.append("no operating range: margins not checked")
     else:
@@ -134,7 +138,10 @@ def campbell_text(result) -> str:
         inside = "yes" if c.in_operating_range else "no"
         out.append(f"{c.order:>8.6g} {c.mode:>4} {c.speed / RPM:>11.2f} "
                    f"{c.frequency / (2 * np.pi):>10.4g} {inside:>8} {rs:>13}"
-                   + ("" if c.in_sweep else "  (past the sweep, in the margin band)"))
+                   + ("" if c.in_sweep else "  (past the sweep, in the margin band)")
+                   + ("  (absorber mode)" if any(
+                       a["mode"] == c.mode and abs(a["speed_rpm"] - c.speed / RPM) < 1e-6
+                       for a in result.significance.get("absorber_crossings", ())) else ""))
     sg = result.significance
     if sg.get("reference"):
         ref = sg["reference"]

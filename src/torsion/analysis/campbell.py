@@ -70,7 +70,7 @@ from .campbell_result import (  # noqa: F401  (re-exported: public names of this
     Crossing,
     Margin,
 )
-from .campbell_speed import absorber_modes, absorber_note, is_absorber_crossing, prepare
+from .campbell_speed import absorber_note, is_absorber_crossing, prepare
 
 
 def separation_margin(critical_speed: float, operating_range) -> tuple[float, str]:
@@ -185,7 +185,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
         system = assemble(model.train)
     speedy = None if frequencies is not None else prepare(model, system, op)
     if speedy is not None:  # pendulum absorbers: per-speed frequencies (campbell_speed)
-        op, system, per_speed = speedy
+        op, system, per_speed, describe = speedy
     grid = op.speed_grid()
     rng = op.range
     top = rng[1] if rng is not None else op.sweep[1]
@@ -314,7 +314,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
                 "mode": mm + 1, "order": items[j][0], "speed_rpm": items[j][2] / RPM,
                 "resonant_torque_n_m_per_q": float(e_ref[e])}
     if speedy is not None:
-        info["absorbers"] = absorber_modes(model.train, share)
+        info["absorbers"] = describe(share)
         info["absorber_crossings"] = []
         for i, (n, m, sp_, _fr, _) in enumerate(raw):
             if is_absorber_crossing(grid, share, m, sp_):

@@ -41,11 +41,11 @@ def prepare(model, system, op):
 
     Returns
     -------
-    None or (Operating, System, callable)
+    None or (Operating, System, callable, callable)
         None without speed-dependent elements.  Else the operating conditions with the
         sweep widened to cover the margin band, the system linearised at the modal
-        speed, and ``frequencies(nm) -> (freq, share)`` on the widened grid (rad/s and
-        pendulum share of each mode's kinetic energy, shape (n_speeds, nm)).
+        speed, ``frequencies(nm) -> (freq, share)`` on the widened grid
+        (:func:`speed_frequencies`) and ``describe(share)`` (:func:`absorber_modes`).
     """
     if not has_speed_stiffness(system.train):
         return None
@@ -62,13 +62,20 @@ def prepare(model, system, op):
     def frequencies(nm: int):
         return speed_frequencies(system, op.speed_grid(), nm, ref.rigid_body_count)
 
-    return op, ref, frequencies
+    def describe(share):
+        return absorber_modes(model.train, system, share)
+
+    return op, ref, frequencies, describe
 
 
-def _pendulum_coordinates(system) -> np.ndarray:
+def _pendulums(system):
+    """``[(station index, coefficient)]`` of the speed-dependent springs' free ends."""
     ea = system.element_arrays
-    st = np.array([ea["to"][e] for e, _ in speed_elements(system)], dtype=int)
-    return st[st >= 0]
+    out = []
+    for e, c in speed_elements(system):
+        st = int(ea["to"][e]) if ea["to"][e] >= 0 else int(ea["from"][e])
+        out.append((st, c))
+    return out
 
 
 def speed_frequencies(system, speeds, nm: int, n_rigid: int):
@@ -88,23 +95,25 @@ def speed_frequencies(system, speeds, nm: int, n_rigid: int):
 
     Returns
     -------
-    freq, share : numpy.ndarray, shape (n_speeds, nm)
-        rad/s, and the fraction of each mode's kinetic energy in pendulum stations.
+    freq : numpy.ndarray, shape (n_speeds, nm)
+        rad/s.
+    share : numpy.ndarray, shape (n_speeds, nm, n_absorbers)
+        The fraction of each mode's kinetic energy in each absorber's station (in the
+        order of :func:`~torsion.assembly.speed.speed_elements`).
     """
     from scipy.linalg import eigh
 
     speeds = np.asarray(speeds, float)
-    pend = _pendulum_coordinates(system)
+    pend = np.array([i for i, _ in _pendulums(system)], dtype=int)
     J = np.asarray(system.station_inertia, float)
     freq = np.full((speeds.size, nm), np.nan)
-    share = np.zeros((speeds.size, nm))
+    share = np.zeros((speeds.size, nm, pend.size))
     M = system.M.toarray()
     if np.all(np.diag(M) > 0):
-        els = speed_elements(system)
         BT = (system.B @ system.T).tocsr()
         K0 = system.K.toarray()
         K2 = np.zeros_like(K0)
-        for e, c in els:
+        for e, c in speed_elements(system):
             b = BT[e].toarray().ravel()
             K2 += c * np.outer(b, b)
         T = system.T.tocsr()
@@ -114,47 +123,57 @@ def speed_frequencies(system, speeds, nm: int, n_rigid: int):
             freq[i, :lam.size] = np.sqrt(np.maximum(lam, 0.0))
             th = T @ v
             ke = J[:, None] * th * th
-            share[i, :lam.size] = ke[pend].sum(axis=0) / ke.sum(axis=0)
+            share[i, :lam.size] = (ke[pend] / ke.sum(axis=0)).T
         return freq, share
     from .modal import natural_modes  # massless coordinates: condensed per speed
 
     for i, s in enumerate(speeds):
         sy = system_at_speed(system, s)
-        md = natural_modes(sy, count=nm + max(0, sy.rigid_body_count - n_rigid),
-                           damped=False)
-        om = np.concatenate([np.zeros(max(0, sy.rigid_body_count - n_rigid)), md.omega])
+        extra = max(0, sy.rigid_body_count - n_rigid)   # free pendulums at standstill
+        md = natural_modes(sy, count=max(1, nm - extra), damped=False)
         sh = np.asarray(md.shapes, float)
         ke = J[:, None] * sh * sh
-        sh_p = ke[pend].sum(axis=0) / ke.sum(axis=0)
-        sh_p = np.concatenate([np.ones(om.size - md.omega.size), sh_p])
+        sh_p = (ke[pend] / ke.sum(axis=0)).T
+        om = np.concatenate([np.zeros(extra), md.omega])
+        sh_p = np.concatenate([np.full((extra, pend.size), 1.0 / max(pend.size, 1)),
+                               sh_p])
         k = min(nm, om.size)
         freq[i, :k], share[i, :k] = om[:k], sh_p[:k]
     return freq, share
 
 
-def absorber_modes(train, share) -> list[dict]:
-    """Per absorber: its name, tuning order and absorber mode (1-based) at each speed.
+def absorber_modes(train, system, share) -> list[dict]:
+    """Per absorber: its name, order and absorber mode (1-based) at each speed.
 
     Parameters
     ----------
     train : Train
-        The model's train (with its components).
-    share : numpy.ndarray, shape (n_speeds, nm)
+        The model's train (with its components, for the names and orders).
+    system : System
+        The assembled train.
+    share : numpy.ndarray, shape (n_speeds, nm, n_absorbers)
         From :func:`speed_frequencies`.
 
     Returns
     -------
     list of dict
-        ``{"name", "order", "mode"}`` (``mode``: a list, 0 where no mode is mostly the
-        absorbers').
+        ``{"name", "station", "order", "mode"}``: ``order`` of the reference speed
+        (``sqrt(coefficient / J_a)``, the tuning order times the hub's speed ratio),
+        ``mode`` a list over the speeds, 0 where no mode is mostly this absorber's.
     """
-    best = np.argmax(share, axis=1)
-    on = share[np.arange(share.shape[0]), best] > ABSORBER_SHARE
-    modes = [int(m) + 1 if ok else 0 for m, ok in zip(best, on, strict=True)]
+    comps = {f"{c.name}.pendulum": c.name for c in train.components
+             if getattr(c, "table", "") == "pendulum_absorber"}
     out = []
-    for c in train.components:
-        if getattr(c, "table", "") == "pendulum_absorber":
-            out.append({"name": c.name, "order": float(c.tuning_order), "mode": modes})
+    J = system.station_inertia
+    for j, (st, c) in enumerate(_pendulums(system)):
+        sh = share[:, :, j]
+        best = np.argmax(sh, axis=1)
+        on = sh[np.arange(sh.shape[0]), best] > ABSORBER_SHARE
+        station = system.stations[st]
+        out.append({"name": comps.get(station, station), "station": station,
+                    "order": float(np.sqrt(c / J[st])),
+                    "mode": [int(m) + 1 if ok else 0
+                             for m, ok in zip(best, on, strict=True)]})
     return out
 
 
@@ -165,7 +184,7 @@ def is_absorber_crossing(grid, share, mode: int, speed: float) -> bool:
     ----------
     grid : numpy.ndarray
         The speeds of ``share``, rad/s.
-    share : numpy.ndarray, shape (n_speeds, nm)
+    share : numpy.ndarray, shape (n_speeds, nm, n_absorbers)
         From :func:`speed_frequencies`.
     mode : int
         Mode index, 0-based.
@@ -177,7 +196,7 @@ def is_absorber_crossing(grid, share, mode: int, speed: float) -> bool:
     bool
     """
     i = int(np.argmin(np.abs(np.asarray(grid) - speed)))
-    return bool(share[i, mode] > ABSORBER_SHARE)
+    return bool(share[i, mode].sum() > ABSORBER_SHARE)
 
 
 def absorber_note(order: float, mode: int, speed: float) -> dict:

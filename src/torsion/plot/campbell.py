@@ -108,8 +108,14 @@ def plot_campbell(result, ax=None, *, max_label_orders: int = 40):
     y_end = [hz[-1, m_] for m_ in shown]
     want = [y / fmax * h_pt + 2.0 for y in y_end]
     placed = _spread(want, 10.0, 0.0, h_pt - 9.0)
+    # a pendulum absorber's own mode (speed-dependent: named at the sweep's end)
+    absorber = {a["mode"][-1]: a for a in result.significance.get("absorbers", ())
+                if a["mode"] and a["mode"][-1]}
     for m_, y, p in zip(shown, y_end, placed, strict=True):
-        ax.annotate(f"mode {m_ + 1}: {hz[0, m_]:.4g} Hz", (x1, y),
+        a = absorber.get(m_ + 1)
+        text = (f"mode {m_ + 1}: {hz[0, m_]:.4g} Hz" if a is None else
+                f"mode {m_ + 1}: absorber {a['name']} (order {a['order']:.4g})")
+        ax.annotate(text, (x1, y),
                     textcoords="offset points", xytext=(-4, p - y / fmax * h_pt),
                     ha="right", va="bottom", fontsize=8, color="tab:blue", zorder=2.5,
                     bbox={"boxstyle": "square,pad=0.1", "fc": "white", "ec": "none",
