@@ -128,10 +128,15 @@ def test_unknown_hub_is_named():
 
 
 def test_python_bad_input():
-    with pytest.raises(ModelError, match="attach"):
-        PendulumAbsorber("P", "", mass=1.0, radius=0.1, order=2.0)
+    for hub in ("", "ground", None):
+        with pytest.raises(ModelError, match="attach"):
+            PendulumAbsorber("P", hub, mass=1.0, radius=0.1, order=2.0)
     with pytest.raises(ModelError, match="count"):
         PendulumAbsorber("P", "HUB", mass=1.0, radius=0.1, order=2.0, count=1.5)
+    # m R^2 / (4 I) = 1 x 0.01 / 4e-3 = 2.5: at most order 2.5^(1/4) = 1.257
+    with pytest.raises(ModelError, match="reaches at most order 1.25743"):
+        PendulumAbsorber("P", "HUB", mass=1.0, radius=0.1, order=2.0,
+                         pendulum_inertia=1e-3)
 
 
 # ------------------------------------------------------------------- the modes

@@ -134,3 +134,41 @@ def test_optimise_study_finds_the_excited_order():
     assert res.best["CPVA.order"] == pytest.approx(2.0, rel=5e-3)
     assert res.objective < 0.1 * res.nominal_objective
     assert math.isfinite(res.objective)
+
+
+@pytest.mark.parametrize("given", ["length", "order"])
+def test_rigid_arm_pendulum_is_the_lagrangian_of_hub_and_swing(given):
+    """A rigid-arm pendulum (rotary inertia I about its mass centre, turning with the
+    swing) against the 2-dof Lagrangian in the hub angle and the swing phi, written
+    directly from T = 1/2 J theta'^2 + 1/2 N [m (R+r)^2 (theta' + r phi'/(R+r))^2 +
+    I (theta' + phi')^2] and V = 1/2 K theta^2 + 1/2 N m R r Omega^2 phi^2, with the
+    damper on the absorber coordinate's twist (d / b) phi: the hub's and the pendulum
+    station's angles agree to 1e-10 over a speed x order grid."""
+    m, R, i_c, N, c = 0.4, 0.09, 2e-4, 2, 0.01
+    r0 = 0.03
+    kw = {"length": r0} if given == "length" else {"order": math.sqrt(
+        m * R * r0 / (m * r0 * r0 + i_c))}
+    p = PendulumAbsorber("P", "HUB", mass=m, radius=R, pendulum_inertia=i_c, count=N,
+                         damping=c, **kw)
+    assert p.path_length == pytest.approx(r0, rel=1e-12)
+    t = torsion.Train("hub", [torsion.Inertia("HUB", J)],
+                      [torsion.Shaft("K", "HUB", "ground", K)], components=[p])
+    s = assemble(t)
+    speeds = np.linspace(10.0, 300.0, 13)
+    orders = np.array([1.0, 1.4, 2.2, 3.0])
+    tq = np.zeros((speeds.size, orders.size, 2), complex)
+    tq[:, :, 0] = 1.0
+    res = harmonic_response(s, HarmonicLoad(speeds, orders, tq, s.stations))
+    a = m * (R + r0) ** 2 + i_c
+    b = m * r0 * (R + r0) + i_c
+    d = m * r0 * r0 + i_c
+    lam = d / b
+    Mq = np.array([[J + N * a, N * b], [N * b, N * d]])
+    for i, om in enumerate(speeds):
+        Kq = np.diag([K, N * m * R * r0 * om * om])
+        Cq = np.diag([0.0, c * lam * lam])
+        for j, n in enumerate(orders):
+            w = n * om
+            x = np.linalg.solve(Kq - w * w * Mq + 1j * w * Cq, np.array([1.0, 0.0]))
+            assert res.angle[i, j, 0] == pytest.approx(x[0], rel=1e-10)
+            assert res.angle[i, j, 1] == pytest.approx(x[0] + lam * x[1], rel=1e-10)

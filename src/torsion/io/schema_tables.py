@@ -153,6 +153,9 @@ COMPONENT_SCHEMA: dict[str, tuple[Field, ...]] = {
               minimum=1),
         Field("own_inertia", "inertia", "rotary inertia of one bifilar pendulum about its "
               "mass centre (it turns with the hub: added to `attach`)", minimum=0.0),
+        Field("pendulum_inertia", "inertia", "rotary inertia of one rigid-arm pendulum "
+              "about its mass centre (it turns with the swing: `n = sqrt(m R r / (m r^2 + "
+              "I))`)", minimum=0.0),
         Field("source", "string", "your note"),
     ),
 }
