@@ -183,7 +183,8 @@ def test_campbell_absorber_line_is_n_times_speed():
     m = model(light)
     c = Analysis(m).campbell()
     info = c.significance["absorbers"]
-    assert [(d["name"], d["order"]) for d in info] == [("P", 3.0)]
+    assert [d["name"] for d in info] == ["P"]
+    assert info[0]["order"] == pytest.approx(3.0, rel=1e-12)
     modes = np.array(info[0]["mode"])
     g = c.speeds
     far = np.abs(3.0 * g - 100.0) > 0.2 * 100.0   # away from the veering at 100 rad/s
