@@ -250,3 +250,17 @@ def test_speed_elements_refer_to_the_hub_speed():
     ((e, c),) = speed_elements(s)
     assert s.element_names[e] == "P[pendulum]"
     assert c == pytest.approx(t.components[0].speed_stiffness / 9.0, rel=1e-14)
+
+
+def test_docs_example_table_loads():
+    """The [[pendulum_absorber]] example of docs/model-format.md reads as documented."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "model-format.md").read_text(
+        encoding="utf-8")
+    start = text.index("[[pendulum_absorber]]          # 4 pendulums")
+    snippet = text[start:text.index("```", start)]
+    m = loads(BASE.replace('"HUB"', '"FLYWHEEL"') + snippet)
+    (p,) = m.train.components
+    assert (p.name, p.count, p.tuning_order) == ("CPVA", 4, 2.0)
+    assert p.path_length == pytest.approx(0.08 / 4)
