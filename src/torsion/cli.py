@@ -78,7 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "rotor, with forward/backward whirl (docs/rotor.md)")
     m.add_argument("--speed", metavar="S",
                    help="with --lateral: the spin speed (rad/s, or e.g. '3000 rpm'; "
-                        "default 0)")
+                        "default 0); torsional, for a model with a pendulum absorber: "
+                        "the speed of the reference station at which its stiffness is "
+                        "evaluated (default the top of the operating range)")
     m.set_defaults(func=_modes)
 
     me = sub.add_parser("mass-elastic", help="the resolved mass-elastic table in SI")

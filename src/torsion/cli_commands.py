@@ -63,19 +63,23 @@ def cmd_modes(args) -> int:
         Exit code (0).
     """
     from .analysis.pipeline import Analysis
+    from .assembly.speed import at_speed_option
 
     analysis = Analysis(_load(args.model))
     system = analysis.system
+    # a pendulum absorber's stiffness: at --speed, or the top of the operating range
+    speed, msys = at_speed_option(analysis.model, system, getattr(args, "speed", None))
     large = len(system.stations) > LARGE_MODEL_STATIONS
     want_shapes = bool(getattr(args, "shapes", False))
-    total = system.reduced_graph[0].n_nodes - system.rigid_body_count
+    total = msys.reduced_graph[0].n_nodes - msys.rigid_body_count
     count = args.count
     if count is None and large:
         count = min(LARGE_MODEL_COUNT, max(total, 1))
     # Complex modes (dense QZ, O(n^3) time and 64 n^2 bytes) only where they are quick;
     # above, the damping ratios are the modal approximation and "method" says so.
     damped = None if system.n_dofs <= LARGE_MODEL_QZ_DOFS else False
-    result = analysis.modes(count, method=getattr(args, "method", "eigen"), damped=damped)
+    result = analysis.modes(count, method=getattr(args, "method", "eigen"), damped=damped,
+                            speed=speed)
     if args.plot:
         from .plot._mpl import save
 

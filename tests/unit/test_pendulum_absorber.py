@@ -264,3 +264,25 @@ def test_docs_example_table_loads():
     (p,) = m.train.components
     assert (p.name, p.count, p.tuning_order) == ("CPVA", 4, 2.0)
     assert p.path_length == pytest.approx(0.08 / 4)
+
+
+def test_modes_command_speed_option(tmp_path, capsys):
+    """``torsion modes --speed``: the pendulum's stiffness at that speed (the 2x2 closed
+    form); refused with one line for a model that does not depend on the speed."""
+    from torsion.cli import main
+
+    path = tmp_path / "p.toml"
+    path.write_text(BASE + PEND + OPER, encoding="utf-8")
+    assert main(["modes", str(path), "--speed", "1000 rpm", "--json"]) == 0
+    import json
+
+    d = json.loads(capsys.readouterr().out)
+    w = 1000 * RPM
+    ref = two_by_two(1.0, 1e4, 2 * 0.125**2, 2 * 0.1 * 0.125**2 / 0.025 * w * w)
+    got = [m["omega_rad_s"] if "omega_rad_s" in m else m["frequency_hz"] * 2 * math.pi
+           for m in d["modes"]]
+    assert got == pytest.approx(ref, rel=1e-9)
+    assert d["elastic_modes_total"] == 2
+    assert main(["modes", "example:turbine-generator", "--speed", "100"]) == 2
+    err = capsys.readouterr().err
+    assert "--speed is for --lateral" in err and err.count("\n") == 1

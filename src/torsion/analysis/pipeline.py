@@ -124,7 +124,7 @@ class Analysis:
         return self._once(("mass_elastic",), lambda: mass_elastic(self.system))
 
     def modes(self, count: int | None = None, *, method: str = "eigen",
-              damped: bool | None = None):
+              damped: bool | None = None, speed: float | None = None):
         """Natural frequencies and mode shapes, once per set of arguments.
 
         Parameters
@@ -137,6 +137,9 @@ class Analysis:
         damped : bool, optional
             Complex modes for the damping ratios (default: as
             :func:`torsion.natural_modes`); ``False``: the modal approximation.
+        speed : float, optional
+            Reference speed, rad/s, at which a speed-dependent stiffness (a pendulum
+            absorber's) is evaluated (default below; ignored without one).
 
         Returns
         -------
@@ -148,18 +151,19 @@ class Analysis:
         def compute():
             from ..assembly.speed import modal_speed
 
-            speed = modal_speed(self.model)  # None: the modes do not depend on it
+            at = modal_speed(self.model) if speed is None else speed  # None: no matter
+            sp = None if at is None or modal_speed(self.model) is None else at
             if method == "eigen":
                 from .modal import natural_modes
 
-                return natural_modes(self.system, count=count, damped=damped, speed=speed)
+                return natural_modes(self.system, count=count, damped=damped, speed=sp)
             from ..assembly.speed import system_at_speed
             from .methods import modes_by
 
-            system = self.system if speed is None else system_at_speed(self.system, speed)
+            system = self.system if sp is None else system_at_speed(self.system, sp)
             return modes_by(method, system, count=count, damped=damped)
 
-        return self._once(("modes", count, method, damped), compute)
+        return self._once(("modes", count, method, damped, speed), compute)
 
     def campbell(self, *, count: int | None = None, significance: float = SIGNIFICANCE):
         """Campbell diagram, critical speeds and separation margins

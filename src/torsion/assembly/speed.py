@@ -207,3 +207,41 @@ def refuse_in_time_domain(train) -> None:
         "stiffness (a [[pendulum_absorber]]), which the time-domain simulation does not "
         "support: use the frequency-domain analyses (modes at a speed, campbell, "
         "response), or leave the absorber out of the model simulated")
+
+
+def at_speed_option(model, system, text=None):
+    """The speed of ``torsion modes --speed`` and the system linearised there.
+
+    Parameters
+    ----------
+    model : Model
+    system : System
+        ``assemble(model.train, damping)``.
+    text : str, optional
+        The option's value (rad/s, or with a unit: ``"3000 rpm"``).
+
+    Returns
+    -------
+    speed : float or None
+        rad/s; :func:`modal_speed` without ``text`` (None: nothing depends on it).
+    system : System
+        At that speed.
+
+    Raises
+    ------
+    AnalysisError
+        For ``text`` on a model whose torsional modes do not depend on the speed.
+    """
+    if text is None:
+        speed = modal_speed(model)
+    else:
+        if not has_speed_stiffness(model.train):
+            from ..errors import AnalysisError
+
+            raise AnalysisError("--speed is for --lateral, or for a model with a "
+                                "speed-dependent stiffness (a [[pendulum_absorber]]): the "
+                                "torsional modes of this model do not depend on speed")
+        from ..units import to_si
+
+        speed = to_si(text, "speed", "--speed")
+    return speed, (system if speed is None else system_at_speed(system, speed))

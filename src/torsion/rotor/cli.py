@@ -58,7 +58,4 @@ def modes_dispatch(args, torsional) -> int:
     """
     if getattr(args, "lateral", False):
         return cmd_lateral_modes(args)
-    if getattr(args, "speed", None) is not None:
-        raise AnalysisError("--speed is for --lateral (the torsional modes do not "
-                            "depend on speed)")
-    return torsional(args)
+    return torsional(args)   # --speed: refused there unless the stiffness depends on it
