@@ -1,7 +1,7 @@
 """The centrifugal pendulum absorber (issue 12): the component, its model-file table,
 its speed-dependent stiffness in the modes, the Campbell diagram, the report and the
 transient refusal, and its bad-input messages.  The forced response against the closed
-form and the optimise study are in tests/verification/test_pendulum_absorber.py."""
+form and the optimise study are in tests/verification/test_pendulum_absorber_reference.py."""
 
 from __future__ import annotations
 

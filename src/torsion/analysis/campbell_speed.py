@@ -47,7 +47,7 @@ def prepare(model, system, op):
         speed, ``frequencies(nm) -> (freq, share)`` on the widened grid
         (:func:`speed_frequencies`) and ``describe(share)`` (:func:`absorber_modes`).
     """
-    if not has_speed_stiffness(system.train):
+    if not has_speed_stiffness(system):
         return None
     from dataclasses import replace
 
@@ -57,7 +57,7 @@ def prepare(model, system, op):
         hi = max(hi, op.range[1] * (1 + op.margin / 100))
     if (lo, hi) != tuple(op.sweep):
         op = replace(op, sweep=(lo, hi))
-    ref = system_at_speed(system, modal_speed(model, op))
+    ref = system_at_speed(system, modal_speed(model, op, system))
 
     def frequencies(nm: int):
         return speed_frequencies(system, op.speed_grid(), nm, ref.rigid_body_count)

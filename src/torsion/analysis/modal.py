@@ -105,7 +105,7 @@ def natural_modes(system: System, count: int | None = None, *, damped: bool | No
     if speed is not None:
         from ..assembly.speed import has_speed_stiffness, system_at_speed
 
-        if has_speed_stiffness(system.train):
+        if has_speed_stiffness(system):
             result = natural_modes(system_at_speed(system, speed), count, damped=damped,
                                    solver=solver)
             return dataclasses.replace(result, method=result.method + (

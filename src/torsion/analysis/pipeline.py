@@ -151,8 +151,8 @@ class Analysis:
         def compute():
             from ..assembly.speed import modal_speed
 
-            at = modal_speed(self.model) if speed is None else speed  # None: no matter
-            sp = None if at is None or modal_speed(self.model) is None else at
+            auto = modal_speed(self.model, system=self.system)  # None: nothing depends
+            sp = None if auto is None else (auto if speed is None else speed)
             if method == "eigen":
                 from .modal import natural_modes
 

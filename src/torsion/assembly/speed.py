@@ -29,18 +29,22 @@ import numpy as np
 from ..errors import ModelError
 
 
-def has_speed_stiffness(train) -> bool:
-    """True if any shaft of ``train`` has a speed-dependent stiffness.
+def has_speed_stiffness(train_or_system) -> bool:
+    """True if any shaft has a speed-dependent stiffness.
 
     Parameters
     ----------
-    train : Train
+    train_or_system : Train or System
+        A System answers from :func:`speed_elements` (found once per system); a Train
+        looks at its shafts.
 
     Returns
     -------
     bool
     """
-    return any(getattr(s, "speed_stiffness", 0.0) for s in train.shafts)
+    if hasattr(train_or_system, "stations"):
+        return bool(speed_elements(train_or_system))
+    return any(getattr(s, "speed_stiffness", 0.0) for s in train_or_system.shafts)
 
 
 def speed_elements(system) -> list[tuple[int, float]]:
@@ -54,8 +58,13 @@ def speed_elements(system) -> list[tuple[int, float]]:
     -------
     list of (int, float)
         ``k_e(Omega) = stiffness_e + coefficient * Omega**2`` with ``Omega`` the
-        reference speed, rad/s (empty when there are none).
+        reference speed, rad/s (empty when there are none).  Found once per system (one
+        pass over the shafts, kept with the system's element data).
     """
+    made = system._element_data
+    hit = made.get("speed_elements")
+    if hit is not None and hit[0] is system.train:
+        return hit[1]
     out = []
     for s in system.train.shafts:
         ks = getattr(s, "speed_stiffness", 0.0)
@@ -66,6 +75,7 @@ def speed_elements(system) -> list[tuple[int, float]]:
             system.station_index(s.to)
         r = float(system.speed_ratio[i])
         out.append((e, float(ks) * r * r))
+    made["speed_elements"] = (system.train, out)
     return out
 
 
@@ -151,7 +161,7 @@ def system_at_speed(system, speed: float):
         with their stiffness at ``speed`` (same system damping).
     """
     train = system.train
-    if not has_speed_stiffness(train):
+    if not has_speed_stiffness(system):
         return system
     from .system import assemble
 
@@ -159,7 +169,7 @@ def system_at_speed(system, speed: float):
     return assemble(train_at_speed(train, speed, ratio), system.damping)
 
 
-def modal_speed(model, operating=None) -> float | None:
+def modal_speed(model, operating=None, system=None) -> float | None:
     """The reference speed at which a model's natural modes are reported.
 
     Parameters
@@ -167,6 +177,8 @@ def modal_speed(model, operating=None) -> float | None:
     model : Model
     operating : Operating, optional
         Default ``model.operating``.
+    system : System, optional
+        ``assemble(model.train)``, if at hand (answers without a pass over the shafts).
 
     Returns
     -------
@@ -175,7 +187,7 @@ def modal_speed(model, operating=None) -> float | None:
         on the speed); else the top of the operating range, or of the sweep without a
         range, or 0 (standstill) without ``[operating]``, rad/s.
     """
-    if not has_speed_stiffness(model.train):
+    if not has_speed_stiffness(model.train if system is None else system):
         return None
     op = model.operating if operating is None else operating
     if op is None:
@@ -233,9 +245,9 @@ def at_speed_option(model, system, text=None):
         For ``text`` on a model whose torsional modes do not depend on the speed.
     """
     if text is None:
-        speed = modal_speed(model)
+        speed = modal_speed(model, system=system)
     else:
-        if not has_speed_stiffness(model.train):
+        if not has_speed_stiffness(system):
             from ..errors import AnalysisError
 
             raise AnalysisError("--speed is for --lateral, or for a model with a "
