@@ -124,7 +124,7 @@ class Analysis:
         return self._once(("mass_elastic",), lambda: mass_elastic(self.system))
 
     def modes(self, count: int | None = None, *, method: str = "eigen",
-              damped: bool | None = None):
+              damped: bool | None = None, speed: float | None = None):
         """Natural frequencies and mode shapes, once per set of arguments.
 
         Parameters
@@ -137,21 +137,33 @@ class Analysis:
         damped : bool, optional
             Complex modes for the damping ratios (default: as
             :func:`torsion.natural_modes`); ``False``: the modal approximation.
+        speed : float, optional
+            Reference speed, rad/s, at which a speed-dependent stiffness (a pendulum
+            absorber's) is evaluated (default below; ignored without one).
 
         Returns
         -------
         ModeResult
+            A train with speed-dependent stiffness (pendulum absorbers) at
+            :func:`torsion.assembly.speed.modal_speed`: the top of the operating range
+            (of the sweep without one; standstill without ``[operating]``).
         """
         def compute():
+            from ..assembly.speed import modal_speed
+
+            auto = modal_speed(self.model, system=self.system)  # None: nothing depends
+            sp = None if auto is None else (auto if speed is None else speed)
             if method == "eigen":
                 from .modal import natural_modes
 
-                return natural_modes(self.system, count=count, damped=damped)
+                return natural_modes(self.system, count=count, damped=damped, speed=sp)
+            from ..assembly.speed import system_at_speed
             from .methods import modes_by
 
-            return modes_by(method, self.system, count=count, damped=damped)
+            system = self.system if sp is None else system_at_speed(self.system, sp)
+            return modes_by(method, system, count=count, damped=damped)
 
-        return self._once(("modes", count, method, damped), compute)
+        return self._once(("modes", count, method, damped, speed), compute)
 
     def campbell(self, *, count: int | None = None, significance: float = SIGNIFICANCE):
         """Campbell diagram, critical speeds and separation margins

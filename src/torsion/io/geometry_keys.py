@@ -40,6 +40,7 @@ COMPONENT_TABLES = {
     "coupling": "a coupling from catalogue data (stiffness tolerance, psi or M)",
     "damper": "a viscous (Houdaille) damper: housing, ring and fluid",
     "rotor": "a motor/generator rotor core as several masses",
+    "pendulum_absorber": "a centrifugal pendulum absorber tuned to an order",
     **NONLINEAR_TABLES,  # [[dmf]], [[clutch]], [[broadband_damper]]
 }
 
@@ -363,9 +364,17 @@ def _read_rotor(t: Table) -> comp.MotorRotor:
     return _make(t, comp.MotorRotor, kw)
 
 
+def _read_pendulum_absorber(t: Table) -> comp.PendulumAbsorber:
+    """A ``[[pendulum_absorber]]`` table as a :class:`~torsion.model.pendulum.PendulumAbsorber`."""
+    kw = read_fields(t, SCHEMA["pendulum_absorber"], comp.PendulumAbsorber)
+    t.finish()
+    return _make(t, comp.PendulumAbsorber, kw)
+
+
 #: The reader of each component table.
 READERS = {"crank": _read_crank, "coupling": _read_coupling, "damper": _read_damper,
-           "rotor": _read_rotor, **NONLINEAR_READERS}
+           "rotor": _read_rotor, "pendulum_absorber": _read_pendulum_absorber,
+           **NONLINEAR_READERS}
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
