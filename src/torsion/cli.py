@@ -125,7 +125,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--significance", type=float, metavar="FRACTION",
                    help="relative strength from which an order counts for a mode "
                         "(default 0.02)")
-    c.set_defaults(func=cmd_campbell)
+    _lateral_options(c, "the lateral Campbell diagram: forward/backward whirl against "
+                        "speed and the critical speeds of the [[disk]]/[[beam]]/[[bearing]] "
+                        "rotor (docs/rotor.md)")
+    c.set_defaults(func=_campbell)
 
     a = sub.add_parser("advise", help="detuning advisor: the smallest change of each "
                                       "inertia or stiffness that restores the margins")
@@ -177,7 +180,10 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("--all-speeds", action="store_true",
                     help="speeds below the [operating] range also set the largest figures "
                          "and verdicts (default: they are shown, not judged)")
-    rs.set_defaults(func=cmd_response)
+    _lateral_options(rs, "the steady unbalance response of the [[disk]]/[[beam]]/"
+                         "[[bearing]] rotor (orbits, drive torque; --plot FILE is then one "
+                         "figure; docs/rotor.md)")
+    rs.set_defaults(func=_response)
 
     _add_validation_parsers(sub)
 
@@ -311,6 +317,29 @@ def _points(text: str) -> int:
     if v > MAX_POINTS:
         raise argparse.ArgumentTypeError(f"at most {MAX_POINTS} speeds, got {v}")
     return v
+
+
+def _lateral_options(parser, what: str) -> None:
+    """``--lateral`` and ``--speeds`` of ``torsion campbell``/``response`` (issue 14)."""
+    parser.add_argument("--lateral", action="store_true", help=what)
+    parser.add_argument("--speeds", metavar="LO:HI[:N]",
+                        help="with --lateral: the speeds, rad/s or with a unit, e.g. "
+                             "'0:6000 rpm:121' (default: [operating] sweep, else up to "
+                             "1.5 x the highest mode drawn)")
+
+
+def _campbell(args) -> int:
+    """``torsion campbell``: lateral with ``--lateral`` (issue 14), else torsional."""
+    from .rotor.cli_analyses import lateral_dispatch
+
+    return lateral_dispatch(args, cmd_campbell, "campbell")
+
+
+def _response(args) -> int:
+    """``torsion response``: lateral with ``--lateral`` (issue 14), else torsional."""
+    from .rotor.cli_analyses import lateral_dispatch
+
+    return lateral_dispatch(args, cmd_response, "response")
 
 
 def _modes(args) -> int:
