@@ -171,9 +171,44 @@ def test_anisotropic_bearings_at_rest_are_planar_and_whirl_at_speed():
     assert {m["whirl"] for m in spin} <= {"forward", "backward"}
 
 
-def test_saving_a_lateral_rotor_is_refused_not_lossy():
-    """The writer cannot write [[disk]]/[[beam]]/[[bearing]] yet: saving refuses with one
-    clear line instead of writing a file without them."""
+def test_a_rotor_model_round_trips_through_a_file(tmp_path):
+    """save_model writes [[disk]]/[[beam]]/[[bearing]] (SI numbers, each beam with its
+    E, G and density: a named material read back as the same values); the train the
+    rotor makes is left out and made again; the lateral modes are the same."""
     model = torsion.loads(ROTOR)
-    with pytest.raises(torsion.ModelError, match=r"\[\[disk\]\].*not supported yet"):
-        torsion.dumps(model)
+    p = tmp_path / "saved.toml"
+    torsion.save_model(model, p)
+    text = p.read_text()
+    assert "[[inertia]]" not in text and text.count("[[disk]]") == 4
+    again = torsion.load_model(p)
+    assert again.rotor == model.rotor
+    assert again.train == model.train
+    assert torsion.dumps(again) == text  # a fixed point
+    assert lateral_modes(again.rotor, 500.0) == lateral_modes(model.rotor, 500.0)
+
+
+def test_a_rotor_beside_a_given_train_round_trips():
+    text = ROTOR + """
+[[inertia]]
+name = "motor"
+inertia = "0.5 kg*m^2"
+
+[[inertia]]
+name = "load"
+inertia = "0.2 kg*m^2"
+
+[[shaft]]
+name = "s"
+from = "motor"
+to = "load"
+stiffness = "1e4 N*m/rad"
+"""
+    model = torsion.loads(text)
+    again = torsion.loads(torsion.dumps(model))
+    assert [p.name for p in again.train.inertias] == ["motor", "load"]
+    assert again.train == model.train and again.rotor == model.rotor
+    # defaults are left out; kxx == kyy is written as one stiffness
+    plain = torsion.loads(ROTOR.replace('unbalance = ["0.1 mm", "20 kg"]\n', ""))
+    out = torsion.dumps(plain)
+    assert "unbalance" not in out and 'stiffness = 1000000000.0' in out
+    assert torsion.loads(out).rotor == plain.rotor

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import ModelError
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Inertia, Shaft
 from ..model.train import Train
@@ -33,25 +32,25 @@ def dumps(model: Model | Train) -> str:
     str
         TOML that :func:`~torsion.io.model_file.loads` reads back to an equal model.
 
-    Raises
-    ------
-    ModelError
-        For a model with a lateral rotor (``[[disk]]``, ``[[beam]]``, ``[[bearing]]``),
-        which the writer cannot write yet.
+    A lateral rotor is written as its ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]``
+    tables (:func:`torsion.io.rotor_file.write_rotor`); a torsional train that those
+    tables make is then left out (reading makes it again).
     """
-
-    if isinstance(model, Model) and getattr(model, "rotor", None) is not None:
-        # refused rather than written without them (a saved file must mean the model)
-        raise ModelError("saving a model with [[disk]], [[beam]] or [[bearing]] tables is "
-                         "not supported yet: keep its model file (docs/rotor.md)")
     train = model.train if isinstance(model, Model) else model
+    rotor_tables, derived = {}, False
+    if isinstance(model, Model) and getattr(model, "rotor", None) is not None:
+        from .rotor_file import write_rotor
+
+        rotor_tables, derived = write_rotor(model.rotor, train)
     meta: dict = {"format_version": FORMAT_VERSION, "name": train.name}
     if train.description:
         meta["description"] = train.description
     if train.reference is not None:
         meta["reference"] = train.reference
     doc: dict = {"model": meta}
-    doc.update(_train_tables(train))
+    if not derived:
+        doc.update(_train_tables(train))
+    doc.update(rotor_tables)
     if isinstance(model, Model):
         from .excitation_file import write_sections
 

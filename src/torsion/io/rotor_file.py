@@ -34,7 +34,9 @@ angular_damping = ["0 N*m*s/rad", "0 N*m*s/rad"]   # optional, about x and y
 See docs/rotor.md.  The lateral model is kept beside the torsional train (it is not yet
 coupled to it); a model file that has only these tables gets a torsional train of one
 inertia per disk (its polar inertia) and one shaft per beam (G J / L) when every disk has
-a polar inertia.
+a polar inertia.  :func:`write_rotor` writes the tables back (SI numbers, every beam with
+its ``youngs_modulus``, ``shear_modulus`` and ``density``), so that a saved model reads
+back equal.
 """
 
 from __future__ import annotations
@@ -243,3 +245,86 @@ def torsional_parts(rotor: LateralRotor) -> tuple[list, list]:
                                     source="[[beam]] G J / L"))
             last, flex, names = b.to, 0.0, []
     return inertias, shafts
+
+
+def _disk_table(d: Disk) -> dict:
+    out = {"name": d.name}
+    for key in ("mass", "polar_inertia", "transverse_inertia"):
+        if getattr(d, key):
+            out[key] = float(getattr(d, key))
+    for key in ("unbalance", "skew"):
+        v = getattr(d, key)
+        if v is not None:
+            out[key] = [float(x) for x in v]
+    return out
+
+
+def _beam_table(b: Beam) -> dict:
+    out = {"from": b.from_, "to": b.to}
+    if b.name:
+        out["name"] = b.name
+    out.update(diameter=float(b.diameter), length=float(b.length),
+               youngs_modulus=float(b.youngs_modulus), shear_modulus=float(b.shear_modulus),
+               density=float(b.density), elements=int(b.elements))
+    if b.inner_diameter:
+        out["inner_diameter"] = float(b.inner_diameter)
+    if b.cubic_stiffness:
+        out["cubic_stiffness"] = float(b.cubic_stiffness)
+    return out
+
+
+def _bearing_table(b: Bearing) -> dict:
+    out = {"at": b.at}
+    if b.kxx == b.kyy:
+        out["stiffness"] = float(b.kxx)
+    else:
+        out.update(kxx=float(b.kxx), kyy=float(b.kyy))
+    if b.cxx == b.cyy:
+        if b.cxx:
+            out["damping"] = float(b.cxx)
+    else:
+        out.update(cxx=float(b.cxx), cyy=float(b.cyy))
+    if b.housing_mass:
+        out.update(mass=float(b.housing_mass), housing_stiffness=float(b.housing_stiffness))
+    elif b.housing_stiffness:
+        out["housing_stiffness"] = float(b.housing_stiffness)
+    if b.housing_damping:
+        out["housing_damping"] = float(b.housing_damping)
+    if any(b.angular_damping):
+        out["angular_damping"] = [float(x) for x in b.angular_damping]
+    return out
+
+
+def write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
+    """The ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]`` tables of a lateral rotor.
+
+    Parameters
+    ----------
+    rotor : LateralRotor
+        The rotor.
+    train : Train, optional
+        The model's torsional train, to tell whether it is the one the rotor's tables
+        make (:func:`torsional_parts`).
+
+    Returns
+    -------
+    tables : dict
+        ``{"disk": [...], "beam": [...], "bearing": [...]}`` (the empty ones left out),
+        values in SI that :func:`read_rotor` reads back to an equal rotor.
+    derived : bool
+        True when ``train`` is exactly the train the rotor makes: then the writer leaves
+        out its ``[[inertia]]``/``[[shaft]]`` tables, which reading would make again
+        (written out, they would read back as a train given beside the rotor).
+    """
+    tables = {"disk": [_disk_table(d) for d in rotor.disks],
+              "beam": [_beam_table(b) for b in rotor.beams],
+              "bearing": [_bearing_table(b) for b in rotor.bearings]}
+    derived = False
+    if train is not None and not train.gears and not train.components:
+        try:
+            inertias, shafts = torsional_parts(rotor)
+        except ModelError:
+            inertias, shafts = None, None
+        derived = (inertias is not None and list(train.inertias) == inertias
+                   and list(train.shafts) == shafts)
+    return {k: v for k, v in tables.items() if v}, derived
