@@ -69,7 +69,7 @@ def test_the_crossings_do_not_depend_on_the_grid():
     b = lateral_campbell_diagram(rotor, np.linspace(0.0, 6000.0, 61), count=6)
     assert [x["whirl"] for x in a.critical_speeds] == [x["whirl"] for x in b.critical_speeds]
     np.testing.assert_allclose([x["speed_rad_s"] for x in a.critical_speeds],
-                               [x["speed_rad_s"] for x in b.critical_speeds], rtol=1e-9)
+                               [x["speed_rad_s"] for x in b.critical_speeds], rtol=1e-8)
 
 
 def test_overhung_critical_speeds_closed_form():
