@@ -87,3 +87,10 @@ def test_default_speeds_and_one_line_errors(rotor_file, capsys):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert msg in err and err.count("\n") == 1, (argv, err)
+
+
+def test_the_operating_sweep_is_the_default_grid(rotor_file, capsys):
+    rotor_file.write_text(ROTOR + '\n[operating]\nsweep = ["0 rpm", "6000 rpm"]\n')
+    assert main(["campbell", str(rotor_file), "--lateral", "--count", "2", "--json"]) == 0
+    sp = json.loads(capsys.readouterr().out)["lateral_campbell"]["speeds_rad_s"]
+    assert len(sp) == 61 and sp[-1] == pytest.approx(200 * math.pi)
