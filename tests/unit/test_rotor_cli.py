@@ -63,7 +63,7 @@ def test_response_lateral_json_and_plot(rotor_file, tmp_path, capsys):
     assert [r["station"] for r in rows] == ["B1", "M", "B2", "D"]
     ref = unbalance_response(loads(ROTOR).rotor, np.linspace(100, 30000, 21) * math.pi / 30)
     assert rows[3]["radius_m"] == pytest.approx(ref.radius[3].tolist(), rel=1e-12)
-    assert out["drive_torque_nm"] == pytest.approx(ref.drive_torque.tolist(), rel=1e-12)
+    assert out["drive_torque_n_m"] == pytest.approx(ref.drive_torque.tolist(), rel=1e-12)
     assert out["critical_speeds"]
     assert main(["response", str(rotor_file), "--lateral", "--speeds", "100:30000 rpm:21"]) == 0
     assert "largest radius" in capsys.readouterr().out

@@ -163,7 +163,7 @@ def test_two_disk_rotor_matches_a_real_valued_solve_and_the_sampled_orbit():
 def test_response_json_and_errors():
     res = unbalance_response(_two_disk(), np.linspace(0.0, 3000.0, 31))
     d = res.to_dict()
-    assert {"speeds_rad_s", "drive_torque_nm", "critical_speeds",
+    assert {"speeds_rad_s", "drive_torque_n_m", "critical_speeds",
             "unbalance_response"} <= set(d)
     row = d["unbalance_response"][1]
     assert row["station"] == "D1"

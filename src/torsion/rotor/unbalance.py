@@ -190,7 +190,7 @@ class UnbalanceResponse:
                                 + ", ".join(self.stations)) from None
 
     def to_dict(self) -> dict:
-        """JSON-ready dict: ``speeds_rad_s``, ``drive_torque_nm``, ``critical_speeds``
+        """JSON-ready dict: ``speeds_rad_s``, ``drive_torque_n_m``, ``critical_speeds``
         and ``unbalance_response`` (one entry per station, arrays over the speeds).
 
         Returns
@@ -214,7 +214,7 @@ class UnbalanceResponse:
                 "y_amplitude_m": np.abs(self.y[i]).tolist(),
                 "y_phase_rad": np.angle(self.y[i]).tolist(),
             })
-        return {"speeds_rad_s": sp, "drive_torque_nm": self.drive_torque.tolist(),
+        return {"speeds_rad_s": sp, "drive_torque_n_m": self.drive_torque.tolist(),
                 "critical_speeds": list(self.critical_speeds),
                 "unbalance_response": rows}
 
