@@ -33,7 +33,10 @@ def plot_lateral_campbell(result, ax=None):
 
     Forward whirl lines are blue and solid, backward ones red and dashed; the
     synchronous line ``f = N / 60`` is black; each critical speed (a crossing of the 1x
-    line with a whirl line) is a circle labelled with its speed in rpm.
+    line with a whirl line) is a circle, labelled with its speed in rpm where no label of
+    the same whirl is within 5 % of the speed range.  The frequency axis runs to 1.15
+    times the higher of the 1x line's end and the lines' frequencies at the lowest speed
+    (lines that climb further leave the frame).
 
     Parameters
     ----------
@@ -64,16 +67,27 @@ def plot_lateral_campbell(result, ax=None):
             top = max(top, float(np.nanmax(f)))
     sync = result.speeds / (2 * math.pi)
     ax.plot(rpm, sync, color="k", lw=1.0, label="1x (synchronous)")
+    labelled = {"forward": [], "backward": []}
+    gap = 0.05 * (rpm[-1] - rpm[0])
     for c in result.critical_speeds:
         s = c["speed_rad_s"]
         colour = _WHIRL_STYLE.get(c["whirl"], ("0.4", ":"))[0]
         ax.plot(s / RPM, s / (2 * math.pi), "o", ms=7, mfc="none", mec=colour, mew=1.5)
         fw = c["whirl"] == "forward"  # forward labels above-left, backward below-right
+        side = labelled["forward" if fw else "backward"]
+        if any(abs(s / RPM - x) < gap for x in side):
+            continue  # a label close by already: the circle alone
+        side.append(s / RPM)
         ax.annotate(f"{s / RPM:.0f} rpm", (s / RPM, s / (2 * math.pi)),
                     xytext=(-5, 5) if fw else (5, -10), textcoords="offset points",
                     fontsize=7, ha="right" if fw else "left", color=colour)
     ax.set_xlim(rpm[0], rpm[-1])
-    ax.set_ylim(0, 1.08 * max(top, float(sync[-1])) if top or sync[-1] else 1)
+    # up to the higher of the 1x line's end and the lines at the lowest speed: a
+    # forward line that climbs far keeps the others readable (it leaves the frame)
+    start = [float(np.asarray(m["frequency_hz"], float)[0]) for m in result.modes]
+    start = [f for f in start if math.isfinite(f)]
+    hi = max([float(sync[-1])] + start)
+    ax.set_ylim(0, 1.15 * min(hi, top) if top else (1.15 * hi if hi > 0 else 1))
     ax.set_xlabel("speed (rpm)")
     ax.set_ylabel("whirl frequency (Hz)")
     ax.set_title("lateral Campbell diagram")
