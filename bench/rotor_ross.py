@@ -3,8 +3,11 @@
 ROSS (``pip install ross-rotordynamics``, run here with 2.3.0) is not a dependency of
 torsion: run this script in an environment that has both, e.g.::
 
-    python3 -m venv /tmp/rossenv && /tmp/rossenv/bin/pip install ross-rotordynamics
+    python3 -m venv /tmp/rossenv && /tmp/rossenv/bin/pip install ross-rotordynamics 'plotly<6'
     PYTHONPATH=src /tmp/rossenv/bin/python bench/rotor_ross.py
+
+(with ``pytest`` in that venv, ``tests/verification/test_rotor_ross.py`` runs the Campbell
+comparison instead of being skipped).
 
 The rotor is ROSS's own documentation example (``ross.rotor_example()``): six steel
 Timoshenko elements of 0.25 m x 50 mm, two disks from geometry (70 mm wide, 50/280 mm)
