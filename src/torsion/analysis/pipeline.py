@@ -295,6 +295,10 @@ class Analysis:
 
                 raise AnalysisError(f"time-domain simulation is not available: {exc}"
                                     ) from None
+            if getattr(self.model, "rotor", None) is not None:  # flexure + torsion
+                from ..rotor.coupled_sim import simulate_coupled
+
+                return simulate_coupled(self.model, scenario, **options)
             return simulate(self.model, scenario, system=self.system, **options)
 
         try:

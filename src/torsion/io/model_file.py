@@ -269,7 +269,11 @@ def _build(data: dict, source: str, lines) -> Model:
         from .rotor_file import read_rotor, torsional_parts
 
         rotor = read_rotor(tabs, source)
-        if rotor is not None and not inertias and not components:
+        # a rotor's own torsional train; broadband dampers attached to its disks
+        # join it (the coupled transients of docs/rotor.md)
+        if rotor is not None and not inertias and all(
+                getattr(c, "table", "") == "broadband_damper"
+                and getattr(c, "attach", None) for c in components):
             inertias, shafts = torsional_parts(rotor)
     if not inertias and not components:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")

@@ -159,7 +159,8 @@ def read_clutch(t: Table) -> Clutch:
 
 _RING_KEYS = (("inertia", "inertia"), ("stiffness", "stiffness"),
               ("cubic_stiffness", "cubic_stiffness"), ("damping", "damping"),
-              ("cubic_damping", "cubic_damping"))
+              ("cubic_damping", "cubic_damping"), ("mass", "mass"),
+              ("transverse_inertia", "inertia"))
 
 
 def read_broadband_damper(t: Table) -> BroadbandDamper:
@@ -184,6 +185,9 @@ def read_broadband_damper(t: Table) -> BroadbandDamper:
             r[key] = st.quantity(key, key, 0.0, minimum=0.0)
         for key in ("cubic_stiffness", "cubic_damping"):
             r[key] = st.number(key, 0.0, minimum=0.0)
+        r["mass"] = st.quantity("mass", "mass", 0.0, minimum=0.0)
+        r["transverse_inertia"] = st.quantity("transverse_inertia", "inertia", 0.0,
+                                              minimum=0.0)
         st.finish()
         if not (r["stiffness"] > 0 or r["damping"] > 0):
             raise st.error("needs a linear 'stiffness' or 'damping' (the linearised "

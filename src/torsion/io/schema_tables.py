@@ -128,8 +128,10 @@ COMPONENT_SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("hub_inertia", "inertia", "hub inertia (> 0 without `attach`)",
               minimum=0.0),
         Field("rings", "special", "one to three rings `{inertia, on, stiffness, "
-              "cubic_stiffness, damping, cubic_damping}`: `on` = 0 (the hub, default) or "
-              "an earlier ring's number; `M = k dphi + k3 dphi^3 + d dphi' + d3 dphi'^3`",
+              "cubic_stiffness, damping, cubic_damping, mass, transverse_inertia}`: `on` "
+              "= 0 (the hub, default) or an earlier ring's number; `M = k dphi + k3 dphi^3 "
+              "+ d dphi' + d3 dphi'^3`; `mass`, `transverse_inertia` (default 0) move with "
+              "the hub in coupled transients (docs/rotor.md)",
               required=True, type_doc="list of tables"),
         Field("attach", "string", "a station the hub is fixed to (its inertia is added "
               "there)"),

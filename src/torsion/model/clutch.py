@@ -130,6 +130,11 @@ class DamperRing:
         Linear damping d, N*m*s/rad.
     cubic_damping : float, optional
         d3, N*m*s^3/rad^3.
+    mass : float, optional
+        The ring's mass, kg: moves laterally with the hub in the coupled
+        flexural-torsional transients (seed 004 eq. 2; :mod:`torsion.rotor.coupled`).
+    transverse_inertia : float, optional
+        The ring's transverse (diametral) inertia, kg*m^2 (tilts with the hub).
     """
 
     inertia: float
@@ -138,6 +143,8 @@ class DamperRing:
     cubic_stiffness: float = 0.0
     damping: float = 0.0
     cubic_damping: float = 0.0
+    mass: float = 0.0
+    transverse_inertia: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -193,7 +200,8 @@ class BroadbandDamper:
             if not isinstance(r, DamperRing):
                 raise _bad(f"ring {i + 1}: expected a DamperRing, got {r!r}", "rings")
             _number(r.inertia, "rings", positive=True)
-            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping"):
+            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping", "mass",
+                        "transverse_inertia"):
                 v = getattr(r, key)
                 if isinstance(v, bool) or not isinstance(v, int | float) or v < 0:
                     raise _bad(f"ring {i + 1}: '{key}' must be a number >= 0, got {v!r}",

@@ -48,6 +48,9 @@ class TransientResult:
     events : tuple of dict, optional
         What happened when: ``{"time_s", "kind", "element"}`` (contact, separation,
         stick, slip, lock-up, a scenario event).
+    lateral : object, optional
+        The lateral part of a coupled flexural-torsional run of a rotor
+        (:class:`torsion.rotor.coupled_result.LateralHistory`), else None.
     """
 
     scenario: str
@@ -62,6 +65,7 @@ class TransientResult:
     reference_station: str
     speed_ratio: np.ndarray
     events: tuple = field(default=())
+    lateral: object = None
 
     def peaks(self) -> dict:
         """Largest and smallest torque of every element and when they occur.
@@ -136,6 +140,8 @@ class TransientResult:
         }
         if order_cuts is not None:
             d["order_cuts"] = order_cuts.to_json()
+        if self.lateral is not None:  # a coupled rotor run (docs/rotor.md)
+            d.update(self.lateral.to_json())
         return d
 
     # ----------------------------------------------------------------- files
@@ -232,6 +238,8 @@ class TransientResult:
         }
         arrays.update({f"energy_{k}": np.array(float(v)) for k, v in self.energy.items()})
         arrays.update({f"solver_{k}": np.array(v) for k, v in _plain(self.solver).items()})
+        if self.lateral is not None:
+            arrays.update(self.lateral.arrays())
         if order_cuts is not None:
             arrays.update({
                 "order_cut_orders": np.asarray(order_cuts.orders, float),
