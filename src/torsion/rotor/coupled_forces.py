@@ -44,6 +44,8 @@ class CoupledForces:
         self.Dy = np.roll(D, 1, axis=1)
         self.has_tl = bool(np.any(cm.k3_el) or np.any(cm.c3_el))
         self.BT = np.ascontiguousarray(cm.B_el.T)
+        # absolute damping: C_t times a uniform rotation (the twists' B 1 is 0: no gears)
+        self.c_abs = cm.C_t.sum(axis=1)
 
     def couplings(self, theta):
         """``c_k`` and ``dc_k/dpsi`` of every coupling at the angles ``theta``."""
@@ -74,17 +76,19 @@ class CoupledForces:
             M[self.cols, self.rows] += cval
         return M
 
-    def forces(self, q, qd, u, omega, dcval=None):
+    def forces(self, q, qd, u, ud, w_ref, dcval=None):
         """The forces ``F`` (without the external torques) and the dissipated power.
 
         Parameters
         ----------
         q, qd : numpy.ndarray
             Lateral coordinates and their speeds.
-        u : numpy.ndarray
-            Torsional angles relative to the reference rotation, rad.
-        omega : numpy.ndarray
-            Absolute torsional speeds, rad/s.
+        u, ud : numpy.ndarray
+            Torsional angles and speeds relative to the reference rotation (rad,
+            rad/s): the damping and the twist rates act on these, so that a
+            finite-difference Jacobian does not difference large absolute speeds.
+        w_ref : float
+            The reference speed, rad/s (absolute speeds ``w_ref + ud``).
         dcval : numpy.ndarray, optional
             The couplings' ``dc_k/dpsi``.
 
@@ -97,6 +101,7 @@ class CoupledForces:
         cm = self.cm
         nl = cm.nl
         F = np.empty(cm.n)
+        omega = w_ref + ud
         cq = cm.C_lat @ qd
         F[:nl] = -(cm.K_lat @ q) - cq - self.Gcat @ np.outer(omega, qd).ravel()
         power = float(qd @ cq)
@@ -108,12 +113,12 @@ class CoupledForces:
         if self.has_cpl and dcval is not None:
             w = omega[cm.cpl_j]
             F[cm.cpl_k] -= w * w * dcval
-        ct = cm.C_t @ omega
+        ct = cm.C_t @ ud + self.c_abs * w_ref
         F[nl:] = -(cm.K_t @ u) - ct
         power += float(omega @ ct)
         if self.has_tl:
             x = cm.B_el @ u
-            v = cm.B_el @ omega
+            v = cm.B_el @ ud
             F[nl:] -= self.BT @ (cm.k3_el * x ** 3 + cm.c3_el * v ** 3)
             power += float(np.sum(cm.c3_el * v ** 4))
         return F, power

@@ -97,6 +97,7 @@ class _Run:
         u[self.free] = y[nl:nl + nf]
         ud[self.free] = y[2 * nl + nf:2 * nl + 2 * nf]
         th_r, w_r, a_r = self.ref(t)
+        self._w_r, self._ud = w_r, ud
         return q, qd, u, th_r + u, w_r + ud, a_r
 
     def evaluate(self, t, y):
@@ -107,7 +108,7 @@ class _Run:
         self._a_r = a_r
         cval, dcval = fc.couplings(theta) if fc.has_cpl else (None, None)
         M = fc.mass(theta, cval)
-        F, p_d = fc.forces(q, qd, u, omega, dcval)
+        F, p_d = fc.forces(q, qd, u, self._ud, self._w_r, dcval)
         tau = np.asarray(self.forcing.torque(t, theta, omega), float)
         F[nl:] += tau
         a = np.empty(cm.n)

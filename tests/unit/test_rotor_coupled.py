@@ -1,0 +1,158 @@
+"""Coupled flexural-torsional transients of a rotor (issue 14): closed forms.
+
+The Jeffcott rotor of ``rotor_coupled_models.JEFFCOTT``: a 10 kg disk at the middle of a
+1 m shaft (d = 20 mm, density 1 kg/m^3: the shaft's mass is 1.6e-5 of the disk's) on
+two stiff bearings, a viscous damper c at the disk, static unbalance e, driven
+kinematically at one end through the shaft's torsional flexibility (Rayleigh damping
+beta K damps the torsional mode).  By symmetry the disk does not tilt in the bouncing
+mode, so its gyroscopic moment is not excited; the end nodes' transverse inertia is
+1e-6 kg m^2 (their tilt adds 2 x 1e-6 x 9 kg of effective mass, 2e-6 of the disk's).
+The stiffness k is the static stiffness at the disk (the finite elements are exact in
+statics), the closed forms
+
+    R = e r^2 / sqrt((1 - r^2)^2 + (2 zeta r)^2),  T_drive = c Omega R^2
+
+the steady whirl radius and the drive torque that feeds the damper.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from torsion.io.model_file import loads
+from torsion.rotor.coupled import build_coupled
+from torsion.rotor.coupled_sim import simulate_coupled
+
+sys.path.insert(0, str(Path(__file__).parent))
+from rotor_coupled_models import jeffcott, seed004  # noqa: E402
+
+E, C, MASS = 1e-4, 178.0, 10.0
+
+
+def _k_zeta():
+    cm = build_coupled(loads(jeffcott()))
+    i = 4 * cm.lat.station_nodes["D"]
+    k = 1.0 / np.linalg.inv(cm.K_lat)[i, i]
+    return k, np.sqrt(k / MASS), C / (2 * np.sqrt(k * MASS))
+
+
+@pytest.mark.parametrize("ratio", [0.7, 1.0, 1.4])
+def test_jeffcott_steady_orbit_and_drive_torque(ratio):
+    """Orbit radius within 0.5 % and drive torque within 1 % (the issue's tolerances;
+    measured ~6e-5 and ~1e-7: the transient has decayed to e^-11 by the last 0.2 s)."""
+    k, wn, zeta = _k_zeta()
+    w = ratio * wn
+    r = simulate_coupled(loads(jeffcott(w=w, T=2.0)), "steady")
+    lat = r.lateral
+    j = lat.stations.index("D")
+    rad = lat.radius_m[-200:, j]
+    closed = E * ratio**2 / np.sqrt((1 - ratio**2) ** 2 + (2 * zeta * ratio) ** 2)
+    assert abs(rad.mean() / closed - 1) < 5e-3
+    assert np.ptp(rad) < 1e-3 * rad.mean()  # steady and circular
+    torque = lat.drive_torque_n_m[-200:].mean()
+    assert abs(torque / (C * w * closed**2) - 1) < 1e-2
+    # the mass centre is at e from the geometric centre
+    mc = lat.mass_centre_radius_m["D"][-200:]
+    assert np.all(np.abs(mc - rad) <= E * (1 + 1e-9))
+    e = r.energy
+    assert abs(e["residual_j"]) < 1e-5 * e["input_j"]
+
+
+def _swept_jeffcott(k, t_end):
+    """Reference: the two-degree-of-freedom Jeffcott rotor at the prescribed speed of
+    the run-up (no torsional flexibility), by DOP853 at rtol 1e-10: the largest radius
+    and the speed where it occurs."""
+    from scipy.integrate import solve_ivp
+
+    def ang(t):
+        if t < 1:
+            return 30 * t * t, 60 * t, 60.0
+        return 30 + 60 * (t - 1) + 5 * (t - 1) ** 2, 60 + 10 * (t - 1), 10.0
+
+    def f(t, y):
+        ph, w, a = ang(t)
+        fx = MASS * E * (w * w * np.cos(ph) + a * np.sin(ph))
+        fy = MASS * E * (w * w * np.sin(ph) - a * np.cos(ph))
+        return [y[2], y[3], (fx - C * y[2] - k * y[0]) / MASS,
+                (fy - C * y[3] - k * y[1]) / MASS]
+
+    t = np.arange(0, t_end + 5e-4, 1e-3)
+    s = solve_ivp(f, (0, t_end), [0, 0, 0, 0], t_eval=t, rtol=1e-10, atol=1e-13,
+                  method="DOP853")
+    R = np.hypot(s.y[0], s.y[1])
+    i = int(np.argmax(R))
+    return R[i], ang(t[i])[1]
+
+
+def test_slow_run_up_peaks_at_the_critical_speed():
+    """A run-up at alpha = 10 rad/s^2 through wn = 88.9 rad/s (zeta = 0.1).  The swept
+    peak lags the steady peak ``wn / sqrt(1 - 2 zeta^2)`` by the speed gained in about
+    two decay times ``1 / (zeta wn)`` (measured 2.2 rad/s = 1.9 alpha / (zeta wn)): it
+    must lie within 3 alpha / (zeta wn) above it.  Against the rigid-speed Jeffcott
+    sweep (an independent 4-state ODE), the peak speed agrees within 0.3 rad/s and the
+    radius within 0.5 % (the torsional flexibility is the difference; measured 5e-4)."""
+    k, wn, zeta = _k_zeta()
+    r = simulate_coupled(loads(jeffcott(T=7.0, w0=60.0, w1=120.0)), "runup")
+    crit = {c["station"]: c for c in r.lateral.criticals}
+    alpha = 10.0
+    peak_w = wn / np.sqrt(1 - 2 * zeta**2)
+    lag = crit["D"]["speed_rad_s"] - peak_w
+    assert 0 < lag < 3 * alpha / (zeta * wn)
+    ref_r, ref_w = _swept_jeffcott(k, 7.0)
+    assert abs(crit["D"]["speed_rad_s"] - ref_w) < 0.3
+    assert abs(crit["D"]["radius_m"] / ref_r - 1) < 5e-3
+
+
+def test_torsional_frequencies_equal_the_torsion_only_model():
+    """Zero unbalance and skew: the coupled system linearised about uniform rotation
+    has the eigenvalues of the torsion-only train (M, C, K of torsional_parts with the
+    damper rings), within 1e-8, and torsion does not couple to the lateral motion."""
+    import scipy.linalg
+
+    from torsion import assemble
+    from torsion.analysis.transient.forcing import build_forcing
+    from torsion.rotor.coupled_sim import _Run
+
+    text = "\n".join(line for line in seed004(k3=0.0).splitlines()
+                     if not line.startswith(("unbalance", "skew")))
+    model = loads(text)
+    cm = build_coupled(model)
+    sc = model.scenario("free")
+    run = _Run(cm, build_forcing(model, cm.system, sc), sc.duration)
+    J = run.jac(0.0, run.y0())
+    nl, nt = cm.nl, cm.nt
+    n2 = 2 * (nl + nt)
+    lat = np.r_[np.arange(nl), nl + nt + np.arange(nl)]
+    tor = np.r_[nl + np.arange(nt), 2 * nl + nt + np.arange(nt)]
+    assert np.max(np.abs(J[np.ix_(tor, lat)])) == 0.0
+    assert np.max(np.abs(J[np.ix_(lat, tor)])) == 0.0
+    # the off-diagonal blocks are exactly zero, so the spectrum of J is the union of
+    # its lateral and torsional blocks' spectra (the lateral block's 1e7 eigenvalues
+    # would cost a QR of the whole matrix digits)
+    lam = scipy.linalg.eigvals(J[np.ix_(tor, tor)])
+    assert J.shape[0] == n2 + 2
+    s = assemble(model.train, damping=model.damping)
+    M, Cm, K = (x.toarray() for x in (s.M, s.C, s.K))
+    Z, eye = np.zeros_like(M), np.eye(len(M))
+    ref = scipy.linalg.eigvals(np.block([[Z, eye], [-np.linalg.solve(M, K),
+                                                    -np.linalg.solve(M, Cm)]]))
+    ref = ref[np.abs(ref) > 1e-2]  # the rigid modes: a defective 0, split by rounding
+    assert ref.size >= 4
+    for x in ref:
+        assert np.min(np.abs(lam - x)) < 1e-8 * abs(x)
+
+
+def test_energy_balance_of_a_start_up():
+    """Seed 004's machine with cubic shaft, ring stiffness and damping: the energy
+    residual (input - kinetic - strain - dissipated) is below 1e-6 of the input."""
+    r = simulate_coupled(loads(seed004()), "start")
+    e = r.energy
+    assert e["input_j"] > 100
+    assert abs(e["residual_j"]) < 1e-6 * e["input_j"]
+    lat = r.lateral
+    assert set(lat.mass_centre_radius_m) == {"TVD", "R1", "R2", "MOTOR"}
+    assert [c["station"] for c in lat.criticals] == ["TVD", "R1", "R2", "MOTOR"]
+    assert set(lat.torsional_velocity_range_rad_s) == {"TVD", "BB.ring1", "BB.ring2",
+                                                       "R1", "R2"}
