@@ -75,6 +75,11 @@ def cmd_simulate(args) -> int:
         written.append(str(result.write(args.output, stations, elements, cuts)))
     if args.plot:
         written += _simulation_plots(result, args.plot, stations, elements, cuts, analysis)
+        if getattr(result, "lateral", None) is not None:  # a coupled rotor run
+            from .plot.rotor_transient import save_coupled_plots
+
+            written += [f"{p} ({what})" for p, what in save_coupled_plots(result,
+                                                                          args.plot)]
     if args.json:
         if note:
             print(f"torsion: note: {note}", file=sys.stderr)
@@ -200,6 +205,8 @@ def simulation_text(result, cuts=None, *, rows: int = 12) -> str:
                        f"{p['min_n_m']:>13.6g} {p['min_time_s']:>10.4g}")
         if len(big) > rows:
             out.append(f"({len(big) - rows} more elements: --json gives every peak)")
+    if getattr(result, "lateral", None) is not None:
+        out += _lateral_text(result.lateral)
     if cuts is not None:
         out.append("")
         out.append(f"order cuts ({cuts.window} windows of {cuts.revolutions} revolutions, "
@@ -217,3 +224,24 @@ def simulation_text(result, cuts=None, *, rows: int = 12) -> str:
         if len(items) > rows:
             out.append(f"  ({len(items) - rows} more items: --json gives every cut)")
     return "\n".join(out)
+
+
+def _lateral_text(lat) -> list:
+    """The lines of a coupled rotor run: largest radii, criticals, torsional measure."""
+    import numpy as np
+
+    out = ["", f"lateral (start-up to {lat.start_up_end_s:.4g} s): largest geometric-centre "
+           "radius of each station"]
+    big = np.max(lat.radius_m, axis=0) if lat.radius_m.size else []
+    out.append("  " + ", ".join(f"{s} {1e3 * r:.4g} mm" for s, r in zip(lat.stations, big,
+                                                                         strict=True)))
+    for c in lat.criticals:
+        out.append(f"  critical of {c['station']}: {c['speed_rad_s']:.5g} rad/s, radius "
+                   f"{1e3 * c['radius_m']:.4g} mm")
+    out.append("torsional vibration velocity (range of the speed relative to the drive, "
+               "rad/s): start-up / after it")
+    for s, m in lat.torsional_velocity_range_rad_s.items():
+        a, b = m["start_up"], m["steady"]
+        out.append(f"  {s}: {'-' if a is None else f'{a:.4g}'} / "
+                   f"{'-' if b is None else f'{b:.4g}'}")
+    return out

@@ -52,6 +52,11 @@ class LateralHistory:
         Each torsional station's speed minus the drive's.
     start_up_end_s : float
         End of the start-up phase, s.
+    station_speed_rad_s : dict
+        ``{station: array}``: each ``[[disk]]`` station's own speed (the drive's for a
+        station without a torsional angle).
+    relative_angle_rad : numpy.ndarray, shape (n_t, n_torsional)
+        Each torsional station's angle minus the drive's (the reference rotation's).
     """
 
     stations: tuple
@@ -65,6 +70,7 @@ class LateralHistory:
     relative_speed_rad_s: np.ndarray
     start_up_end_s: float
     station_speed_rad_s: dict = field(default_factory=dict)
+    relative_angle_rad: np.ndarray | None = None
 
     def to_json(self) -> dict:
         """The keys this part adds to the ``torsion simulate --json`` document."""
@@ -107,7 +113,7 @@ def _range(x: np.ndarray):
     return float(np.ptp(x)) if x.size >= 2 else None
 
 
-def lateral_history(cm, t, Q, TH, W, R, drive_w, run) -> LateralHistory:
+def lateral_history(cm, t, Q, TH, W, R, drive_w, run, U=None) -> LateralHistory:
     """The :class:`LateralHistory` of a run's sampled states.
 
     Parameters
@@ -126,6 +132,8 @@ def lateral_history(cm, t, Q, TH, W, R, drive_w, run) -> LateralHistory:
         The drive's (or reference) speed.
     run : object
         The run (``d``: the driven station or None).
+    U : numpy.ndarray, optional
+        Angles relative to the drive (the reference rotation).
 
     Returns
     -------
@@ -167,4 +175,4 @@ def lateral_history(cm, t, Q, TH, W, R, drive_w, run) -> LateralHistory:
         meas[s] = {"start_up": _range(rel[:k_up + 1, j]) if k_up > 0 else None,
                    "steady": _range(rel[k_up:, j])}
     return LateralHistory(names, X, Yy, rad, mc, crit, meas, np.asarray(R, float), rel,
-                          float(t[k_up]), speeds)
+                          float(t[k_up]), speeds, U)

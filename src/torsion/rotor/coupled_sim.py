@@ -293,7 +293,7 @@ def _result(run, scenario, t_out, Y, solver_d, stats, TransientResult, lateral_h
     s = cm.system
     drive_w = (np.asarray(run.drive.speed(t_out), float) if run.drive is not None
                else np.full(n_t, run.ref(0.0)[1]))
-    lat = lateral_history(cm, t_out, Q, TH, W, R, drive_w, run)
+    lat = lateral_history(cm, t_out, Q, TH, W, R, drive_w, run, U)
     result = TransientResult(
         scenario=getattr(scenario, "name", ""), time_s=t_out, stations=tuple(s.stations),
         angle_rad=TH, speed_rad_s=W, elements=tuple(s.element_names),

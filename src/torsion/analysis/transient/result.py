@@ -160,10 +160,13 @@ class TransientResult:
             and ``"NAME torque_n_m"`` per element.
         """
         si, ei = self.select(stations, elements)
+        lat = ([] if self.lateral is None else  # a coupled rotor run: its orbits
+               [f"{s} {q}" for s in self.lateral.stations
+                for q in ("x_m", "y_m", "radius_m")])
         return (["time_s"]
                 + [f"{self.stations[i]} {q}" for i in si for q in ("angle_rad",
                                                                   "speed_rad_s")]
-                + [f"{self.elements[j]} torque_n_m" for j in ei])
+                + [f"{self.elements[j]} torque_n_m" for j in ei] + lat)
 
     def to_csv(self, path, stations=None, elements=None):
         """Write the time histories as one CSV table (one row per output time).
@@ -192,6 +195,11 @@ class TransientResult:
         aw = np.empty((a.shape[0], 2 * len(si)))
         aw[:, 0::2], aw[:, 1::2] = a, w
         cols += [aw, np.asarray(self.torque_n_m, float)[:, ei]]
+        if self.lateral is not None:
+            L = self.lateral
+            xyr = np.empty((a.shape[0], 3 * len(L.stations)))
+            xyr[:, 0::3], xyr[:, 1::3], xyr[:, 2::3] = L.x_m, L.y_m, L.radius_m
+            cols.append(xyr)
         table = np.hstack(cols)
         header = ",".join(_csv_field(h) for h in self.csv_header(stations, elements))
         np.savetxt(p, table, fmt="%.10g", delimiter=",", header=header, comments="",
