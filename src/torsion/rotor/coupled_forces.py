@@ -30,6 +30,9 @@ class CoupledForces:
         nl, nt = cm.nl, cm.nt
         # sum_j w_j G_j q' = Gcat @ (w outer q')
         self.Gcat = np.ascontiguousarray(cm.G.transpose(1, 0, 2).reshape(nl, nt * nl))
+        # [K | Gcat] @ [q, w outer q']: stiffness and gyroscopic forces in one product
+        self.KG = np.ascontiguousarray(np.hstack([cm.K_lat, self.Gcat]))
+        self._z = np.empty(nl + nt * nl)
         self.rows = cm.cpl_k
         self.cols = nl + cm.cpl_j
         if len(set(zip(self.rows.tolist(), self.cols.tolist(), strict=True))) != self.rows.size:
@@ -103,7 +106,10 @@ class CoupledForces:
         F = np.empty(cm.n)
         omega = w_ref + ud
         cq = cm.C_lat @ qd
-        F[:nl] = -(cm.K_lat @ q) - cq - self.Gcat @ np.outer(omega, qd).ravel()
+        z = self._z
+        z[:nl] = q
+        z[nl:] = (omega[:, None] * qd[None, :]).ravel()
+        F[:nl] = -(self.KG @ z) - cq
         power = float(qd @ cq)
         if self.has_cub:
             d = self.Dx @ q

@@ -69,6 +69,8 @@ class _Run:
             self.w_ref = float(self.omega0[ref])
         self.nf = self.free.size
         self.fi = np.r_[np.arange(nl), nl + self.free]
+        n = nl + nt
+        self._ff = (self.fi[:, None] * n + self.fi[None, :]).ravel()  # M_ff by one take
         self.n_y = 2 * (nl + self.nf) + 2
         self.n_jac = 0
         self.state_free = bool(getattr(forcing, "state_free", False))
@@ -117,7 +119,9 @@ class _Run:
         rhs = F[fi]
         if self.d is not None:
             rhs = rhs - M[fi, nl + self.d] * a_r
-        lu, piv, x, info = _gesv(M[np.ix_(fi, fi)], rhs, overwrite_a=True, overwrite_b=True)
+        nf = fi.size
+        Mff = M.ravel().take(self._ff).reshape(nf, nf)
+        lu, piv, x, info = _gesv(Mff, rhs, overwrite_a=True, overwrite_b=True)
         a[fi] = x
         if info != 0:
             raise AnalysisError("the coupled mass matrix is singular: give every lateral "
