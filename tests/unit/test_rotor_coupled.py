@@ -156,3 +156,31 @@ def test_energy_balance_of_a_start_up():
     assert [c["station"] for c in lat.criticals] == ["TVD", "R1", "R2", "MOTOR"]
     assert set(lat.torsional_velocity_range_rad_s) == {"TVD", "BB.ring1", "BB.ring2",
                                                        "R1", "R2"}
+
+
+def test_skew_drives_a_forward_conical_whirl():
+    """Skew gamma on the mid-span disk (no unbalance), tilt stiffness k_t at the disk
+    (static, from the elements), angular damping b: the rotating moment
+    ``D Omega^2``, ``D = (J_p - J_t) gamma``, whirls the disk's axis forward, of steady
+    tilt ``D Omega^2 / sqrt((k_t + (J_p - J_t) Omega^2)^2 + (b Omega)^2)`` (gyroscopic
+    stiffening of a forward whirl; a backward sense would give ``k_t - (J_t + J_p)
+    Omega^2``: 19 % off here).  Within 0.5 % (measured 1.1e-5).  The disk barely
+    translates: only the
+    drive end's gyroscopic inertia (1e-4 kg m^2, none at the other end) breaks the
+    symmetry (measured 3e-8 m, 1.3e-4 of the tilt times the half span)."""
+    text = jeffcott(e=0.0, w=100.0, T=2.5).replace(
+        'transverse_inertia = "0.1 kg*m^2"',
+        'transverse_inertia = "0.1 kg*m^2"\nskew = ["0.01 rad", "0.3 rad"]').replace(
+        'damping = "178.0 N*s/m"', 'damping = "178.0 N*s/m"\nangular_damping = [2.0, 2.0]')
+    model = loads(text)
+    cm = build_coupled(model)
+    i = 4 * cm.lat.station_nodes["D"]
+    kt = 1.0 / np.linalg.inv(cm.K_lat)[i + 2, i + 2]
+    r = simulate_coupled(model, "steady")
+    j = r.lateral.stations.index("D")
+    tilt = r.lateral.tilt_rad[-200:, j]
+    Jp, Jt, w, b = 0.2, 0.1, 100.0, 2.0
+    D = (Jp - Jt) * 0.01
+    closed = D * w**2 / np.hypot(kt + (Jp - Jt) * w**2, b * w)
+    assert abs(tilt.mean() / closed - 1) < 5e-3
+    assert np.max(r.lateral.radius_m[:, j]) < 1e-3 * closed * 0.5

@@ -57,6 +57,8 @@ class LateralHistory:
         station without a torsional angle).
     relative_angle_rad : numpy.ndarray, shape (n_t, n_torsional)
         Each torsional station's angle minus the drive's (the reference rotation's).
+    tilt_rad : numpy.ndarray, shape (n_t, n_stations)
+        Each station's tilt ``hypot(a, b)`` (the slopes of its axis), rad.
     """
 
     stations: tuple
@@ -71,6 +73,7 @@ class LateralHistory:
     start_up_end_s: float
     station_speed_rad_s: dict = field(default_factory=dict)
     relative_angle_rad: np.ndarray | None = None
+    tilt_rad: np.ndarray | None = None
 
     def to_json(self) -> dict:
         """The keys this part adds to the ``torsion simulate --json`` document."""
@@ -175,4 +178,4 @@ def lateral_history(cm, t, Q, TH, W, R, drive_w, run, U=None) -> LateralHistory:
         meas[s] = {"start_up": _range(rel[:k_up + 1, j]) if k_up > 0 else None,
                    "steady": _range(rel[k_up:, j])}
     return LateralHistory(names, X, Yy, rad, mc, crit, meas, np.asarray(R, float), rel,
-                          float(t[k_up]), speeds, U)
+                          float(t[k_up]), speeds, U, np.hypot(Q[:, idx + 2], Q[:, idx + 3]))
