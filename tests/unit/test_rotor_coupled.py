@@ -184,3 +184,31 @@ def test_skew_drives_a_forward_conical_whirl():
     closed = D * w**2 / np.hypot(kt + (Jp - Jt) * w**2, b * w)
     assert abs(tilt.mean() / closed - 1) < 5e-3
     assert np.max(r.lateral.radius_m[:, j]) < 1e-3 * closed * 0.5
+
+
+def test_progressive_shaft_whirl():
+    """``cubic_stiffness`` k3 on both beams: each adds ``k3 |d|^2 d`` on its end
+    stations' relative deflection, here the disk's (the bearings are stiff), so a
+    circular whirl of radius R feels ``k + 2 k3 R^2`` and solves exactly
+    ``R^2 ((k + 2 k3 R^2 - m Omega^2)^2 + (c Omega)^2) = (m e Omega^2)^2`` (unique
+    below resonance).  k3 stiffens by 35 % at that radius; within 0.5 % (measured
+    2.7e-5)."""
+    from scipy.optimize import brentq
+
+    k, wn, zeta = _k_zeta()
+    w = 0.8 * wn
+    k3 = 2e11
+    text = jeffcott(w=w, T=2.0, e=3e-4).replace('elements = 1',
+                                                f'elements = 1\ncubic_stiffness = {k3}')
+    r = simulate_coupled(loads(text), "steady")
+    j = r.lateral.stations.index("D")
+    rad = r.lateral.radius_m[-200:, j].mean()
+
+    def g(R):
+        return R * np.hypot(k + 2 * k3 * R**2 - MASS * w**2, C * w) - MASS * 3e-4 * w**2
+
+    ref = brentq(g, 1e-9, 1e-2, xtol=1e-15)
+    assert 2 * k3 * ref**2 > 0.1 * k  # the cubic term matters
+    linear = 3e-4 * 0.64 / np.hypot(1 - 0.64, 2 * zeta * 0.8)
+    assert abs(ref / linear - 1) > 0.05
+    assert abs(rad / ref - 1) < 5e-3
