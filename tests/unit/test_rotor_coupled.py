@@ -212,3 +212,23 @@ def test_progressive_shaft_whirl():
     linear = 3e-4 * 0.64 / np.hypot(1 - 0.64, 2 * zeta * 0.8)
     assert abs(ref / linear - 1) > 0.05
     assert abs(rad / ref - 1) < 5e-3
+
+
+def test_damper_rings_move_with_their_hub():
+    """Seed 004 eq. 2: the rings' masses and transverse inertias add to the hub disk's
+    lateral mass and tilt inertia; each ring's polar inertia enters the gyroscopic
+    matrix at the hub's node, per rad/s of the ring's own speed."""
+    cm = build_coupled(loads(seed004()))
+    text = seed004()
+    plain = text[:text.index("[[broadband_damper]]")] + text[text.index("[[scenario]]"):]
+    cm0 = build_coupled(loads(plain))
+    i = 4 * cm.lat.station_nodes["TVD"]
+    dM = cm.M0[:cm.nl, :cm.nl] - cm0.M0[:cm0.nl, :cm0.nl]
+    assert np.allclose(np.diag(dM)[i:i + 4], [0.9, 0.9, 0.00206, 0.00206], rtol=1e-12)
+    dM[np.arange(i, i + 4), np.arange(i, i + 4)] = 0
+    assert np.max(np.abs(dM)) == 0.0
+    for n, jp in (("BB.ring1", 0.0034), ("BB.ring2", 0.0008)):
+        G = cm.G[cm.stations.index(n)]
+        assert G[i + 2, i + 3] == pytest.approx(jp, rel=1e-12)
+        assert G[i + 3, i + 2] == pytest.approx(-jp, rel=1e-12)
+        assert np.count_nonzero(G) == 2
