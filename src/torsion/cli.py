@@ -200,10 +200,12 @@ def build_parser() -> argparse.ArgumentParser:
                                                 "(default 1e-6)")
     sm.add_argument("--atol", metavar="A", help="absolute tolerance of the integrator "
                                                 "(default 1e-8)")
-    sm.add_argument("--method", choices=["auto", "linear", "bdf", "cvode", "exact", "newmark"],
+    sm.add_argument("--method", choices=["auto", "linear", "bdf", "cvode", "exact", "newmark",
+                                         "radau"],
                     default="auto",
                     help="integrator (default auto: linear for a linear train, else bdf; "
-                         "linear is exact discretisation for small trains, else Newmark)")
+                         "linear is exact discretisation for small trains, else Newmark; "
+                         "radau: a lateral rotor's coupled transients, docs/rotor.md)")
     sm.add_argument("--damping-frequency", metavar="HZ",
                     help="reference frequency of frequency-dependent element damping "
                          "(dynamic magnifier, loss factor, tables) in the time domain "

@@ -254,7 +254,10 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
     -------
     TransientResult
         Angles, speeds and element torques on the grid ``k / sample_rate``, the energy
-        balance and the solver's statistics.
+        balance and the solver's statistics.  A model with a lateral rotor
+        (``[[disk]]``/``[[beam]]``/``[[bearing]]``) and no ``system`` given is simulated
+        with flexure and torsion coupled
+        (:func:`torsion.rotor.coupled_sim.simulate_coupled`; ``result.lateral``).
 
     Raises
     ------
@@ -268,6 +271,12 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
     from ...model.model import Model
 
     train = model.train if isinstance(model, Model) else model
+    if (isinstance(model, Model) and getattr(model, "rotor", None) is not None
+            and system is None):  # a lateral rotor: flexure and torsion coupled
+        from ...rotor.coupled_sim import simulate_coupled
+
+        return simulate_coupled(model, scenario, rtol=rtol, atol=atol, method=method,
+                                progress=progress, forcing=forcing)
     if isinstance(scenario, str):
         finder = getattr(model, "scenario", None)
         if finder is None:
