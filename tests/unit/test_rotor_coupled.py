@@ -121,7 +121,7 @@ def test_torsional_frequencies_equal_the_torsion_only_model():
     cm = build_coupled(model)
     sc = model.scenario("free")
     run = _Run(cm, build_forcing(model, cm.system, sc), sc.duration)
-    J = run.jac(0.0, run.y0())
+    J = run.jac(0.0, run.y0()).toarray()
     nl, nt = cm.nl, cm.nt
     n2 = 2 * (nl + nt)
     lat = np.r_[np.arange(nl), nl + nt + np.arange(nl)]

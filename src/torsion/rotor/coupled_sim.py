@@ -27,7 +27,8 @@ from __future__ import annotations
 from bisect import bisect_right
 
 import numpy as np
-from scipy.linalg.lapack import dgesv as _gesv
+import scipy.sparse as _sp
+from scipy.linalg.lapack import dposv as _posv
 
 from ..errors import AnalysisError, ModelError
 from .coupled import build_coupled
@@ -121,7 +122,7 @@ class _Run:
             rhs = rhs - M[fi, nl + self.d] * a_r
         nf = fi.size
         Mff = M.ravel().take(self._ff).reshape(nf, nf)
-        lu, piv, x, info = _gesv(Mff, rhs, overwrite_a=True, overwrite_b=True)
+        _, x, info = _posv(Mff, rhs, overwrite_a=True, overwrite_b=True)  # M is SPD
         a[fi] = x
         if info != 0:
             raise AnalysisError("the coupled mass matrix is singular: give every lateral "
@@ -150,7 +151,9 @@ class _Run:
     def jac(self, t, y):
         """Forward-difference Jacobian over the coordinates and speeds (the energy
         quadratures feed nothing back: their columns are zero; scipy's own estimate
-        grows its step without bound on such columns)."""
+        grows its step without bound on such columns), as a sparse matrix: Radau then
+        factorises with SuperLU (its dense LU went through a multithreaded BLAS that
+        took 70 ms per factorisation of a 100 x 100 matrix on a loaded machine)."""
         n = self.n_y
         J = np.zeros((n, n))
         f0 = self.fun(t, y)
@@ -161,7 +164,7 @@ class _Run:
             J[:, i] = (self.fun(t, yy) - f0) / (yy[i] - y[i])
             yy[i] = y[i]
         self.n_jac += 1
-        return J
+        return _sp.csc_matrix(J)
 
     def y0(self):
         th_r, w_r, _ = self.ref(0.0)
