@@ -232,3 +232,24 @@ def test_damper_rings_move_with_their_hub():
         assert G[i + 2, i + 3] == pytest.approx(jp, rel=1e-12)
         assert G[i + 3, i + 2] == pytest.approx(-jp, rel=1e-12)
         assert np.count_nonzero(G) == 2
+
+
+@pytest.mark.parametrize("scenario", ["start", "free"])
+def test_compiled_right_hand_side_equals_the_numpy_one(scenario):
+    """The numba kernel (rotor/_coupled_kernel.py) does the numpy path's operations:
+    the state derivatives and the drive's reaction agree to rounding at a random
+    state of seed 004's machine (unbalance, skew, cubic shaft and ring laws)."""
+    from torsion.analysis.transient.forcing import build_forcing
+    from torsion.rotor import _coupled_kernel
+    from torsion.rotor.coupled_sim import _Run
+
+    if not _coupled_kernel.AVAILABLE:
+        pytest.skip("numba is switched off")
+    model = loads(seed004())
+    cm = build_coupled(model)
+    sc = model.scenario(scenario)
+    run = _Run(cm, build_forcing(model, cm.system, sc), sc.duration)
+    y = run.y0() + np.random.default_rng(1).normal(size=run.n_y) * 1e-3
+    a, b = run.fun(0.013, y), run.fun_python(0.013, y)
+    assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
+    assert run.reaction(0.013, y) == pytest.approx(run.evaluate(0.013, y)[1], rel=1e-13)

@@ -75,6 +75,53 @@ class _Run:
         self.n_y = 2 * (nl + self.nf) + 2
         self.n_jac = 0
         self.state_free = bool(getattr(forcing, "state_free", False))
+        self._setup_kernel()
+
+    def _setup_kernel(self):
+        """The arrays of the compiled right-hand side (:mod:`._coupled_kernel`)."""
+        from . import _coupled_kernel as kern
+
+        self.kernel = kern.rhs if kern.AVAILABLE else None
+        if self.kernel is None:
+            return
+        cm, fc = self.cm, self.fc
+        fpos = np.full(cm.nt, -1, np.int64)
+        fpos[self.free] = np.arange(self.nf)
+        f64 = np.ascontiguousarray
+        i64 = np.int64
+        terms = getattr(self.forcing, "_terms", None)
+        self._forced = terms is None or len(terms) > 0
+        self._zero = np.zeros(cm.nt)
+        self._args = (
+            cm.nl, cm.nt, self.free.astype(i64), fpos, self.fi.astype(i64),
+            -1 if self.d is None else int(self.d), f64(cm.M0), f64(fc.KG), f64(cm.C_lat),
+            f64(cm.K_t), f64(cm.C_t), f64(fc.c_abs, float), cm.cpl_k.astype(i64),
+            cm.cpl_j.astype(i64), f64(cm.cpl_p), f64(cm.cpl_s), f64(cm.cpl_b),
+            cm.cub_i.astype(i64), cm.cub_o.astype(i64), f64(cm.cub_k3), f64(cm.B_el),
+            f64(cm.k3_el), f64(cm.c3_el))
+
+    def _compiled(self, t, y, out):
+        th_r, w_r, a_r = self.ref(t)
+        if self._forced:
+            _, _, _, theta, omega, _ = self.unpack(t, y)
+            tau = np.asarray(self.forcing.torque(t, theta, omega), float)
+        else:
+            tau = self._zero
+        r, p_in, p_d = self.kernel(y, float(th_r), float(w_r), float(a_r), tau,
+                                   *self._args, out)
+        if not np.isfinite(r):
+            raise AnalysisError("the coupled mass matrix is singular: give every lateral "
+                                "coordinate mass (disks' transverse inertia, beams' "
+                                "density)")
+        return r
+
+    def reaction(self, t, y) -> float:
+        """The drive's reaction torque at a state, N*m (0 without a drive)."""
+        if self.d is None:
+            return 0.0
+        if self.kernel is not None:
+            return self._compiled(t, y, np.empty_like(y))
+        return self.evaluate(t, y)[1]
 
     def ref(self, t):
         """Reference angle, speed and acceleration (the drive's, else uniform)."""
@@ -137,6 +184,15 @@ class _Run:
         return a, r, p_in, p_d
 
     def fun(self, t, y):
+        if self.kernel is not None:
+            out = np.empty_like(y)
+            self._compiled(t, y, out)
+            return out
+        return self.fun_python(t, y)
+
+    def fun_python(self, t, y):
+        """The state derivative by :meth:`evaluate` (numpy; the compiled kernel's
+        reference)."""
         a, _, p_in, p_d = self.evaluate(t, y)
         nl = self.cm.nl
         nf = self.nf
@@ -289,8 +345,7 @@ def _result(run, scenario, t_out, Y, solver_d, stats, TransientResult, lateral_h
     for k in range(n_t):
         q, qd, u, th, w, _ = run.unpack(t_out[k], Y[k])
         Q[k], QD[k], U[k], TH[k], W[k] = q, qd, u, th, w
-        if run.d is not None:
-            R[k] = run.evaluate(t_out[k], Y[k])[1]
+        R[k] = run.reaction(t_out[k], Y[k])
     e_k = (fc.kinetic(QD[-1], TH[-1], W[-1]) - fc.kinetic(QD[0], TH[0], W[0]))
     e_s = fc.strain(Q[-1], U[-1]) - fc.strain(Q[0], U[0])
     e_in = float(Y[-1, -2])
