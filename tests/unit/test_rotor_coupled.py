@@ -253,3 +253,14 @@ def test_compiled_right_hand_side_equals_the_numpy_one(scenario):
     a, b = run.fun(0.013, y), run.fun_python(0.013, y)
     assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
     assert run.reaction(0.013, y) == pytest.approx(run.evaluate(0.013, y)[1], rel=1e-13)
+
+
+def test_a_hub_inertia_on_a_disk_without_polar_inertia():
+    """The hub's polar inertia as the damper's ``hub_inertia`` on a disk without one
+    gives the same coupled model as the disk's own ``polar_inertia``."""
+    text = seed004().replace('polar_inertia = "0.0017 kg*m^2"', "polar_inertia = 0")
+    a = build_coupled(loads(text.replace("hub_inertia = 0.0", "hub_inertia = 0.0017")))
+    b = build_coupled(loads(seed004()))
+    assert a.stations == b.stations
+    for x, y in ((a.M0, b.M0), (a.G, b.G), (a.K_t, b.K_t), (a.C_t, b.C_t)):
+        assert np.array_equal(x, y)

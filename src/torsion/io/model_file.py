@@ -274,7 +274,7 @@ def _build(data: dict, source: str, lines) -> Model:
         if rotor is not None and not inertias and all(
                 getattr(c, "table", "") == "broadband_damper"
                 and getattr(c, "attach", None) for c in components):
-            inertias, shafts = torsional_parts(rotor)
+            inertias, shafts = torsional_parts(rotor, keep={c.attach for c in components})
     if not inertias and not components:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")
     try:

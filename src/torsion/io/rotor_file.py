@@ -205,7 +205,7 @@ def read_rotor(tables: dict, source: str) -> LateralRotor | None:
     return rotor
 
 
-def torsional_parts(rotor: LateralRotor) -> tuple[list, list]:
+def torsional_parts(rotor: LateralRotor, keep=()) -> tuple[list, list]:
     """The torsional stations and shafts of a lateral rotor.
 
     Each disk with a polar inertia is an :class:`~torsion.model.parts.Inertia`; the
@@ -218,6 +218,9 @@ def torsional_parts(rotor: LateralRotor) -> tuple[list, list]:
     ----------
     rotor : LateralRotor
         The rotor.
+    keep : collection of str, optional
+        Disks that are torsional stations even without a polar inertia (the disks a
+        ``[[broadband_damper]]`` hub is attached to: the hub's inertia is added there).
 
     Returns
     -------
@@ -227,17 +230,19 @@ def torsional_parts(rotor: LateralRotor) -> tuple[list, list]:
     from ..model.parts import Inertia, Shaft
     from ..rotor.assembly import _chain
 
-    polar = {d.name: d.polar_inertia for d in rotor.disks}
+    keep = set(keep)
+    polar = {d.name: (d.polar_inertia if d.polar_inertia > 0 or d.name not in keep
+                      else -1.0) for d in rotor.disks}  # -1: a kept station
     inertias = [Inertia(d.name, d.polar_inertia, source="[[disk]] polar_inertia")
-                for d in rotor.disks if d.polar_inertia > 0]
+                for d in rotor.disks if polar[d.name] != 0]
     shafts, last, flex, names = [], None, 0.0, []
     for b in _chain(rotor):
-        if last is None and polar[b.from_] > 0:
+        if last is None and polar[b.from_] != 0:
             last = b.from_
         if last is not None:
             flex += 1 / b.torsional_stiffness
             names.append(b.name or f"{b.from_}-{b.to}")
-        if polar[b.to] > 0:
+        if polar[b.to] != 0:
             if last is not None:
                 shafts.append(Shaft("+".join(names), last, b.to, 1 / flex,
                                     source="[[beam]] G J / L"))
