@@ -96,3 +96,14 @@ def test_the_cli_names_a_bad_method(short_model, capsys):
     assert main(["simulate", str(short_model), "--scenario", "start",
                  "--method", "exact"]) != 0
     assert "integrates with 'radau'" in capsys.readouterr().err
+
+
+def test_simulate_and_analysis_route_a_rotor_to_the_coupled_run():
+    import torsion
+    from torsion.analysis.transient.simulate import simulate
+
+    model = loads(jeffcott(T=1.05, t_ramp=0.02))
+    assert simulate(model, "steady").lateral is not None
+    assert torsion.Analysis(model).simulate("steady").lateral is not None
+    # with an assembled torsional system given, the torsion-only integrator runs
+    assert simulate(model, "steady", system=torsion.assemble(model.train)).lateral is None
