@@ -17,9 +17,11 @@ same answer to 1e-6).  The Jacobian is a forward-difference one over the coordin
 and speeds (:meth:`_Run.jac`): the mass matrix
 ``M(theta)`` couples every coordinate of a disk to its angle, so ``M^-1`` makes the
 Jacobian dense anyway, and a rotor has tens of coordinates (a finite-difference
-Jacobian costs ``2 n`` evaluations of a few hundred microseconds, and Radau keeps it
-over many steps).  scipy's Radau does not count its rejected steps: ``rejected_steps``
-is reported as 0.  Each evaluation solves ``M(theta) a = F`` (dense, n of ~50).
+Jacobian costs ``2 n`` evaluations of some tens of microseconds, and Radau keeps it
+over many steps; it is handed over sparse, for SuperLU).  scipy's Radau does not count
+its rejected steps: ``rejected_steps`` is reported as 0.  Each evaluation solves
+``M(theta) a = F`` (dense Cholesky, n of ~50), compiled by numba when it is there
+(:mod:`._coupled_kernel`), else with numpy (:meth:`_Run.fun_python`).
 """
 
 from __future__ import annotations
@@ -287,8 +289,7 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
     Y[0] = y
     i_out = 1
     nl, nf = cm.nl, run.nf
-    # the energy quadratures on the scale of the run's kinetic energy (a huge atol
-    # would make scipy's finite-difference Jacobian step in them overflow)
+    # the energy quadratures to a tolerance on the scale of the run's kinetic energy
     w_top = float(np.max(np.abs(run.drive.speeds))) if run.drive is not None else abs(
         run.w_ref)
     scale_e = max(1.0, 0.5 * float(np.sum(cm.system.station_inertia)) * w_top ** 2)
@@ -296,30 +297,29 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
     steps = nfev = njev = nlu = 0
     bar = _bar(progress, duration)
     t = 0.0
-    if True:
-        for t_end in edges:
-            if t_end <= t:
-                continue
-            solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac)
-            while solver.status == "running":
-                t_old = solver.t
-                msg = solver.step()
-                if solver.status == "failed":
-                    raise AnalysisError(f"the Radau integrator failed at t = {t_old:.6g} s: "
-                                        f"{msg}")
-                steps += 1
-                j0 = i_out
-                while i_out < n_t and t_out[i_out] <= solver.t * (1 + 1e-15):
-                    i_out += 1
-                if i_out > j0:
-                    dense = solver.dense_output()
-                    Y[j0:i_out] = dense(t_out[j0:i_out]).T
-                if bar is not None:
-                    bar.update(solver.t - t_old)
-            nfev += solver.nfev
-            njev += solver.njev
-            nlu += solver.nlu
-            t, y = float(solver.t), solver.y.copy()
+    for t_end in edges:
+        if t_end <= t:
+            continue
+        solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac)
+        while solver.status == "running":
+            t_old = solver.t
+            msg = solver.step()
+            if solver.status == "failed":
+                raise AnalysisError(f"the Radau integrator failed at t = {t_old:.6g} s: "
+                                    f"{msg}")
+            steps += 1
+            j0 = i_out
+            while i_out < n_t and t_out[i_out] <= solver.t * (1 + 1e-15):
+                i_out += 1
+            if i_out > j0:
+                dense = solver.dense_output()
+                Y[j0:i_out] = dense(t_out[j0:i_out]).T
+            if bar is not None:
+                bar.update(solver.t - t_old)
+        nfev += solver.nfev
+        njev += solver.njev
+        nlu += solver.nlu
+        t, y = float(solver.t), solver.y.copy()
     if bar is not None:
         bar.close()
     Y[i_out:] = y

@@ -35,10 +35,12 @@ class Disk:
     transverse_inertia : float
         Diametral (transverse) moment of inertia, kg m^2.
     unbalance : tuple of float or None
-        Static unbalance ``(e, m)``: eccentricity in m and its mass in kg (read and kept;
-        not used by the modes).
+        Static unbalance ``(e, m)``: eccentricity in m and its mass in kg (the mass
+        centre lies ``e m / mass`` from the geometric centre; used by the coupled
+        transients, :mod:`torsion.rotor.coupled`, not by the modes).
     skew : tuple of float or None
-        Dynamic unbalance ``(gamma, angle)``: skew angle and its phase, rad (read and kept).
+        Dynamic unbalance ``(gamma, angle)``: skew angle and its phase, rad (coupled
+        transients).
     """
 
     name: str
@@ -78,8 +80,9 @@ class Beam:
     elements : int, optional
         Number of Timoshenko finite elements.
     cubic_stiffness : float, optional
-        Progressive lateral stiffness coefficient, N/m^3 (read and kept; used by the
-        nonlinear transients of issue 14, not by the linear modes).
+        Progressive lateral stiffness coefficient, N/m^3: a force ``k3 |d|^2 d`` on the
+        relative deflection of the end stations in the coupled transients
+        (:mod:`torsion.rotor.coupled`), not in the linear modes.
     name : str, optional
         Name of the beam.
     """
