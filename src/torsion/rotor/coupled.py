@@ -55,6 +55,12 @@ class CoupledModel:
 
     Attributes
     ----------
+    rotor : LateralRotor
+        The rotor, its hub disks carrying the rings' masses and transverse inertias.
+    system : torsion.assembly.System
+        The assembled torsional train.
+    lat : LateralSystem
+        The lateral matrices (of ``rotor``).
     nl, nt : int
         Lateral and torsional coordinate counts.
     M0 : numpy.ndarray, shape (nl + nt, nl + nt)
@@ -73,6 +79,12 @@ class CoupledModel:
         The x coordinates of each progressive beam's from/to stations and its k3.
     B_el, k_el, c_el, k3_el, c3_el : numpy.ndarray
         Torsional elements: twists ``B theta`` and their laws.
+    stations : tuple of str
+        The torsional stations (the train's order).
+    station_node : numpy.ndarray
+        The lateral node of each torsional station (a ring: its hub's).
+    disk_eps : dict
+        ``{disk: eps}``: the mass centre's distance from the geometric centre, m.
     """
 
     rotor: object

@@ -51,7 +51,17 @@ class CoupledForces:
         self.c_abs = cm.C_t.sum(axis=1)
 
     def couplings(self, theta):
-        """``c_k`` and ``dc_k/dpsi`` of every coupling at the angles ``theta``."""
+        """``c_k`` and ``dc_k/dpsi`` of every coupling at the angles ``theta``.
+
+        Parameters
+        ----------
+        theta : numpy.ndarray
+            Absolute torsional angles, rad.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+        """
         cm = self.cm
         psi = theta[cm.cpl_j] + cm.cpl_b
         c, s = np.cos(psi), np.sin(psi)

@@ -102,7 +102,18 @@ class LateralHistory:
 
 
 def start_up_end(w: np.ndarray) -> int:
-    """Index of the end of the start-up of a drive speed history (see the module)."""
+    """Index of the end of the start-up of a drive speed history (see the module).
+
+    Parameters
+    ----------
+    w : numpy.ndarray
+        The drive's speed on the output grid, rad/s.
+
+    Returns
+    -------
+    int
+        0 for a run without a start-up (a constant or falling speed).
+    """
     w = np.asarray(w, float)
     if w.size < 2 or np.ptp(w) == 0:
         return 0
