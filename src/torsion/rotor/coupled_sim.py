@@ -297,10 +297,13 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
     steps = nfev = njev = nlu = 0
     bar = _bar(progress, duration)
     t = 0.0
+    h = None  # a restart at a knot goes on with the largest of the last steps
+    recent: list = []
     for t_end in edges:
         if t_end <= t:
             continue
-        solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac)
+        solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac,
+                       first_step=None if h is None else min(h, float(t_end) - t))
         while solver.status == "running":
             t_old = solver.t
             msg = solver.step()
@@ -308,6 +311,7 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
                 raise AnalysisError(f"the Radau integrator failed at t = {t_old:.6g} s: "
                                     f"{msg}")
             steps += 1
+            recent = (recent + [solver.t - t_old])[-3:]
             j0 = i_out
             while i_out < n_t and t_out[i_out] <= solver.t * (1 + 1e-15):
                 i_out += 1
@@ -316,6 +320,7 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
                 Y[j0:i_out] = dense(t_out[j0:i_out]).T
             if bar is not None:
                 bar.update(solver.t - t_old)
+        h = max(recent) if recent else None
         nfev += solver.nfev
         njev += solver.njev
         nlu += solver.nlu
