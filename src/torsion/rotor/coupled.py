@@ -139,7 +139,7 @@ def _rings(model, disk_names):
     return out
 
 
-def build_coupled(model) -> CoupledModel:
+def build_coupled(model, damping_frequency=None) -> CoupledModel:
     """The coupled model of a :class:`~torsion.model.model.Model` with a lateral rotor.
 
     Parameters
@@ -148,6 +148,10 @@ def build_coupled(model) -> CoupledModel:
         Its ``rotor`` (``[[disk]]``, ``[[beam]]``, ``[[bearing]]``) and its train, which
         must be the rotor's own torsional train (no ``[[inertia]]`` tables), with
         ``[[broadband_damper]]`` tables attached to disks.
+    damping_frequency : float, optional
+        Reference frequency, Hz, of frequency-dependent torsional damping laws, made
+        equivalent viscous coefficients as in the torsional transients
+        (:func:`torsion.analysis.transient.equivalent.equivalent_system`).
 
     Returns
     -------
@@ -172,6 +176,9 @@ def build_coupled(model) -> CoupledModel:
         raise ModelError("a coupled rotor transient has no gears: the torsional train "
                          "must be the rotor's own (docs/rotor.md)")
     system = assemble_train(train, damping=getattr(model, "damping", None))
+    from ..analysis.transient.equivalent import equivalent_system
+
+    system, _ = equivalent_system(system, damping_frequency)
     ring_of = {name: (hub, r) for hub, lst in rings.items() for name, r in lst}
     for s in system.stations:
         if s not in disks and s not in ring_of:

@@ -234,7 +234,7 @@ class _Run:
 
 
 def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
-                     forcing=None, method="auto", **_ignored):
+                     forcing=None, method="auto", damping_frequency=None):
     """Simulate a scenario of a model with a lateral rotor, flexure and torsion coupled.
 
     Parameters
@@ -251,6 +251,9 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
         A tqdm progress bar of the simulated time.
     forcing : Forcing, optional
         Default ``build_forcing(model, system, scenario)``.
+    damping_frequency : float, optional
+        Reference frequency, Hz, of frequency-dependent torsional damping (default the
+        scenario's ``damping_frequency``, else each element's mode; as ``simulate``).
     method : {"auto", "radau"}, optional
         The integrator (Radau IIA only; ``"bdf"`` is taken as a request for it).
 
@@ -271,7 +274,9 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
                          "'radau' (or 'auto')")
     if isinstance(scenario, str):
         scenario = model.scenario(scenario)
-    cm = build_coupled(model)
+    if damping_frequency is None:
+        damping_frequency = getattr(scenario, "damping_frequency", None)
+    cm = build_coupled(model, damping_frequency)
     if forcing is None:
         forcing = build_forcing(model, cm.system, scenario)
     duration = float(scenario.duration)

@@ -276,7 +276,8 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
         from ...rotor.coupled_sim import simulate_coupled
 
         return simulate_coupled(model, scenario, rtol=rtol, atol=atol, method=method,
-                                progress=progress, forcing=forcing)
+                                progress=progress, forcing=forcing,
+                                damping_frequency=damping_frequency)
     if isinstance(scenario, str):
         finder = getattr(model, "scenario", None)
         if finder is None:
