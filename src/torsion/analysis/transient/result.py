@@ -48,6 +48,9 @@ class TransientResult:
     events : tuple of dict, optional
         What happened when: ``{"time_s", "kind", "element"}`` (contact, separation,
         stick, slip, lock-up, a scenario event).
+    lateral : object, optional
+        The lateral part of a coupled flexural-torsional run of a rotor
+        (:class:`torsion.rotor.coupled_result.LateralHistory`), else None.
     """
 
     scenario: str
@@ -62,6 +65,7 @@ class TransientResult:
     reference_station: str
     speed_ratio: np.ndarray
     events: tuple = field(default=())
+    lateral: object = None
 
     def peaks(self) -> dict:
         """Largest and smallest torque of every element and when they occur.
@@ -136,6 +140,8 @@ class TransientResult:
         }
         if order_cuts is not None:
             d["order_cuts"] = order_cuts.to_json()
+        if self.lateral is not None:  # a coupled rotor run (docs/rotor.md)
+            d.update(self.lateral.to_json())
         return d
 
     # ----------------------------------------------------------------- files
@@ -154,10 +160,13 @@ class TransientResult:
             and ``"NAME torque_n_m"`` per element.
         """
         si, ei = self.select(stations, elements)
+        lat = ([] if self.lateral is None else  # a coupled rotor run: its orbits
+               [f"{s} {q}" for s in self.lateral.stations
+                for q in ("x_m", "y_m", "radius_m")])
         return (["time_s"]
                 + [f"{self.stations[i]} {q}" for i in si for q in ("angle_rad",
                                                                   "speed_rad_s")]
-                + [f"{self.elements[j]} torque_n_m" for j in ei])
+                + [f"{self.elements[j]} torque_n_m" for j in ei] + lat)
 
     def to_csv(self, path, stations=None, elements=None):
         """Write the time histories as one CSV table (one row per output time).
@@ -186,6 +195,11 @@ class TransientResult:
         aw = np.empty((a.shape[0], 2 * len(si)))
         aw[:, 0::2], aw[:, 1::2] = a, w
         cols += [aw, np.asarray(self.torque_n_m, float)[:, ei]]
+        if self.lateral is not None:
+            L = self.lateral
+            xyr = np.empty((a.shape[0], 3 * len(L.stations)))
+            xyr[:, 0::3], xyr[:, 1::3], xyr[:, 2::3] = L.x_m, L.y_m, L.radius_m
+            cols.append(xyr)
         table = np.hstack(cols)
         header = ",".join(_csv_field(h) for h in self.csv_header(stations, elements))
         np.savetxt(p, table, fmt="%.10g", delimiter=",", header=header, comments="",
@@ -232,6 +246,8 @@ class TransientResult:
         }
         arrays.update({f"energy_{k}": np.array(float(v)) for k, v in self.energy.items()})
         arrays.update({f"solver_{k}": np.array(v) for k, v in _plain(self.solver).items()})
+        if self.lateral is not None:
+            arrays.update(self.lateral.arrays())
         if order_cuts is not None:
             arrays.update({
                 "order_cut_orders": np.asarray(order_cuts.orders, float),
