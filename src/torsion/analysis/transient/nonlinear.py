@@ -66,6 +66,12 @@ class _Segment:
             self.l_rows = rows
             self.l_pinv = np.linalg.pinv(Bs[:, rows].toarray().T)
         self.eng = s.engagement(t) is not None
+        pend = getattr(s, "pendulums", None)
+        self.pb = None
+        if pend:   # the exact pendulum absorbers (their inertia block, .pendulum)
+            from .pendulum import PendulumBlock
+
+            self.pb = PendulumBlock(pend, red)
 
     # ------------------------------------------------------------------ state
     def full(self, t, y, want_lambda=False):
@@ -86,9 +92,15 @@ class _Segment:
         F = f_q - red.K @ q - red.C @ v
         if laws.n:
             F = F - self.Bn.T @ tex
-        acc = (red.G @ F) * self.minv
+        rhs = red.G @ F
+        acc = rhs * self.minv
+        if self.pb is not None:
+            F = np.array(F, float)
+            acc[self.pb.P], minv_p = self.pb.solve(F, rhs, q, v, ad)
         st = {"q": q, "v": v, "f_q": f_q, "x": x, "ve": ve, "tex": tex, "dx": dx,
               "dv": dv, "tdiss": tdiss, "F": F, "acc": acc, "ad": ad, "scale": scale}
+        if self.pb is not None:
+            st["minv_p"] = minv_p
         if want_lambda and self.stuck.size:
             a_full = red.A_m @ acc + red.a_d * ad
             r = F - s.m * a_full
@@ -120,21 +132,29 @@ class _Segment:
         red, nz = self.red, self.nz
         Jz = -red.K_m
         Jw = -red.C_m
-        st = self.full(t, y) if self.laws.n else None
+        pb = self.pb
+        st = self.full(t, y) if (self.laws.n or pb is not None) else None
         if self.dense:
-            if st is not None:
+            if self.laws.n:
                 Jz = Jz - self.Bz.T @ (st["dx"][:, None] * self.Bz)
                 Jw = Jw - self.Bz.T @ (st["dv"][:, None] * self.Bz)
             J = np.zeros((2 * nz + 2, 2 * nz + 2))
             J[:nz, nz:2 * nz] = np.eye(nz)
+            if pb is not None:
+                Jz, Jw, Dm = _with_pendulums(pb, st, Jz, Jw, self.minv, dense=True)
+                J[nz:2 * nz, :nz] = Dm @ Jz
+                J[nz:2 * nz, nz:2 * nz] = Dm @ Jw
+                return J
             J[nz:2 * nz, :nz] = self.minv[:, None] * Jz
             J[nz:2 * nz, nz:2 * nz] = self.minv[:, None] * Jw
             return J
-        if st is not None:
+        if self.laws.n:
             Bz = self.Bz
             Jz = Jz - Bz.T @ sp.diags(st["dx"]) @ Bz
             Jw = Jw - Bz.T @ sp.diags(st["dv"]) @ Bz
         Dm = sp.diags(self.minv)
+        if pb is not None:
+            Jz, Jw, Dm = _with_pendulums(pb, st, Jz, Jw, self.minv, dense=False)
         Z2 = sp.csr_matrix((2, 2))
         top = sp.hstack([sp.csr_matrix((nz, nz)), self.I, sp.csr_matrix((nz, 2))])
         mid = sp.hstack([Dm @ Jz, Dm @ Jw, sp.csr_matrix((nz, 2))])
@@ -165,6 +185,28 @@ class _Segment:
         """The segment's initial state from coordinates."""
         r = self.roots
         return np.r_[q[r], v[r], e_in, e_d]
+
+
+def _with_pendulums(pb, st, Jz, Jw, minv, dense):
+    """Jacobian blocks with the pendulums' forces and the inverse inertia with their
+    block (the inertia's own state dependence left out: Newton's matrix only)."""
+    gz, gw = pb.jacobian(st["q"], st["v"])
+    P = pb.P
+    ix = np.ix_(P, P)
+    if dense:
+        Jz, Jw = np.array(Jz, float), np.array(Jw, float)
+        Jz[ix] += gz
+        Jw[ix] += gw
+        Dm = np.diag(minv)
+        Dm[ix] = st["minv_p"]
+        return Jz, Jw, Dm
+    n = minv.size
+    rr, cc = (a.ravel() for a in np.meshgrid(P, P, indexing="ij"))
+    Jz = Jz + sp.csr_matrix((gz.ravel(), (rr, cc)), shape=(n, n))
+    Jw = Jw + sp.csr_matrix((gw.ravel(), (rr, cc)), shape=(n, n))
+    blk = st["minv_p"] - np.diag(minv[P])
+    Dm = sp.diags(minv) + sp.csr_matrix((blk.ravel(), (rr, cc)), shape=(n, n))
+    return Jz, Jw, Dm
 
 
 def _copy_mode(mode):

@@ -46,6 +46,9 @@ class Setup:
         self.dense = n_q <= DENSE_MAX
         self.m = np.asarray(system.M.diagonal(), float)
         self.laws = Laws(system)
+        from .pendulum import Pendulums
+
+        self.pendulums = Pendulums(system)   # exact pendulum absorbers (.pendulum)
         duration = float(scenario.duration)
         fs = float(scenario.sample_rate)
         if not (np.isfinite(duration) and duration > 0):
@@ -193,6 +196,17 @@ class Setup:
         """
         return 0.5 * np.sum(self.m * np.asarray(v) ** 2, axis=-1)
 
+    def kinetic_exact(self, q, v):
+        """Kinetic energy (J) with the pendulum absorbers' exact ``cos(phi)`` term.
+
+        Parameters
+        ----------
+        q, v : numpy.ndarray
+            Coordinates and speeds, shape (n_dofs,).
+        """
+        e = float(self.kinetic(v))
+        return e + float(self.pendulums.energy(q, v)) if self.pendulums else e
+
     def strain(self, q):
         """Strain energy (J) of coordinates ``q`` (samples on axis 0): springs and laws.
 
@@ -225,7 +239,8 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
         and rad/s).  The linear integrator ties its step to ``rtol`` (see
         ``docs/theory-transient.md``).
     method : {"auto", "linear", "bdf", "cvode", "exact", "newmark"}, optional
-        ``"auto"``: ``"linear"`` for a model without nonlinear elements, else ``"bdf"``.
+        ``"auto"``: ``"linear"`` for a model without nonlinear elements (or pendulum
+        absorbers, :mod:`.pendulum`), else ``"bdf"``.
         ``"linear"``: exact discretisation for a first-order-hold forcing
         (:mod:`.exact`; ``"exact"`` forces it) for trains of up to ``EXACT_MAX``
         coordinates all with inertia, else (``"newmark"`` forces it) average-acceleration
@@ -276,9 +291,6 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
     if method not in METHODS:
         raise ModelError(f"unknown method {method!r}: expected one of "
                          + ", ".join(map(repr, METHODS)))
-    from ...assembly.speed import refuse_in_time_domain
-
-    refuse_in_time_domain(train)   # pendulum absorbers: frequency domain only
     if system is None:
         system = assemble(train, damping=getattr(model, "damping", None))
     from .equivalent import equivalent_system
@@ -294,8 +306,12 @@ def simulate(model, scenario, *, rtol=1e-6, atol=1e-8, method="auto", progress=F
         forcing = build_forcing(model, system, scenario)
     setup = Setup(system, scenario, forcing)
     if method == "auto":
-        method = "bdf" if setup.laws.any else "linear"
+        method = "bdf" if (setup.laws.any or setup.pendulums) else "linear"
     if method in ("linear", "exact", "newmark"):
+        if setup.pendulums:
+            raise ModelError(f"method {method!r} needs a linear model: pendulum absorber "
+                             + ", ".join(map(repr, setup.pendulums.names[:5]))
+                             + " swings nonlinearly (use 'bdf' or 'auto')")
         if setup.laws.any:
             raise ModelError("method 'linear' needs a linear model: elements "
                              + ", ".join(repr(n) for n in setup.laws.names[:5])
@@ -333,7 +349,7 @@ def _result(setup: Setup, out: dict) -> TransientResult:
     Q, V = out["q"], out["v"]
     theta = Q if setup.T_identity else _rows_times(Q, setup.T)
     omega = V if setup.T_identity else _rows_times(V, setup.T)
-    e_k = setup.kinetic(V[-1]) - setup.kinetic(V[0])
+    e_k = setup.kinetic_exact(Q[-1], V[-1]) - setup.kinetic_exact(Q[0], V[0])
     e_s = setup.strain(Q[-1]) - setup.strain(Q[0])
     e_in = float(out["input_j"])
     e_d = float(out["dissipated_j"])
@@ -348,6 +364,10 @@ def _result(setup: Setup, out: dict) -> TransientResult:
     # the integrator's further figures (function and Jacobian evaluations, LU
     # decompositions, events; the linear step), outside the JSON contract of ``solver``
     object.__setattr__(result, "solver_stats", dict(out.get("stats", {})))
+    if setup.pendulums:   # the largest swing of each absorber, rad
+        swing = np.max(np.abs(setup.pendulums.swing(Q)), axis=1)
+        result.solver_stats["pendulum_swing_rad"] = dict(zip(
+            setup.pendulums.names, map(float, swing), strict=True))
     return result
 
 

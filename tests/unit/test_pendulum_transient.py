@@ -1,0 +1,171 @@
+"""The exact centrifugal pendulum absorber in the time domain (method bdf).
+
+References: the linear 2x2 forced response of the tuned absorber (the closed form pend12's
+forced response is checked against to 1e-10 in
+tests/verification/test_pendulum_absorber_reference.py), the energy balance, the
+linearised order ``n = sqrt(R / r)`` and the exact large-swing period of a pendulum in a
+centrifugal field (the complete elliptic integral).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.special import ellipk
+
+import torsion
+from torsion.assembly.system import assemble
+from torsion.analysis.transient.simulate import simulate
+from torsion.errors import ModelError
+from torsion.model.pendulum import PendulumAbsorber
+from torsion.model.scenario import Scenario
+
+
+class _Forcing:
+    """A duck-typed forcing: ``fn(t, theta, omega)`` on the stations, a given start."""
+
+    breakpoints = ()
+    drive = None
+    engagement = None
+
+    def __init__(self, fn, theta0, omega0):
+        self.fn, self.theta0, self.omega0 = fn, np.asarray(theta0, float), \
+            np.asarray(omega0, float)
+
+    def torque(self, t, theta, omega):
+        return self.fn(t, theta, omega)
+
+    def initial_state(self):
+        return self.theta0.copy(), self.omega0.copy()
+
+
+def _train(j_hub, pend, load=None):
+    ins = [torsion.Inertia("HUB", j_hub)]
+    shafts = []
+    if load is not None:
+        ins.append(torsion.Inertia("LOAD", load[0]))
+        shafts.append(torsion.Shaft("K", "HUB", "LOAD", load[1], load[2]))
+    return torsion.Train("t", ins, shafts, components=[pend])
+
+
+def _fit(t, y, w):
+    """Complex amplitude at ``w`` of ``y`` (least squares with a mean and a drift)."""
+    A = np.c_[np.cos(w * t), -np.sin(w * t), np.ones_like(t), t]
+    a = np.linalg.lstsq(A, y, rcond=None)[0]
+    return a[0] + 1j * a[1]
+
+
+def test_steady_state_matches_the_linear_forced_response():
+    """Constant spin, small order-1.5 torque on the hub of an order-2 absorber: hub and
+    pendulum amplitudes equal the tuned-absorber FRF.  The swing is ~0.01 rad and the
+    hub's speed ripple ~1e-3 of the spin, so the nonlinear terms (O(phi^2), O(theta'/Omega))
+    are ~1e-4 of the response: tolerance 1e-3."""
+    p = PendulumAbsorber("P", "HUB", mass=1.0, radius=0.1, order=2.0, damping=0.05)
+    J_h, Om, order, T0 = 0.05, 100.0, 1.5, 2.0
+    tr = _train(J_h, p)
+    ja, k = p.absorber_inertia, p.speed_stiffness * Om**2
+    w = order * Om
+    z = k + 1j * w * p.damping
+    A = np.array([[-w * w * J_h + z, -z], [-z, -w * w * ja + z]])
+    H, Bp = np.linalg.solve(A, [T0, 0.0])            # hub, pendulum station
+    phi_amp = abs(Bp - H) * p._abd()[1] / p._abd()[2]
+    assert 5e-3 < phi_amp < 3e-2
+    # start on the linear steady state (a pure rigid spin plus the forced motion)
+    th0 = np.real([H, Bp])
+    om0 = Om + np.real(1j * w * np.array([H, Bp]))
+    f = _Forcing(lambda t, th, om: np.array([T0 * math.cos(w * t), 0.0]), th0, om0)
+    sc = Scenario("s", duration=0.6, sample_rate=4000.0)
+    r = simulate(tr, sc, forcing=f, rtol=1e-9, atol=1e-12)
+    assert r.solver["method"] == "bdf"
+    t = r.time_s
+    keep = t > 0.2
+    psi = r.angle_rad[:, 0] - Om * t
+    beta = r.angle_rad[:, 1] - Om * t
+    h = _fit(t[keep], psi[keep], w)
+    b = _fit(t[keep], beta[keep], w)
+    assert abs(h - H) / abs(H) < 1e-3
+    assert abs((b - h) - (Bp - H)) / abs(Bp - H) < 1e-3
+    assert r.solver_stats["pendulum_swing_rad"]["P"] == pytest.approx(phi_amp, rel=2e-2)
+
+
+def _free_frequency(phi0, Om=100.0, duration=0.25):
+    p = PendulumAbsorber("P", "HUB", mass=0.1, radius=0.1, order=2.0)
+    J_h = 1e4 * p.absorber_inertia   # a heavy hub: the spin barely changes
+    tr = _train(J_h, p)
+    kappa = p._abd()[1] / p._abd()[2]
+    f = _Forcing(lambda t, th, om: np.zeros(2), [0.0, phi0 / kappa], [Om, Om])
+    sc = Scenario("s", duration=duration, sample_rate=20000.0)
+    r = simulate(tr, sc, forcing=f, rtol=1e-10, atol=1e-12)
+    phi = kappa * (r.angle_rad[:, 1] - r.angle_rad[:, 0])
+    t = r.time_s
+    i = np.flatnonzero((phi[:-1] > 0) & (phi[1:] <= 0))   # downward zero crossings
+    tc = t[i] + phi[i] / (phi[i] - phi[i + 1]) * (t[i + 1] - t[i])
+    period = (tc[-1] - tc[0]) / (tc.size - 1)
+    return 2 * math.pi / period, r
+
+
+def test_free_swing_is_n_times_the_spin_and_softens_with_amplitude():
+    """Small swing: n Omega (0.1 %; the hub is 1e4 absorbers heavy, a 5e-5 shift).  Large
+    swing: a pendulum in the centrifugal field, ``phi'' + n^2 Omega^2 sin(phi) = 0``,
+    whose frequency is ``n Omega pi / (2 K(sin(phi0/2)))`` (0.3 %: the hub's speed
+    change and the sampled crossings)."""
+    Om, n = 100.0, 2.0
+    w_small, _ = _free_frequency(0.01, Om)
+    assert w_small == pytest.approx(n * Om, rel=1e-3)
+    w_big, r = _free_frequency(1.0, Om)
+    exact = n * Om * math.pi / (2 * ellipk(math.sin(0.5) ** 2))
+    assert w_big < w_small
+    assert w_big == pytest.approx(exact, rel=3e-3)
+    e = r.energy
+    assert abs(e["residual_j"]) < 1e-6 * max(1.0, abs(e["kinetic_j"]))
+
+
+def test_run_up_through_the_resonance_is_physical_and_balances_energy():
+    """An engine-like hub (mean torque and an order-2 torque on its own angle) behind a
+    shaft to a load, with an order-2 absorber: a run-up through the train's resonance.
+    The swing stays below 90 degrees and input = kinetic + strain + dissipated."""
+    p = PendulumAbsorber("P", "HUB", mass=0.5, radius=0.08, order=2.0, damping=0.02,
+                         count=2)
+    tr = _train(0.05, p, load=(0.2, 2.0e3, 0.5))
+    # hub-load resonance ~ sqrt(k (1/0.06 + 1/0.2)) = 208 rad/s: order 2 near 104 rad/s
+    st = assemble(tr).stations
+    i_h, i_l = st.index("HUB"), st.index("LOAD")
+
+    def torque(t, th, om):
+        out = np.zeros(len(st))
+        out[i_h] = 30.0 + 20.0 * math.cos(2.0 * th[i_h])
+        out[i_l] = -0.02 * om[i_l]
+        return out
+
+    f = _Forcing(torque, np.zeros(len(st)), np.full(len(st), 60.0))
+    sc = Scenario("s", duration=1.5, sample_rate=2000.0)
+    r = simulate(tr, sc, forcing=f, rtol=1e-7, atol=1e-9)
+    assert r.speed_rad_s[-1, i_h] > 150.0           # through the resonance
+    swing = r.solver_stats["pendulum_swing_rad"]["P"]
+    assert 0.0 < swing < math.pi / 2
+    e = r.energy
+    scale = max(abs(e["input_j"]), abs(e["kinetic_j"]))
+    assert abs(e["residual_j"]) < 1e-5 * scale
+
+
+def test_linear_methods_refuse_and_auto_picks_bdf():
+    p = PendulumAbsorber("P", "HUB", mass=1.0, radius=0.1, order=2.0)
+    tr = _train(0.05, p)
+    f = _Forcing(lambda t, th, om: np.zeros(2), [0.0, 0.0], [10.0, 10.0])
+    sc = Scenario("s", duration=0.01, sample_rate=1000.0)
+    for m in ("linear", "exact", "newmark"):
+        with pytest.raises(ModelError, match=r"pendulum absorber 'P' swings "
+                                             r"nonlinearly \(use 'bdf' or 'auto'\)"):
+            simulate(tr, sc, forcing=f, method=m)
+    assert simulate(tr, sc, forcing=f).solver["method"] == "bdf"
+
+
+def test_a_bare_speed_stiffness_shaft_is_refused():
+    tr = torsion.Train("t", [torsion.Inertia("A", 1.0), torsion.Inertia("B", 0.1)],
+                       [torsion.Shaft("K", "A", "B", 0.0, speed_stiffness=0.5)])
+    f = _Forcing(lambda t, th, om: np.zeros(2), [0.0, 0.0], [10.0, 10.0])
+    with pytest.raises(ModelError, match=r"'K' has a speed_stiffness but is not the "
+                                         r"spring of a \[\[pendulum_absorber\]\]"):
+        simulate(tr, Scenario("s", duration=0.01, sample_rate=1000.0), forcing=f)
