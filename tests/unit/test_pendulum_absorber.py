@@ -15,7 +15,7 @@ from torsion.analysis.modal import natural_modes
 from torsion.analysis.pipeline import Analysis
 from torsion.assembly.speed import modal_speed, speed_elements, system_at_speed
 from torsion.assembly.system import assemble
-from torsion.errors import AnalysisError, ModelError, ModelFileError
+from torsion.errors import ModelError, ModelFileError
 from torsion.io.model_file import loads
 from torsion.io.model_writer import dumps
 from torsion.model.pendulum import PendulumAbsorber
@@ -227,15 +227,17 @@ def test_report_and_commands_run(tmp_path):
         assert main([cmd, str(path)]) == 0
 
 
-def test_transient_refused_with_one_line():
+def test_transient_linear_method_refused_with_one_line():
+    """The time domain integrates the exact pendulum (tests/unit/test_pendulum_transient.py);
+    the linear integrator refuses it in one line."""
     from torsion.analysis.transient.simulate import simulate
     from torsion.model.scenario import Scenario
 
     m = model()
     sc = Scenario("s", duration=0.1, sample_rate=1000.0)
-    with pytest.raises(AnalysisError, match=r"'P\[pendulum\]' has a speed-dependent "
-                                            r"stiffness.*does not support"):
-        simulate(m, sc)
+    with pytest.raises(ModelError, match=r"method 'linear' needs a linear model: "
+                                         r"pendulum absorber 'P' swings nonlinearly"):
+        simulate(m, sc, method="linear")
 
 
 def test_speed_elements_refer_to_the_hub_speed():

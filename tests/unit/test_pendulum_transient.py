@@ -16,8 +16,8 @@ import pytest
 from scipy.special import ellipk
 
 import torsion
-from torsion.assembly.system import assemble
 from torsion.analysis.transient.simulate import simulate
+from torsion.assembly.system import assemble
 from torsion.errors import ModelError
 from torsion.model.pendulum import PendulumAbsorber
 from torsion.model.scenario import Scenario
@@ -113,13 +113,17 @@ def test_free_swing_is_n_times_the_spin_and_softens_with_amplitude():
     change and the sampled crossings)."""
     Om, n = 100.0, 2.0
     w_small, _ = _free_frequency(0.01, Om)
-    assert w_small == pytest.approx(n * Om, rel=1e-3)
+    assert w_small == pytest.approx(n * Om, rel=2e-4)   # measured 4.4e-5
     w_big, r = _free_frequency(1.0, Om)
     exact = n * Om * math.pi / (2 * ellipk(math.sin(0.5) ** 2))
     assert w_big < w_small
-    assert w_big == pytest.approx(exact, rel=3e-3)
-    e = r.energy
-    assert abs(e["residual_j"]) < 1e-6 * max(1.0, abs(e["kinetic_j"]))
+    assert w_big == pytest.approx(exact, rel=5e-4)      # measured 3e-5
+    # no input, no damping: the exact kinetic energy is conserved; against the swing's
+    # energy c Omega^2 (1 - cos(phi0)) ~ 1.1 J (measured 2.6e-7 J; the hub's 8e4 J of spin
+    # at rtol 1e-10 bounds it by ~2e-5 J)
+    p = PendulumAbsorber("P", "HUB", mass=0.1, radius=0.1, order=2.0)
+    e_swing = p.mass * p.radius * p.path_length * Om**2 * (1 - math.cos(1.0))
+    assert abs(r.energy["residual_j"]) < 1e-5 * e_swing
 
 
 def test_run_up_through_the_resonance_is_physical_and_balances_energy():
@@ -169,3 +173,57 @@ def test_a_bare_speed_stiffness_shaft_is_refused():
     with pytest.raises(ModelError, match=r"'K' has a speed_stiffness but is not the "
                                          r"spring of a \[\[pendulum_absorber\]\]"):
         simulate(tr, Scenario("s", duration=0.01, sample_rate=1000.0), forcing=f)
+
+
+def test_rigid_arm_large_swing_against_the_two_dof_lagrangian():
+    """A rigid-arm pendulum (pendulum_inertia) with a bifilar own_inertia, swung 0.8 rad
+    on a free hub with a torque and damping: the hub angle and the swing follow the
+    2-dof Lagrangian in (psi, phi) written from the kinetic energy, integrated with
+    DOP853 at rtol 1e-12 (agreement 1e-6 rad: both integrators' tolerances)."""
+    from scipy.integrate import solve_ivp
+
+    p = PendulumAbsorber("P", "HUB", mass=0.3, radius=0.09, order=1.8, damping=0.003,
+                         count=3, pendulum_inertia=4e-5, own_inertia=1e-5)
+    J_h, Om = 0.02, 80.0
+    tr = _train(J_h, p)
+    N, m, R, r_ = p.count, p.mass, p.radius, p.path_length
+    d = m * r_ * r_ + p.pendulum_inertia
+    kappa = p._abd()[1] / d
+    cphi = p.damping / kappa**2
+    Jh = J_h + N * p.own_inertia
+
+    def torque(t):
+        return 0.5 * math.sin(150.0 * t)
+
+    def rhs(t, y):
+        phi, dpsi, dphi = y[1], y[2], y[3]
+        c, s_ = math.cos(phi), math.sin(phi)
+        M = np.array([[Jh + N * (m * R * R + d + 2 * m * R * r_ * c), N * (d + m * R * r_ * c)],
+                      [N * (d + m * R * r_ * c), N * d]])
+        # d/dt(M) q' - dT/dq: dM/dphi = -N m R r sin(phi) [[2, 1], [1, 0]]
+        e = N * m * R * r_ * s_
+        gyro = np.array([-e * (2 * dpsi + dphi) * dphi,
+                         -e * dphi * dpsi + 0.5 * e * (2 * dpsi * dpsi + 2 * dpsi * dphi)])
+        Q = np.array([torque(t), -cphi * dphi])
+        a = np.linalg.solve(M, Q - gyro)
+        return [dpsi, dphi, a[0], a[1]]
+
+    phi0 = 0.8
+    st = assemble(tr).stations
+    i_h, i_p = st.index("HUB"), st.index("P.pendulum")
+    th0 = np.zeros(2)
+    th0[i_p] = phi0 / kappa
+    f = _Forcing(lambda t, th, om: np.where(np.arange(2) == i_h, torque(t), 0.0), th0,
+                 [Om, Om])
+    sc = Scenario("s", duration=0.2, sample_rate=2000.0)
+    res = simulate(tr, sc, forcing=f, rtol=1e-10, atol=1e-12)
+    ref = solve_ivp(rhs, (0, 0.2), [0.0, phi0, Om, Om * 0], method="DOP853", rtol=1e-12,
+                    atol=1e-13, t_eval=res.time_s)
+    psi = res.angle_rad[:, i_h]
+    phi = kappa * (res.angle_rad[:, i_p] - psi)
+    assert np.max(np.abs(psi - ref.y[0])) < 1e-6
+    assert np.max(np.abs(phi - ref.y[1])) < 1e-6
+    # input = kinetic + dissipated: 1e-5 of the input (0.5 J; the ~100 J of spin at rtol
+    # 1e-10 gives ~1e-6 J)
+    e = res.energy
+    assert abs(e["residual_j"]) < 1e-5 * abs(e["input_j"])

@@ -16,8 +16,9 @@ standstill value ``stiffness``; the analyses that run at a speed evaluate the la
   that speed (:func:`system_at_speed`: the train re-assembled with the elements'
   stiffness frozen at ``k(Omega)``);
 * :func:`modal_speed` is the speed at which a model's modes are reported;
-* the time-domain integrator refuses such a train (:func:`refuse_in_time_domain`): its
-  speed changes during a run, and the pendulum's large swing is nonlinear.
+* the time-domain integrator (method ``bdf``) does not use the law: it integrates a
+  pendulum absorber's exact large-swing dynamics at the running speed
+  (:mod:`torsion.analysis.transient.pendulum`; the linear methods refuse it).
 """
 
 from __future__ import annotations
@@ -195,30 +196,6 @@ def modal_speed(model, operating=None, system=None) -> float | None:
     if getattr(op, "range", None) is not None:
         return float(op.range[1])
     return float(op.sweep[1])
-
-
-def refuse_in_time_domain(train) -> None:
-    """Refuse a train with speed-dependent stiffness in the time domain (one line).
-
-    Parameters
-    ----------
-    train : Train
-
-    Raises
-    ------
-    AnalysisError
-        Naming the elements (and their pendulum absorbers).
-    """
-    names = [s.name for s in train.shafts if getattr(s, "speed_stiffness", 0.0)]
-    if not names:
-        return
-    from ..errors import AnalysisError
-
-    raise AnalysisError(
-        f"model {train.name!r}: {', '.join(map(repr, names))} has a speed-dependent "
-        "stiffness (a [[pendulum_absorber]]), which the time-domain simulation does not "
-        "support: use the frequency-domain analyses (modes at a speed, campbell, "
-        "response), or leave the absorber out of the model simulated")
 
 
 def at_speed_option(model, system, text=None):
