@@ -129,7 +129,8 @@ def test_free_swing_is_n_times_the_spin_and_softens_with_amplitude():
 def test_run_up_through_the_resonance_is_physical_and_balances_energy():
     """An engine-like hub (mean torque and an order-2 torque on its own angle) behind a
     shaft to a load, with an order-2 absorber: a run-up through the train's resonance.
-    The swing stays below 90 degrees and input = kinetic + strain + dissipated."""
+    The swing stays below 90 degrees (measured 0.45 rad), input = kinetic + strain +
+    dissipated, and the absorber lowers the shaft's alternating torque."""
     p = PendulumAbsorber("P", "HUB", mass=0.5, radius=0.08, order=2.0, damping=0.02,
                          count=2)
     tr = _train(0.05, p, load=(0.2, 2.0e3, 0.5))
@@ -151,7 +152,23 @@ def test_run_up_through_the_resonance_is_physical_and_balances_energy():
     assert 0.0 < swing < math.pi / 2
     e = r.energy
     scale = max(abs(e["input_j"]), abs(e["kinetic_j"]))
-    assert abs(e["residual_j"]) < 1e-5 * scale
+    assert abs(e["residual_j"]) < 1e-5 * scale      # measured 1.1e-6
+    # the absorber works: the shaft's alternating torque through the resonance is well
+    # below that of the same train with the pendulums locked to the hub (measured 33
+    # against 193 N*m)
+    locked = torsion.Train("l", [torsion.Inertia("HUB", 0.05 + p.absorber_inertia),
+                                 torsion.Inertia("LOAD", 0.2)],
+                           [torsion.Shaft("K", "HUB", "LOAD", 2.0e3, 0.5)])
+    st = assemble(locked).stations
+    i_h, i_l = st.index("HUB"), st.index("LOAD")
+    f = _Forcing(torque, np.zeros(2), np.full(2, 60.0))
+    r0 = simulate(locked, sc, forcing=f, rtol=1e-7, atol=1e-9, method="bdf")
+
+    def alternating(res):
+        tq = res.torque_n_m[:, list(res.elements).index("K")]
+        return np.max(np.abs(tq - np.convolve(tq, np.ones(200) / 200, "same"))[300:-300])
+
+    assert alternating(r) < 0.3 * alternating(r0)
 
 
 def test_linear_methods_refuse_and_auto_picks_bdf():
