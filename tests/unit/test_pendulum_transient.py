@@ -244,3 +244,52 @@ def test_rigid_arm_large_swing_against_the_two_dof_lagrangian():
     # 1e-10 gives ~1e-6 J)
     e = res.energy
     assert abs(e["residual_j"]) < 1e-5 * abs(e["input_j"])
+
+
+@pytest.mark.parametrize("dense", [True, False])
+def test_driven_hub_ramp_against_the_pendulum_equation(dense, monkeypatch):
+    """The hub on a kinematic drive ramping 50 -> 150 rad/s: the swing obeys the exact
+    one-dof equation ``N d phi'' = -N (d + m R r cos(phi)) u' - N m R r u^2 sin(phi)
+    - (c / kappa^2) phi'`` (rigid arm, DOP853 at rtol 1e-12; agreement 1e-6 rad), and the
+    drive's work balances (input = kinetic + dissipated).  ``dense=False`` runs the
+    sparse Jacobian path."""
+    from scipy.integrate import solve_ivp
+
+    import torsion.analysis.transient.simulate as simmod
+    from torsion.analysis.transient.drive import DriveProfile
+
+    if not dense:
+        monkeypatch.setattr(simmod, "DENSE_MAX", 0)
+    p = PendulumAbsorber("P", "HUB", mass=0.2, radius=0.1, order=2.2, damping=0.004,
+                         count=2, pendulum_inertia=2e-5)
+    tr = _train(0.03, p)
+    N, m, R, r_ = p.count, p.mass, p.radius, p.path_length
+    d = m * r_ * r_ + p.pendulum_inertia
+    kappa = p._abd()[1] / d
+    cphi = p.damping / kappa**2
+    w0, w1, dur = 50.0, 150.0, 0.3
+    alpha = (w1 - w0) / dur
+    st = assemble(tr).stations
+    i_h, i_p = st.index("HUB"), st.index("P.pendulum")
+    phi0 = 0.5
+    th0 = np.zeros(2)
+    th0[i_p] = phi0 / kappa
+    f = _Forcing(lambda t, th, om: np.zeros(2), th0, [w0, w0])
+    f.drive = DriveProfile(i_h, np.array([0.0, dur]), np.array([w0, w1]))
+    res = simulate(tr, Scenario("s", duration=dur, sample_rate=2000.0), forcing=f,
+                   rtol=1e-10, atol=1e-12)
+
+    def rhs(t, y):
+        phi, dphi = y
+        u = w0 + alpha * t
+        a = (-N * (d + m * R * r_ * math.cos(phi)) * alpha
+             - N * m * R * r_ * u * u * math.sin(phi) - cphi * dphi) / (N * d)
+        return [dphi, a]
+
+    ref = solve_ivp(rhs, (0, dur), [phi0, 0.0], method="DOP853", rtol=1e-12, atol=1e-13,
+                    t_eval=res.time_s)
+    phi = kappa * (res.angle_rad[:, i_p] - res.angle_rad[:, i_h])
+    assert np.max(np.abs(res.speed_rad_s[:, i_h] - (w0 + alpha * res.time_s))) < 1e-9
+    assert np.max(np.abs(phi - ref.y[0])) < 1e-6
+    e = res.energy
+    assert abs(e["residual_j"]) < 1e-6 * abs(e["input_j"])
