@@ -175,6 +175,10 @@ def simulation_text(result, cuts=None, *, rows: int = 12) -> str:
            *([("damping reference frequencies (Hz): " + ", ".join(
                f"{k} {v:.5g}" for k, v in result.solver_stats["damping_reference_hz"].items()))]
              if getattr(result, "solver_stats", {}).get("damping_reference_hz") else []),
+           *([("pendulum absorbers, largest swing: " + ", ".join(
+               f"{k} {v:.4g} rad ({v * 180 / np.pi:.4g} deg)"
+               for k, v in result.solver_stats["pendulum_swing_rad"].items()))]
+             if getattr(result, "solver_stats", {}).get("pendulum_swing_rad") else []),
            f"reference station {result.reference_station!r}: {w[0] / RPM:.6g} rpm at the "
            f"start, {w[-1] / RPM:.6g} rpm at the end ({w.min() / RPM:.6g} to "
            f"{w.max() / RPM:.6g} rpm)"]

@@ -293,3 +293,62 @@ def test_driven_hub_ramp_against_the_pendulum_equation(dense, monkeypatch):
     assert np.max(np.abs(phi - ref.y[0])) < 1e-6
     e = res.energy
     assert abs(e["residual_j"]) < 1e-6 * abs(e["input_j"])
+
+
+MODEL = """
+[model]
+name = "engine with a CPVA"
+format_version = 1
+
+[[inertia]]
+name = "HUB"
+inertia = 0.05
+
+[[inertia]]
+name = "LOAD"
+inertia = 0.2
+
+[[shaft]]
+name = "K"
+from = "HUB"
+to = "LOAD"
+stiffness = 2000.0
+damping = 0.5
+
+[[pendulum_absorber]]
+name = "CPVA"
+attach = "HUB"
+mass = "0.5 kg"
+radius = "80 mm"
+order = 2.0
+count = 2
+damping = 0.02
+
+[operating]
+sweep = ["300 rpm", "3000 rpm"]
+
+[[excitation]]
+type = "harmonic"
+at = "HUB"
+order = 2
+amplitude = "20 N*m"
+
+[[scenario]]
+name = "run-up"
+duration = 0.2
+sample_rate = "2 kHz"
+drive = { at = "LOAD", time = [0, 0.2], speed = ["600 rpm", "2000 rpm"] }
+"""
+
+
+def test_cli_simulate_prints_the_largest_swing(tmp_path, capsys):
+    """``torsion simulate`` of a model file with a [[pendulum_absorber]] (a driven run-up
+    of the load): the run goes through bdf and names the absorber's largest swing."""
+    from torsion.cli import main
+
+    path = tmp_path / "m.toml"
+    path.write_text(MODEL)
+    assert main(["simulate", str(path), "--scenario", "run-up"]) == 0
+    out = capsys.readouterr().out
+    assert "solver bdf" in out
+    assert "pendulum absorbers, largest swing: CPVA " in out
