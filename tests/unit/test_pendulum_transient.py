@@ -246,18 +246,21 @@ def test_rigid_arm_large_swing_against_the_two_dof_lagrangian():
     assert abs(e["residual_j"]) < 1e-5 * abs(e["input_j"])
 
 
-@pytest.mark.parametrize("dense", [True, False])
-def test_driven_hub_ramp_against_the_pendulum_equation(dense, monkeypatch):
+@pytest.mark.parametrize(("dense", "method"), [(True, "bdf"), (False, "bdf"),
+                                               (True, "cvode")])
+def test_driven_hub_ramp_against_the_pendulum_equation(dense, method, monkeypatch):
     """The hub on a kinematic drive ramping 50 -> 150 rad/s: the swing obeys the exact
     one-dof equation ``N d phi'' = -N (d + m R r cos(phi)) u' - N m R r u^2 sin(phi)
     - (c / kappa^2) phi'`` (rigid arm, DOP853 at rtol 1e-12; agreement 1e-6 rad), and the
     drive's work balances (input = kinetic + dissipated).  ``dense=False`` runs the
-    sparse Jacobian path."""
+    sparse Jacobian path; ``cvode`` the same equations through SUNDIALS."""
     from scipy.integrate import solve_ivp
 
     import torsion.analysis.transient.simulate as simmod
     from torsion.analysis.transient.drive import DriveProfile
 
+    if method == "cvode":
+        pytest.importorskip("sksundae")
     if not dense:
         monkeypatch.setattr(simmod, "DENSE_MAX", 0)
     p = PendulumAbsorber("P", "HUB", mass=0.2, radius=0.1, order=2.2, damping=0.004,
@@ -277,7 +280,7 @@ def test_driven_hub_ramp_against_the_pendulum_equation(dense, monkeypatch):
     f = _Forcing(lambda t, th, om: np.zeros(2), th0, [w0, w0])
     f.drive = DriveProfile(i_h, np.array([0.0, dur]), np.array([w0, w1]))
     res = simulate(tr, Scenario("s", duration=dur, sample_rate=2000.0), forcing=f,
-                   rtol=1e-10, atol=1e-12)
+                   rtol=1e-10, atol=1e-12, method=method)
 
     def rhs(t, y):
         phi, dphi = y
