@@ -70,7 +70,7 @@ def test_steady_state_matches_the_linear_forced_response():
     z = k + 1j * w * p.damping
     A = np.array([[-w * w * J_h + z, -z], [-z, -w * w * ja + z]])
     H, Bp = np.linalg.solve(A, [T0, 0.0])            # hub, pendulum station
-    phi_amp = abs(Bp - H) * p._abd()[1] / p._abd()[2]
+    phi_amp = abs(Bp - H) * p.swing_ratio
     assert 5e-3 < phi_amp < 3e-2
     # start on the linear steady state (a pure rigid spin plus the forced motion)
     th0 = np.real([H, Bp])
@@ -94,7 +94,7 @@ def _free_frequency(phi0, Om=100.0, duration=0.25):
     p = PendulumAbsorber("P", "HUB", mass=0.1, radius=0.1, order=2.0)
     J_h = 1e4 * p.absorber_inertia   # a heavy hub: the spin barely changes
     tr = _train(J_h, p)
-    kappa = p._abd()[1] / p._abd()[2]
+    kappa = p.swing_ratio
     f = _Forcing(lambda t, th, om: np.zeros(2), [0.0, phi0 / kappa], [Om, Om])
     sc = Scenario("s", duration=duration, sample_rate=20000.0)
     r = simulate(tr, sc, forcing=f, rtol=1e-10, atol=1e-12)
@@ -205,7 +205,7 @@ def test_rigid_arm_large_swing_against_the_two_dof_lagrangian():
     tr = _train(J_h, p)
     N, m, R, r_ = p.count, p.mass, p.radius, p.path_length
     d = m * r_ * r_ + p.pendulum_inertia
-    kappa = p._abd()[1] / d
+    kappa = p.swing_ratio
     cphi = p.damping / kappa**2
     Jh = J_h + N * p.own_inertia
 
@@ -268,7 +268,7 @@ def test_driven_hub_ramp_against_the_pendulum_equation(dense, method, monkeypatc
     tr = _train(0.03, p)
     N, m, R, r_ = p.count, p.mass, p.radius, p.path_length
     d = m * r_ * r_ + p.pendulum_inertia
-    kappa = p._abd()[1] / d
+    kappa = p.swing_ratio
     cphi = p.damping / kappa**2
     w0, w1, dur = 50.0, 150.0, 0.3
     alpha = (w1 - w0) / dur
@@ -355,3 +355,26 @@ def test_cli_simulate_prints_the_largest_swing(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "solver bdf" in out
     assert "pendulum absorbers, largest swing: CPVA " in out
+
+
+def test_a_hub_behind_a_gear_swings_at_the_order_of_its_own_speed():
+    """A 3:1 rigid gear: the hub B turns at a third of A; the swing's frequency is
+    n x (B's speed) (measured 6e-6 off; tolerance 1e-4: the finite hub inertia)."""
+    p = PendulumAbsorber("P", "B", mass=0.1, radius=0.1, order=2.0)
+    tr = torsion.Train("g", [torsion.Inertia("A", 1e3), torsion.Inertia("B", 1e2)], [],
+                       [torsion.Gear("G", "A", "B", 3.0)], components=[p])
+    st = assemble(tr).stations
+    i_a, i_b, i_p = st.index("A"), st.index("B"), st.index("P.pendulum")
+    Om = 300.0
+    th0, om0 = np.zeros(3), np.full(3, Om / 3)
+    th0[i_p] = 0.01 / p.swing_ratio
+    om0[i_a] = Om
+    f = _Forcing(lambda t, th, om: np.zeros(3), th0, om0)
+    r = simulate(tr, Scenario("s", duration=0.3, sample_rate=20000.0), forcing=f,
+                 rtol=1e-10, atol=1e-12)
+    phi = p.swing_ratio * (r.angle_rad[:, i_p] - r.angle_rad[:, i_b])
+    t = r.time_s
+    i = np.flatnonzero((phi[:-1] > 0) & (phi[1:] <= 0))
+    tc = t[i] + phi[i] / (phi[i] - phi[i + 1]) * (t[i + 1] - t[i])
+    w = 2 * math.pi * (tc.size - 1) / (tc[-1] - tc[0])
+    assert w == pytest.approx(2.0 * Om / 3, rel=1e-4)

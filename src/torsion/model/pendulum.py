@@ -162,6 +162,13 @@ class PendulumAbsorber:
         return m * (R + r) ** 2 + i, m * r * (R + r) + i, m * r * r + i
 
     @property
+    def swing_ratio(self) -> float:
+        """kappa = b / d (``(R + r) / r`` for a point mass): the swing ``phi = kappa
+        (theta_pendulum - theta_hub)``."""
+        _, b, d = self._abd()
+        return b / d
+
+    @property
     def tuning_order(self) -> float:
         """n = sqrt(m R r / (m r^2 + I)) (``sqrt(R / r)`` for a point mass)."""
         if self.order is not None:

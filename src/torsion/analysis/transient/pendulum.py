@@ -89,7 +89,7 @@ class Pendulums:
         if not self.n:
             return
         T = system.T.tocsr()
-        rows = sp_rows(T, [h for _, h, _ in hits] + [b for _, _, b in hits])
+        rows = _rows(T, [h for _, h, _ in hits] + [b for _, _, b in hits])
         self.coords = np.unique(np.concatenate([r[0] for r in rows]))
         loc = {int(j): i for i, j in enumerate(self.coords)}
         full = np.zeros((2 * self.n, self.coords.size))
@@ -103,7 +103,7 @@ class Pendulums:
             raise ModelError(f"the pendulum absorber's hub {bad!r} has no inertia: give it "
                              "an inertia for the time-domain simulation")
         self.c = np.array([p.count * p.mass * p.radius * p.path_length for p, _, _ in hits])
-        self.kappa = np.array([p._abd()[1] / p._abd()[2] for p, _, _ in hits])
+        self.kappa = np.array([p.swing_ratio for p, _, _ in hits])
 
     def __bool__(self) -> bool:
         return self.n > 0
@@ -254,7 +254,7 @@ class PendulumBlock:
         return self.Ap.T @ gq @ self.Ap, self.Ap.T @ gv @ self.Ap
 
 
-def sp_rows(T, stations):
+def _rows(T, stations):
     """``(columns, values)`` of the rows of a CSR matrix."""
     out = []
     for i in stations:
