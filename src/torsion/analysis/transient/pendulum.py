@@ -70,10 +70,11 @@ class Pendulums:
     def __init__(self, system):
         from ...model.pendulum import PendulumAbsorber
 
-        comps = {f"{p.name}[pendulum]": p for p in system.train.components
+        train = system.train
+        comps = {f"{p.name}[pendulum]": p for p in getattr(train, "components", ())
                  if isinstance(p, PendulumAbsorber)}
         hits = []
-        for sh in system.train.shafts:
+        for sh in getattr(train, "shafts", ()):
             if not getattr(sh, "speed_stiffness", 0.0):
                 continue
             p = comps.get(sh.name)
