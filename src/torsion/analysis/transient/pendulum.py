@@ -249,7 +249,17 @@ class PendulumBlock:
         return acc, Minv
 
     def jacobian(self, q, v):
-        """``dg/dz`` and ``dg/dw`` on the coupled unknowns, shape (|P|, |P|) each."""
+        """``dg/dz`` and ``dg/dw`` on the coupled unknowns.
+
+        Parameters
+        ----------
+        q, v : numpy.ndarray
+            Coordinates and speeds.
+
+        Returns
+        -------
+        gz, gw : numpy.ndarray, shape (|P|, |P|)
+        """
         c = self.pend.coords
         gq, gv = self.pend.force_jacobian(q[c], v[c])
         return self.Ap.T @ gq @ self.Ap, self.Ap.T @ gv @ self.Ap
