@@ -232,12 +232,21 @@ for k, d in res.items():
 
 if FULL:
     print("\ntorsional vibration velocity range over the no-damper value (Figs. 13-15)")
+    print("(start-up: to the end of the ramp; nominal: all of the 20 Hz oscillation, and "
+          "its last 0.5 s, 3.0-3.5 s, as docs/studies.md measures the torsion-only model)")
     ref = res["none"]
+
+    def late(d, s):
+        k = d["t"] >= 3.0
+        return float(np.ptp(d[f"speed_{s}"][k] - d["drive_speed"][k]))
+
     for k, d in res.items():
         rs = [d[f"range_{s}"] / ref[f"range_{s}"] for s in ROTORS]
+        lt = [late(d, s) / late(ref, s) for s in ROTORS]
         print(f"  {k:12s} start-up {rs[0][0]:.3f} {rs[1][0]:.3f}   nominal "
-              f"{rs[0][1]:.3f} {rs[1][1]:.3f}   (rotor 1, rotor 2; ranges "
-              f"{d['range_ROTOR1'][0]:.2f}, {d['range_ROTOR1'][1]:.2f} rad/s)")
+              f"{rs[0][1]:.3f} {rs[1][1]:.3f}   3.0-3.5 s {lt[0]:.3f} {lt[1]:.3f}   "
+              f"(rotor 1: {d['range_ROTOR1'][0]:.2f}, {d['range_ROTOR1'][1]:.2f}, "
+              f"{late(d, 'ROTOR1'):.2f} rad/s)")
 
 # figures -----------------------------------------------------------------------------------
 panels = [k for k in ("none-linear", "none", "x1") if k in res]
@@ -262,23 +271,26 @@ fig.tight_layout()
 fig.savefig(out / "seed004_radius.png", dpi=110)
 
 panels = [k for k in ("none", "x1") if k in res]
-fig, axes = pyplot().subplots(len(panels), 2, figsize=(10, 3.2 * len(panels)),
-                              squeeze=False, sharex=True)
+fig, axes = pyplot().subplots(len(panels), 3, figsize=(15, 3.2 * len(panels)),
+                              squeeze=False)
 for row, k in zip(axes, panels, strict=True):
     d = res[k]
+    up = d["t"] <= d["start_up_end"]
     for s in ROTORS:
+        rel = d[f"speed_{s}"] - d["drive_speed"]
         row[0].plot(d["t"], np.degrees(d[f"twist_{s}"]), lw=0.6, label=s)
-        row[1].plot(d["t"], d[f"speed_{s}"] - d["drive_speed"], lw=0.6, label=s)
-    row[0].set(title=f"{k}: twist of the rotor against the drive (Fig. 7)",
-               ylabel="twist, deg")
+        row[1].plot(d["t"], rel, lw=0.6, label=s)
+        row[2].plot(d["drive_speed"][up], rel[up], lw=0.6, label=s)
+    row[0].set(title=f"{k}: twist against the drive (Fig. 7)", ylabel="twist, deg")
     row[1].set(title=f"{k}: torsional vibration velocity (Figs. 8, 12)",
                ylabel="speed - drive speed, rad/s")
-    for ax in row:
+    row[2].set(title=f"{k}: the same in the start-up", xlabel="drive speed, rad/s")
+    for ax in row[:2]:
         ax.axvline(d["start_up_end"], color="k", lw=0.5, ls=":")
+        ax.set_xlabel("time, s" + ("" if FULL else " (from 0.95 s of the start-up)"))
+    for ax in row:
         ax.grid(alpha=0.3)
     row[0].legend(fontsize=8)
-for ax in axes[-1]:
-    ax.set_xlabel("time, s" + ("" if FULL else " (from 0.95 s of the start-up)"))
 fig.tight_layout()
 fig.savefig(out / "seed004_torsion.png", dpi=110)
 

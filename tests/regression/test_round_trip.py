@@ -15,6 +15,10 @@ from torsion.io.model_file import bundled_examples
 @pytest.mark.parametrize("name", bundled_examples())
 def test_bundled_examples_round_trip(name):
     model = torsion.load_model(f"example:{name}")
+    if model.rotor is not None:  # the writer has no [[disk]]/[[beam]]/[[bearing]] yet
+        with pytest.raises(torsion.ModelError, match="not supported yet"):
+            torsion.dumps(model)
+        return
     again = torsion.loads(torsion.dumps(model))
     assert again == model
     assert again.train.description == model.train.description
