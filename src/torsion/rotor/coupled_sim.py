@@ -69,6 +69,8 @@ class _Run:
             self.w_ref = float(self.omega0[ref])
         self.nf = self.free.size
         self.fi = np.r_[np.arange(nl), nl + self.free]
+        n = nl + nt
+        self._ff = (self.fi[:, None] * n + self.fi[None, :]).ravel()  # M_ff by one take
         self.n_y = 2 * (nl + self.nf) + 2
         self.n_jac = 0
         self.state_free = bool(getattr(forcing, "state_free", False))
@@ -97,6 +99,7 @@ class _Run:
         u[self.free] = y[nl:nl + nf]
         ud[self.free] = y[2 * nl + nf:2 * nl + 2 * nf]
         th_r, w_r, a_r = self.ref(t)
+        self._w_r, self._ud = w_r, ud
         return q, qd, u, th_r + u, w_r + ud, a_r
 
     def evaluate(self, t, y):
@@ -107,7 +110,7 @@ class _Run:
         self._a_r = a_r
         cval, dcval = fc.couplings(theta) if fc.has_cpl else (None, None)
         M = fc.mass(theta, cval)
-        F, p_d = fc.forces(q, qd, u, omega, dcval)
+        F, p_d = fc.forces(q, qd, u, self._ud, self._w_r, dcval)
         tau = np.asarray(self.forcing.torque(t, theta, omega), float)
         F[nl:] += tau
         a = np.empty(cm.n)
@@ -116,7 +119,9 @@ class _Run:
         rhs = F[fi]
         if self.d is not None:
             rhs = rhs - M[fi, nl + self.d] * a_r
-        lu, piv, x, info = _gesv(M[np.ix_(fi, fi)], rhs, overwrite_a=True, overwrite_b=True)
+        nf = fi.size
+        Mff = M.ravel().take(self._ff).reshape(nf, nf)
+        lu, piv, x, info = _gesv(Mff, rhs, overwrite_a=True, overwrite_b=True)
         a[fi] = x
         if info != 0:
             raise AnalysisError("the coupled mass matrix is singular: give every lateral "
@@ -292,7 +297,7 @@ def _result(run, scenario, t_out, Y, solver_d, stats, TransientResult, lateral_h
     s = cm.system
     drive_w = (np.asarray(run.drive.speed(t_out), float) if run.drive is not None
                else np.full(n_t, run.ref(0.0)[1]))
-    lat = lateral_history(cm, t_out, Q, TH, W, R, drive_w, run)
+    lat = lateral_history(cm, t_out, Q, TH, W, R, drive_w, run, U)
     result = TransientResult(
         scenario=getattr(scenario, "name", ""), time_s=t_out, stations=tuple(s.stations),
         angle_rad=TH, speed_rad_s=W, elements=tuple(s.element_names),
