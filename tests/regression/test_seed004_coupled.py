@@ -13,9 +13,10 @@ the reconstruction must reproduce, with tolerances from the comparison in the do
   the linear model puts 2-5 % more of the hub's mass into the first mode);
 * the coupled run-up through the critical zone, rotor 1: the damper x1 lowers the
   critical speed and the largest radius of the geometric centre; the critical speeds
-  lie within 6 % of Table 1's (measured -4.2 % without damper, -1 % with x1: the
-  paper's 520.8 rad/s is above what the Table 2 bearings allow, see the docs) and the
-  shift by the damper is 4-12 % of the no-damper speed (Table 1: 9.9 %, measured 6.8 %).
+  lie within 6 % of Table 1's (the whole scenario: -4.8 % without damper, -1.1 % with
+  x1; the paper's 520.8 rad/s is above what the Table 2 bearings allow, see the docs;
+  this short window from lateral rest reads about 3 rad/s higher) and the shift by the
+  damper is 4-12 % of the no-damper speed (Table 1: 9.9 %, the whole scenario 6.3 %).
 
 The run-up is the critical zone only (1.0-1.5 s of the start-up, laterally from rest,
 rtol 1e-3: about 10 s of CPU for both models); the example runs a longer window and
