@@ -121,7 +121,7 @@ def test_torsional_frequencies_equal_the_torsion_only_model():
     cm = build_coupled(model)
     sc = model.scenario("free")
     run = _Run(cm, build_forcing(model, cm.system, sc), sc.duration)
-    J = run.jac(0.0, run.y0())
+    J = run.jac(0.0, run.y0()).toarray()
     nl, nt = cm.nl, cm.nt
     n2 = 2 * (nl + nt)
     lat = np.r_[np.arange(nl), nl + nt + np.arange(nl)]
@@ -212,3 +212,55 @@ def test_progressive_shaft_whirl():
     linear = 3e-4 * 0.64 / np.hypot(1 - 0.64, 2 * zeta * 0.8)
     assert abs(ref / linear - 1) > 0.05
     assert abs(rad / ref - 1) < 5e-3
+
+
+def test_damper_rings_move_with_their_hub():
+    """Seed 004 eq. 2: the rings' masses and transverse inertias add to the hub disk's
+    lateral mass and tilt inertia; each ring's polar inertia enters the gyroscopic
+    matrix at the hub's node, per rad/s of the ring's own speed."""
+    cm = build_coupled(loads(seed004()))
+    text = seed004()
+    plain = text[:text.index("[[broadband_damper]]")] + text[text.index("[[scenario]]"):]
+    cm0 = build_coupled(loads(plain))
+    i = 4 * cm.lat.station_nodes["TVD"]
+    dM = cm.M0[:cm.nl, :cm.nl] - cm0.M0[:cm0.nl, :cm0.nl]
+    assert np.allclose(np.diag(dM)[i:i + 4], [0.9, 0.9, 0.00206, 0.00206], rtol=1e-12)
+    dM[np.arange(i, i + 4), np.arange(i, i + 4)] = 0
+    assert np.max(np.abs(dM)) == 0.0
+    for n, jp in (("BB.ring1", 0.0034), ("BB.ring2", 0.0008)):
+        G = cm.G[cm.stations.index(n)]
+        assert G[i + 2, i + 3] == pytest.approx(jp, rel=1e-12)
+        assert G[i + 3, i + 2] == pytest.approx(-jp, rel=1e-12)
+        assert np.count_nonzero(G) == 2
+
+
+@pytest.mark.parametrize("scenario", ["start", "free"])
+def test_compiled_right_hand_side_equals_the_numpy_one(scenario):
+    """The numba kernel (rotor/_coupled_kernel.py) does the numpy path's operations:
+    the state derivatives and the drive's reaction agree to rounding at a random
+    state of seed 004's machine (unbalance, skew, cubic shaft and ring laws)."""
+    from torsion.analysis.transient.forcing import build_forcing
+    from torsion.rotor import _coupled_kernel
+    from torsion.rotor.coupled_sim import _Run
+
+    if not _coupled_kernel.AVAILABLE:
+        pytest.skip("numba is switched off")
+    model = loads(seed004())
+    cm = build_coupled(model)
+    sc = model.scenario(scenario)
+    run = _Run(cm, build_forcing(model, cm.system, sc), sc.duration)
+    y = run.y0() + np.random.default_rng(1).normal(size=run.n_y) * 1e-3
+    a, b = run.fun(0.013, y), run.fun_python(0.013, y)
+    assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
+    assert run.reaction(0.013, y) == pytest.approx(run.evaluate(0.013, y)[1], rel=1e-13)
+
+
+def test_a_hub_inertia_on_a_disk_without_polar_inertia():
+    """The hub's polar inertia as the damper's ``hub_inertia`` on a disk without one
+    gives the same coupled model as the disk's own ``polar_inertia``."""
+    text = seed004().replace('polar_inertia = "0.0017 kg*m^2"', "polar_inertia = 0")
+    a = build_coupled(loads(text.replace("hub_inertia = 0.0", "hub_inertia = 0.0017")))
+    b = build_coupled(loads(seed004()))
+    assert a.stations == b.stations
+    for x, y in ((a.M0, b.M0), (a.G, b.G), (a.K_t, b.K_t), (a.C_t, b.C_t)):
+        assert np.array_equal(x, y)

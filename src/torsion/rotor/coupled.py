@@ -55,6 +55,12 @@ class CoupledModel:
 
     Attributes
     ----------
+    rotor : LateralRotor
+        The rotor, its hub disks carrying the rings' masses and transverse inertias.
+    system : torsion.assembly.System
+        The assembled torsional train.
+    lat : LateralSystem
+        The lateral matrices (of ``rotor``).
     nl, nt : int
         Lateral and torsional coordinate counts.
     M0 : numpy.ndarray, shape (nl + nt, nl + nt)
@@ -73,6 +79,12 @@ class CoupledModel:
         The x coordinates of each progressive beam's from/to stations and its k3.
     B_el, k_el, c_el, k3_el, c3_el : numpy.ndarray
         Torsional elements: twists ``B theta`` and their laws.
+    stations : tuple of str
+        The torsional stations (the train's order).
+    station_node : numpy.ndarray
+        The lateral node of each torsional station (a ring: its hub's).
+    disk_eps : dict
+        ``{disk: eps}``: the mass centre's distance from the geometric centre, m.
     """
 
     rotor: object
@@ -127,7 +139,7 @@ def _rings(model, disk_names):
     return out
 
 
-def build_coupled(model) -> CoupledModel:
+def build_coupled(model, damping_frequency=None) -> CoupledModel:
     """The coupled model of a :class:`~torsion.model.model.Model` with a lateral rotor.
 
     Parameters
@@ -136,6 +148,10 @@ def build_coupled(model) -> CoupledModel:
         Its ``rotor`` (``[[disk]]``, ``[[beam]]``, ``[[bearing]]``) and its train, which
         must be the rotor's own torsional train (no ``[[inertia]]`` tables), with
         ``[[broadband_damper]]`` tables attached to disks.
+    damping_frequency : float, optional
+        Reference frequency, Hz, of frequency-dependent torsional damping laws, made
+        equivalent viscous coefficients as in the torsional transients
+        (:func:`torsion.analysis.transient.equivalent.equivalent_system`).
 
     Returns
     -------
@@ -160,6 +176,9 @@ def build_coupled(model) -> CoupledModel:
         raise ModelError("a coupled rotor transient has no gears: the torsional train "
                          "must be the rotor's own (docs/rotor.md)")
     system = assemble_train(train, damping=getattr(model, "damping", None))
+    from ..analysis.transient.equivalent import equivalent_system
+
+    system, _ = equivalent_system(system, damping_frequency)
     ring_of = {name: (hub, r) for hub, lst in rings.items() for name, r in lst}
     for s in system.stations:
         if s not in disks and s not in ring_of:

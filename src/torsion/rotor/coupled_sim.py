@@ -17,9 +17,11 @@ same answer to 1e-6).  The Jacobian is a forward-difference one over the coordin
 and speeds (:meth:`_Run.jac`): the mass matrix
 ``M(theta)`` couples every coordinate of a disk to its angle, so ``M^-1`` makes the
 Jacobian dense anyway, and a rotor has tens of coordinates (a finite-difference
-Jacobian costs ``2 n`` evaluations of a few hundred microseconds, and Radau keeps it
-over many steps).  scipy's Radau does not count its rejected steps: ``rejected_steps``
-is reported as 0.  Each evaluation solves ``M(theta) a = F`` (dense, n of ~50).
+Jacobian costs ``2 n`` evaluations of some tens of microseconds, and Radau keeps it
+over many steps; it is handed over sparse, for SuperLU).  scipy's Radau does not count
+its rejected steps: ``rejected_steps`` is reported as 0.  Each evaluation solves
+``M(theta) a = F`` (dense Cholesky, n of ~50), compiled by numba when it is there
+(:mod:`._coupled_kernel`), else with numpy (:meth:`_Run.fun_python`).
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ from __future__ import annotations
 from bisect import bisect_right
 
 import numpy as np
-from scipy.linalg.lapack import dgesv as _gesv
+import scipy.sparse as _sp
+from scipy.linalg.lapack import dposv as _posv
 
 from ..errors import AnalysisError, ModelError
 from .coupled import build_coupled
@@ -74,6 +77,53 @@ class _Run:
         self.n_y = 2 * (nl + self.nf) + 2
         self.n_jac = 0
         self.state_free = bool(getattr(forcing, "state_free", False))
+        self._setup_kernel()
+
+    def _setup_kernel(self):
+        """The arrays of the compiled right-hand side (:mod:`._coupled_kernel`)."""
+        from . import _coupled_kernel as kern
+
+        self.kernel = kern.rhs if kern.AVAILABLE else None
+        if self.kernel is None:
+            return
+        cm, fc = self.cm, self.fc
+        fpos = np.full(cm.nt, -1, np.int64)
+        fpos[self.free] = np.arange(self.nf)
+        f64 = np.ascontiguousarray
+        i64 = np.int64
+        terms = getattr(self.forcing, "_terms", None)
+        self._forced = terms is None or len(terms) > 0
+        self._zero = np.zeros(cm.nt)
+        self._args = (
+            cm.nl, cm.nt, self.free.astype(i64), fpos, self.fi.astype(i64),
+            -1 if self.d is None else int(self.d), f64(cm.M0), f64(fc.KG), f64(cm.C_lat),
+            f64(cm.K_t), f64(cm.C_t), f64(fc.c_abs, float), cm.cpl_k.astype(i64),
+            cm.cpl_j.astype(i64), f64(cm.cpl_p), f64(cm.cpl_s), f64(cm.cpl_b),
+            cm.cub_i.astype(i64), cm.cub_o.astype(i64), f64(cm.cub_k3), f64(cm.B_el),
+            f64(cm.k3_el), f64(cm.c3_el))
+
+    def _compiled(self, t, y, out):
+        th_r, w_r, a_r = self.ref(t)
+        if self._forced:
+            _, _, _, theta, omega, _ = self.unpack(t, y)
+            tau = np.asarray(self.forcing.torque(t, theta, omega), float)
+        else:
+            tau = self._zero
+        r, p_in, p_d = self.kernel(y, float(th_r), float(w_r), float(a_r), tau,
+                                   *self._args, out)
+        if not np.isfinite(r):
+            raise AnalysisError("the coupled mass matrix is singular: give every lateral "
+                                "coordinate mass (disks' transverse inertia, beams' "
+                                "density)")
+        return r
+
+    def reaction(self, t, y) -> float:
+        """The drive's reaction torque at a state, N*m (0 without a drive)."""
+        if self.d is None:
+            return 0.0
+        if self.kernel is not None:
+            return self._compiled(t, y, np.empty_like(y))
+        return self.evaluate(t, y)[1]
 
     def ref(self, t):
         """Reference angle, speed and acceleration (the drive's, else uniform)."""
@@ -121,7 +171,7 @@ class _Run:
             rhs = rhs - M[fi, nl + self.d] * a_r
         nf = fi.size
         Mff = M.ravel().take(self._ff).reshape(nf, nf)
-        lu, piv, x, info = _gesv(Mff, rhs, overwrite_a=True, overwrite_b=True)
+        _, x, info = _posv(Mff, rhs, overwrite_a=True, overwrite_b=True)  # M is SPD
         a[fi] = x
         if info != 0:
             raise AnalysisError("the coupled mass matrix is singular: give every lateral "
@@ -136,6 +186,15 @@ class _Run:
         return a, r, p_in, p_d
 
     def fun(self, t, y):
+        if self.kernel is not None:
+            out = np.empty_like(y)
+            self._compiled(t, y, out)
+            return out
+        return self.fun_python(t, y)
+
+    def fun_python(self, t, y):
+        """The state derivative by :meth:`evaluate` (numpy; the compiled kernel's
+        reference)."""
         a, _, p_in, p_d = self.evaluate(t, y)
         nl = self.cm.nl
         nf = self.nf
@@ -150,7 +209,9 @@ class _Run:
     def jac(self, t, y):
         """Forward-difference Jacobian over the coordinates and speeds (the energy
         quadratures feed nothing back: their columns are zero; scipy's own estimate
-        grows its step without bound on such columns)."""
+        grows its step without bound on such columns), as a sparse matrix: Radau then
+        factorises with SuperLU (its dense LU went through a multithreaded BLAS that
+        took 70 ms per factorisation of a 100 x 100 matrix on a loaded machine)."""
         n = self.n_y
         J = np.zeros((n, n))
         f0 = self.fun(t, y)
@@ -161,7 +222,7 @@ class _Run:
             J[:, i] = (self.fun(t, yy) - f0) / (yy[i] - y[i])
             yy[i] = y[i]
         self.n_jac += 1
-        return J
+        return _sp.csc_matrix(J)
 
     def y0(self):
         th_r, w_r, _ = self.ref(0.0)
@@ -173,7 +234,7 @@ class _Run:
 
 
 def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
-                     forcing=None, method="auto", **_ignored):
+                     forcing=None, method="auto", damping_frequency=None):
     """Simulate a scenario of a model with a lateral rotor, flexure and torsion coupled.
 
     Parameters
@@ -190,6 +251,9 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
         A tqdm progress bar of the simulated time.
     forcing : Forcing, optional
         Default ``build_forcing(model, system, scenario)``.
+    damping_frequency : float, optional
+        Reference frequency, Hz, of frequency-dependent torsional damping (default the
+        scenario's ``damping_frequency``, else each element's mode; as ``simulate``).
     method : {"auto", "radau"}, optional
         The integrator (Radau IIA only; ``"bdf"`` is taken as a request for it).
 
@@ -210,7 +274,9 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
                          "'radau' (or 'auto')")
     if isinstance(scenario, str):
         scenario = model.scenario(scenario)
-    cm = build_coupled(model)
+    if damping_frequency is None:
+        damping_frequency = getattr(scenario, "damping_frequency", None)
+    cm = build_coupled(model, damping_frequency)
     if forcing is None:
         forcing = build_forcing(model, cm.system, scenario)
     duration = float(scenario.duration)
@@ -228,8 +294,7 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
     Y[0] = y
     i_out = 1
     nl, nf = cm.nl, run.nf
-    # the energy quadratures on the scale of the run's kinetic energy (a huge atol
-    # would make scipy's finite-difference Jacobian step in them overflow)
+    # the energy quadratures to a tolerance on the scale of the run's kinetic energy
     w_top = float(np.max(np.abs(run.drive.speeds))) if run.drive is not None else abs(
         run.w_ref)
     scale_e = max(1.0, 0.5 * float(np.sum(cm.system.station_inertia)) * w_top ** 2)
@@ -237,30 +302,34 @@ def simulate_coupled(model, scenario, *, rtol=1e-6, atol=1e-8, progress=False,
     steps = nfev = njev = nlu = 0
     bar = _bar(progress, duration)
     t = 0.0
-    if True:
-        for t_end in edges:
-            if t_end <= t:
-                continue
-            solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac)
-            while solver.status == "running":
-                t_old = solver.t
-                msg = solver.step()
-                if solver.status == "failed":
-                    raise AnalysisError(f"the Radau integrator failed at t = {t_old:.6g} s: "
-                                        f"{msg}")
-                steps += 1
-                j0 = i_out
-                while i_out < n_t and t_out[i_out] <= solver.t * (1 + 1e-15):
-                    i_out += 1
-                if i_out > j0:
-                    dense = solver.dense_output()
-                    Y[j0:i_out] = dense(t_out[j0:i_out]).T
-                if bar is not None:
-                    bar.update(solver.t - t_old)
-            nfev += solver.nfev
-            njev += solver.njev
-            nlu += solver.nlu
-            t, y = float(solver.t), solver.y.copy()
+    h = None  # a restart at a knot goes on with the largest of the last steps
+    recent: list = []
+    for t_end in edges:
+        if t_end <= t:
+            continue
+        solver = Radau(run.fun, t, y, float(t_end), rtol=rtol, atol=atol_v, jac=run.jac,
+                       first_step=None if h is None else min(h, float(t_end) - t))
+        while solver.status == "running":
+            t_old = solver.t
+            msg = solver.step()
+            if solver.status == "failed":
+                raise AnalysisError(f"the Radau integrator failed at t = {t_old:.6g} s: "
+                                    f"{msg}")
+            steps += 1
+            recent = (recent + [solver.t - t_old])[-3:]
+            j0 = i_out
+            while i_out < n_t and t_out[i_out] <= solver.t * (1 + 1e-15):
+                i_out += 1
+            if i_out > j0:
+                dense = solver.dense_output()
+                Y[j0:i_out] = dense(t_out[j0:i_out]).T
+            if bar is not None:
+                bar.update(solver.t - t_old)
+        h = max(recent) if recent else None
+        nfev += solver.nfev
+        njev += solver.njev
+        nlu += solver.nlu
+        t, y = float(solver.t), solver.y.copy()
     if bar is not None:
         bar.close()
     Y[i_out:] = y
@@ -286,8 +355,7 @@ def _result(run, scenario, t_out, Y, solver_d, stats, TransientResult, lateral_h
     for k in range(n_t):
         q, qd, u, th, w, _ = run.unpack(t_out[k], Y[k])
         Q[k], QD[k], U[k], TH[k], W[k] = q, qd, u, th, w
-        if run.d is not None:
-            R[k] = run.evaluate(t_out[k], Y[k])[1]
+        R[k] = run.reaction(t_out[k], Y[k])
     e_k = (fc.kinetic(QD[-1], TH[-1], W[-1]) - fc.kinetic(QD[0], TH[0], W[0]))
     e_s = fc.strain(Q[-1], U[-1]) - fc.strain(Q[0], U[0])
     e_in = float(Y[-1, -2])
