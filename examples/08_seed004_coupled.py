@@ -25,8 +25,8 @@ what was reconstructed and compares the results with the paper's Table 1.
 
 By default (CI) step 3 runs only the rotor without damper and with the damper x1, over
 the passage through the critical zone (0.95-1.75 s of the start-up, from rest
-laterally) at a coarse tolerance: about half a minute.  ``TORSION_SEED004_FULL=1`` runs
-every variant over the whole 3.5 s scenario (about 2 minutes a variant, 10 variants:
+laterally) at a coarse tolerance: about 15 s of CPU.  ``TORSION_SEED004_FULL=1`` runs
+every variant over the whole 3.5 s scenario (about a minute of CPU a variant, 10 variants:
 the figures of docs/seed004.md); each variant's histories are kept in
 ``OUTPUT_DIR/seed004_<variant>.npz`` and reused by the next run (delete them to rerun);
 ``TORSION_SEED004_ONLY=x2,x3`` only fills that cache with the variants named (to run
