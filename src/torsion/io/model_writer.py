@@ -52,6 +52,12 @@ def dumps(model: Model | Train) -> str:
     doc: dict = {"model": meta}
     if not derived:
         doc.update(_train_tables(train))
+    else:  # the rotor's own train: only the dampers on its disks are written
+        from .geometry_keys import write_component
+
+        for c in train.components:
+            table, data = write_component(c)
+            doc.setdefault(table, []).append(data)
     doc.update(rotor_tables)
     if isinstance(model, Model):
         from .excitation_file import write_sections

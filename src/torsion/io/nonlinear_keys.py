@@ -174,7 +174,8 @@ def write_nonlinear(c) -> dict:
             d = {"inertia": r.inertia}
             if r.on:
                 d["on"] = r.on
-            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping"):
+            for key in ("stiffness", "cubic_stiffness", "damping", "cubic_damping", "mass",
+                        "transverse_inertia"):
                 if getattr(r, key):
                     d[key] = getattr(r, key)
             rings.append(d)

@@ -325,9 +325,17 @@ def write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
               "beam": [_beam_table(b) for b in rotor.beams],
               "bearing": [_bearing_table(b) for b in rotor.bearings]}
     derived = False
-    if train is not None and not train.gears and not train.components:
+    comps = train.components if train is not None else ()
+    # the reader makes the rotor's own train also with [[broadband_damper]]s on its disks
+    on_disks = all(getattr(c, "table", None) == "broadband_damper"
+                   and getattr(c, "attach", None) for c in comps)
+    if train is not None and not train.gears and on_disks:
         try:
-            inertias, shafts = torsional_parts(rotor)
+            inertias, shafts = torsional_parts(rotor, keep={c.attach for c in comps})
+            if comps:
+                from ..model.train import Train
+                made = Train(train.name, inertias, shafts, components=comps)
+                inertias, shafts = list(made.inertias), list(made.shafts)
         except ModelError:
             inertias, shafts = None, None
         derived = (inertias is not None and list(train.inertias) == inertias
