@@ -112,8 +112,10 @@ def test_unknown_key(shaft, inertia, extra):
 
 
 BAD = [
-    ("damping = 3\nloss_factor = 0.1", "", "", "one damping law"),
-    ("dynamic_magnifier = 8\nrelative_damping = 0.5", "", "", "one damping law"),
+    ("damping = 3\nloss_factor = 0.1", "", "", "key 'loss_factor': give one of 'damping', "
+     "'relative_damping', .*not 'damping' and 'loss_factor'"),
+    ("dynamic_magnifier = 8\nrelative_damping = 0.5", "", "",
+     "give one of .*'loss_factor'.*not 'relative_damping' and 'dynamic_magnifier'"),
     ("dynamic_magnifier = 0", "", "", "positive"),
     ("loss_factor = -0.1", "", "", "negative"),
     ('damping = 3\ndamping_frequency = "10 Hz"', "", "", "needs no frequency"),
@@ -121,7 +123,7 @@ BAD = [
     ('loss_factor = 0.1\ndamping_frequency = "0 Hz"', "", "", "positive"),
     ('loss_factor = 0.1\ntable_frequency = ["1 rad/s", "2 rad/s"]\n'
      'table_loss_factor = [0.1, 0.2]', "", "",
-     "given twice"),
+     "key 'table_loss_factor': give one of .*not 'loss_factor' and 'table_loss_factor'"),
     ('table_stiffness = [1, 2]', "", "", "table_frequency"),
     ('table_frequency = [\"1 rad/s\", \"2 rad/s\"]', "", "", "needs 'table_stiffness'"),
     ('table_frequency = [\"2 rad/s\", \"1 rad/s\"]\ntable_stiffness = [1, 2]', "", "", "rising"),
@@ -129,7 +131,7 @@ BAD = [
      "expected 2 values"),
     ('table_frequency = ["1 rad/s", "2 rad/s"]\ntable_damping = [1, 2]\n'
      'table_loss_factor = [1, 2]', "", "",
-     "one table damping"),
+     "key 'table_loss_factor': give one of .*not 'table_damping' and 'table_loss_factor'"),
     ('damping = "3 N*m"', "", "", "damping coefficient"),
     ("maxwell_stiffness = 1e4", "", "", "needed with 'maxwell_stiffness'"),
     ("maxwell_stiffness = 1e4\nmaxwell_damping = 0", "", "", "positive"),
@@ -138,14 +140,18 @@ BAD = [
     ("", 'damping = 1\ncylinder_damping = {coefficient = 1, bore = 1, stroke = 1}', "",
      "not 'damping' and 'cylinder_damping'"),
     ("", 'damping = 1\npropeller_damping = {torque = 1, speed = \"1 rad/s\"}', "", "give one of"),
-    ("", 'propeller_damping = {torque = "1 kN*m"}', "", "missing 'speed'"),
+    ("", 'propeller_damping = {torque = "1 kN*m"}', "",
+     "key 'propeller_damping.speed': is missing"),
     ("", 'propeller_damping = {torque = 1, speed = \"1 rad/s\", exponent = 0.5}', "", ">= 1"),
     ("", 'propeller_damping = {torque = 1, speed = "1 rad/s", pitch = 1}', "",
-     "unknown key 'pitch'"),
+     "key 'propeller_damping.pitch': unknown key; valid keys here: exponent, speed, "
+     "torque"),
     ("", 'propeller_damping = {torque = "1 kN*m", speed = "1 m"}', "", "angular speed"),
-    ("", 'cylinder_damping = {coefficient = 1, bore = 1}', "", "missing 'stroke'"),
+    ("", 'cylinder_damping = {coefficient = 1, bore = 1}', "",
+     "key 'cylinder_damping.stroke': is missing"),
     ("", 'cylinder_damping = {coefficient = 1, bore = 1, stroke = 1, x = 2}', "",
-     "unknown key 'x'"),
+     "key 'cylinder_damping.x': unknown key; valid keys here: bore, coefficient, "
+     "stroke"),
     ("", 'cylinder_damping = {coefficient = "1 N*m", bore = 1, stroke = 1}', "",
      "damping per volume"),
     ("", "", '[damping]\ntype = "viscous"', "expected one of"),

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import ModelError, ModelFileError
+from ..errors import ModelFileError
 from ..model.damping import (
     DampingLaw,
     DynamicTable,
@@ -21,9 +21,14 @@ from ..model.damping import (
     RayleighDamping,
     cylinder_damping,
 )
-from ..model.schema import DAMPING_SCHEMA
+from ..model.schema.damping import (
+    CYLINDER_DAMPING,
+    DAMPING_SCHEMA,
+    PROPELLER_DAMPING,
+    SHAFT_DAMPING,
+)
 from ..units import si_text
-from .schema import write_source
+from .schema import one_of, placed, read_inline, read_source, together, write_source
 from .tables import Table
 
 _RATIO_LAWS = ("relative_damping", "dynamic_magnifier", "loss_factor")
@@ -32,9 +37,7 @@ _TABLE_DAMPING = {"table_damping": "damping", "table_relative_damping": "relativ
                   "table_loss_factor": "loss_factor"}
 
 #: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
-SHAFT_DAMPING_KEYS = frozenset(("damping", "damping_frequency", "maxwell_stiffness",
-                                "maxwell_damping", "table_frequency", "table_stiffness",
-                                *_RATIO_LAWS, *_TABLE_DAMPING))
+SHAFT_DAMPING_KEYS = frozenset(f.key for f in SHAFT_DAMPING)
 #: The damping keys an ``[[inertia]]`` may hold.
 INERTIA_DAMPING_KEYS = frozenset(("damping", "cylinder_damping", "propeller_damping"))
 
@@ -79,92 +82,55 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
     Returns
     -------
     ShaftDamping
-        Keys: ``damping`` (N*m*s/rad), ``relative_damping`` (psi),
-        ``dynamic_magnifier`` (M), ``loss_factor`` (eta) -- at most one -- with
-        ``damping_frequency`` (``"excitation"``, the default, or a frequency); and the
-        table keys ``table_frequency`` with ``table_stiffness`` and/or one of
-        ``table_damping``, ``table_relative_damping``, ``table_dynamic_magnifier``,
-        ``table_loss_factor``.
+        Keys (:data:`~torsion.model.schema.damping.SHAFT_DAMPING`): ``damping``
+        (N*m*s/rad), ``relative_damping`` (psi), ``dynamic_magnifier`` (M),
+        ``loss_factor`` (eta) or one ``table_*`` damping -- at most one -- with
+        ``damping_frequency`` (``"excitation"``, the default, or a frequency); the table
+        keys ``table_frequency`` with ``table_stiffness`` and/or a table damping; or a
+        Maxwell element ``maxwell_stiffness`` with ``maxwell_damping``.
     """
-    given = [k for k in ("damping",) + _RATIO_LAWS if t.has(k)]
-    tab_damp = [k for k in _TABLE_DAMPING if t.has(k)]
-    if len(given) > 1:
-        raise t.error(f"give one damping law, not {' and '.join(map(repr, given))}",
-                      given[1])
-    if given and tab_damp:
-        raise t.error(f"the damping is given twice: by {given[0]!r} and by the table "
-                      f"{tab_damp[0]!r}; keep one", tab_damp[0])
-    if len(tab_damp) > 1:
-        raise t.error(f"give one table damping, not {' and '.join(map(repr, tab_damp))}",
-                      tab_damp[1])
-    table = _table(t, tab_damp[0] if tab_damp else None)
-    mx = [k for k in ("maxwell_stiffness", "maxwell_damping") if t.has(k)]
-    if mx:
+    given = one_of(t, ("damping", *_RATIO_LAWS, *_TABLE_DAMPING))
+    key = given[0] if given else None
+    table = None
+    if t.has("table_frequency") or t.has("table_stiffness") or key in _TABLE_DAMPING:
+        if not t.has("table_frequency"):
+            raise t.error("is needed with the other table_* keys (the frequencies of the "
+                          "table)", "table_frequency")
+        if not (t.has("table_stiffness") or key in _TABLE_DAMPING):
+            raise t.error("a table needs 'table_stiffness' and/or one table damping key",
+                          "table_frequency")
+        kw = read_source(t, SHAFT_DAMPING[5:10], None)
+        kind = _TABLE_DAMPING.get(key)
+        table = placed(t, "table_frequency", DynamicTable, kw["table_frequency"],
+                       kw.get("table_stiffness"), kind, kw.get(key))
+        key = None if kind else key
+    if together(t, ("maxwell_stiffness", "maxwell_damping"),
+                " (a spring in series with a dashpot)"):
         if table is not None:
             raise t.error("give a frequency table or a Maxwell element, not both",
-                          mx[0])
-        if len(mx) != 2:
-            other = ({"maxwell_stiffness", "maxwell_damping"} - set(mx)).pop()
-            raise t.error(f"is needed with {mx[0]!r} (a spring in series with a dashpot)",
-                          other)
-        table = MaxwellElement(t.quantity("maxwell_stiffness", "stiffness", positive=True),
-                               t.quantity("maxwell_damping", "damping", positive=True))
+                          "maxwell_stiffness")
+        table = MaxwellElement(**read_source(t, SHAFT_DAMPING[10:], None))
     freq = None
     if t.has("damping_frequency"):
-        raw = t.raw("damping_frequency")
-        if not given or given[0] == "damping":
+        if key in (None, "damping"):
             raise t.error("is only used with 'relative_damping', 'dynamic_magnifier' or "
                           "'loss_factor' (a damping coefficient needs no frequency)",
                           "damping_frequency")
-        if raw != "excitation":
+        if t.raw("damping_frequency") != "excitation":
             freq = t.quantity("damping_frequency", "frequency", positive=True)
-    if not given:
+    if key is None:
         return ShaftDamping(0.0, None, table)
-    key = given[0]
+    value = read_source(t, SHAFT_DAMPING[:4], None)[key]
     if key == "damping":
-        return ShaftDamping(t.quantity("damping", "damping", minimum=0.0), None, table)
-    value = t.number(key, positive=(key == "dynamic_magnifier"), minimum=0.0)
-    try:
-        law = DampingLaw(key, value, freq)
-    except ModelError as exc:
-        raise t.error(str(exc), key) from None
+        return ShaftDamping(value, None, table)
+    law = placed(t, key, DampingLaw, key, value, freq)
     if freq is None:
         return ShaftDamping(0.0, law, table)
     k_ref = stiffness
     if isinstance(table, DynamicTable) and table.stiffness is not None:
-        try:
-            k_ref = float(table.dynamic([freq], stiffness, t.name or "shaft")[0][0])
-        except Exception as exc:  # frequency outside the table
-            raise t.error(str(exc), "damping_frequency") from None
+        k_ref = float(placed(t, "damping_frequency", table.dynamic, [freq], stiffness,
+                             t.name or "shaft", catch=Exception)[0][0])
     return ShaftDamping(law.coefficient(k_ref), law, table)
-
-
-def _table(t: Table, damp_key: str | None) -> DynamicTable | None:
-    has_f = t.has("table_frequency")
-    has_k = t.has("table_stiffness")
-    if not (has_f or has_k or damp_key):
-        return None
-    if not has_f:
-        raise t.error("is needed with the other table_* keys (the frequencies of the "
-                      "table)", "table_frequency")
-    if not (has_k or damp_key):
-        raise t.error("a table needs 'table_stiffness' and/or one table damping key",
-                      "table_frequency")
-    f = t.quantity_list("table_frequency", "frequency")
-    n = len(f)
-    k = t.quantity_list("table_stiffness", "stiffness", length=n) if has_k else None
-    kind, vals = None, None
-    if damp_key:
-        kind = _TABLE_DAMPING[damp_key]
-        if kind == "damping":
-            vals = t.quantity_list(damp_key, "damping", length=n)
-        else:
-            vals = t.quantity_list(damp_key, "dimensionless", length=n)
-    try:
-        return DynamicTable(tuple(f), None if k is None else tuple(k), kind,
-                            None if vals is None else tuple(vals))
-    except ModelError as exc:
-        raise t.error(str(exc), "table_frequency") from None
 
 
 def station_damping(t: Table) -> float:
@@ -182,25 +148,12 @@ def station_damping(t: Table) -> float:
         bore = "86 mm", stroke = "86 mm"}`` gives ``coefficient * bore * stroke^2``
         (seed 001 Eq. 4; the coefficient is empirical and must carry its units).
     """
-    given = [k for k in ("damping", "cylinder_damping", "propeller_damping") if t.has(k)]
-    if len(given) > 1:
-        raise t.error(f"give one of 'damping', 'cylinder_damping', 'propeller_damping', "
-                      f"not {given[0]!r} and {given[1]!r}", given[1])
+    given = one_of(t, ("damping", "cylinder_damping", "propeller_damping"))
     if given == ["propeller_damping"]:
         return 0.0
-    if not t.has("cylinder_damping"):
-        return t.quantity("damping", "damping", 0.0, minimum=0.0)
-    from .tables import SubTable
-
-    sub = SubTable(_inline(t, "cylinder_damping", ("coefficient", "bore", "stroke"),
-                           "{coefficient = ..., bore = ..., stroke = ...}"),
-                   t, "cylinder_damping")
-    a = sub.quantity("coefficient", "damping_per_volume")
-    bore = sub.quantity("bore", "length", positive=True)
-    stroke = sub.quantity("stroke", "length", positive=True)
-    if a < 0:
-        raise t.error("its coefficient must not be negative", "cylinder_damping")
-    return cylinder_damping(a, bore, stroke)
+    if given == ["cylinder_damping"]:
+        return cylinder_damping(**read_inline(t, "cylinder_damping", CYLINDER_DAMPING))
+    return t.quantity("damping", "damping", 0.0, minimum=0.0)
 
 
 def station_law(t: Table) -> PropellerDamping | None:
@@ -219,33 +172,7 @@ def station_law(t: Table) -> PropellerDamping | None:
     """
     if not t.has("propeller_damping"):
         return None
-    spec = _inline(t, "propeller_damping", ("torque", "speed"),
-                   "{torque = ..., speed = ..., exponent = 2}", optional=("exponent",))
-    sub = Table(dict(spec), t.section, t.index, t.file, t.line)
-    try:
-        law = PropellerDamping(sub.quantity("torque", "torque", positive=True),
-                               sub.quantity("speed", "speed", positive=True),
-                               sub.number("exponent", 2.0))
-    except ModelError as exc:
-        if isinstance(exc, ModelFileError):
-            raise
-        raise t.error(str(exc), "propeller_damping") from None
-    return law
-
-
-def _inline(t: Table, key: str, required, shape: str, optional=()) -> dict:
-    """The inline table ``key = {...}`` of ``t``, its keys checked (before reading)."""
-    spec = t.raw(key)
-    if not isinstance(spec, dict):
-        raise t.error(f"expected an inline table {shape}", key)
-    unknown = set(spec) - {*required, *optional}
-    if unknown:
-        raise t.error(f"unknown key {sorted(unknown)[0]!r}; valid keys: "
-                      + ", ".join(sorted((*required, *optional))), key)
-    for k in required:
-        if k not in spec:
-            raise t.error(f"is missing {k!r}", key)
-    return spec
+    return read_inline(t, "propeller_damping", PROPELLER_DAMPING, PropellerDamping)
 
 
 def write_station_damping(inertia) -> dict:
@@ -307,51 +234,32 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
         if key in other and key not in mine:
             raise t.error(f"belongs to a [damping] of another type, not type={kind!r} "
                           f"(keys here: type, {', '.join(mine)})", key)
-    try:
-        if kind == "rayleigh":
-            out = _rayleigh(t)
+    if kind == "modal":
+        empty = t.raw("ratios", None) == []     # accepted, with 'ratio'
+        if not t.has("ratio") and (empty or not t.has("ratios")):
+            raise t.error("type='modal' needs 'ratio' (every mode) and/or 'ratios' "
+                          "(the lowest modes in rising frequency)", "ratio")
+        kw = read_source(t, DAMPING_SCHEMA["damping.modal"], ModalDamping,
+                         skip=("ratios",) if empty else ())
+        out = placed(t, None, lambda: ModalDamping(**kw))
+    else:
+        ab = [k for k in ("alpha", "beta") if t.has(k)]
+        rf = [k for k in ("ratios", "frequencies") if t.has(k)]
+        if ab and rf:
+            raise t.error(f"give 'alpha'/'beta' or 'ratios'/'frequencies', not both "
+                          f"({ab[0]!r} and {rf[0]!r})", rf[0])
+        if together(t, ("ratios", "frequencies")):
+            kw = read_source(t, DAMPING_SCHEMA["damping.rayleigh"], None)
+            out = placed(t, None, RayleighDamping.from_ratios, kw["ratios"],
+                         kw["frequencies"])
+        elif not ab:
+            raise t.error("type='rayleigh' needs 'alpha' and/or 'beta', or 'ratios' with "
+                          "'frequencies'", "type")
         else:
-            ratio = t.number("ratio", None, minimum=0.0)
-            ratios = t.raw("ratios", ())
-            if not isinstance(ratios, list | tuple) or any(
-                    isinstance(z, bool) or not isinstance(z, int | float) for z in ratios):
-                raise t.error("expected a list of numbers", "ratios")
-            if not ratios and ratio is None:
-                raise t.error("type='modal' needs 'ratio' (every mode) and/or 'ratios' "
-                              "(the lowest modes in rising frequency)", "ratio")
-            out = ModalDamping(ratio, tuple(float(z) for z in ratios))
-    except ModelError as exc:
-        if isinstance(exc, ModelFileError):
-            raise
-        raise t.error(str(exc)) from None
+            out = RayleighDamping(**{"alpha": 0.0, "beta": 0.0, **read_source(
+                t, DAMPING_SCHEMA["damping.rayleigh"], None)})
     t.finish()
     return out
-
-
-def _rayleigh(t: Table) -> RayleighDamping:
-    ab = [k for k in ("alpha", "beta") if t.has(k)]
-    rf = [k for k in ("ratios", "frequencies") if t.has(k)]
-    if ab and rf:
-        raise t.error(f"give 'alpha'/'beta' or 'ratios'/'frequencies', not both "
-                      f"({ab[0]!r} and {rf[0]!r})", rf[0])
-    if rf:
-        if len(rf) != 2:
-            missing = ({"ratios", "frequencies"} - set(rf)).pop()
-            raise t.error(f"is needed with {rf[0]!r}", missing)
-        z = t.quantity_list("ratios", "dimensionless", length=2)
-        w = t.quantity_list("frequencies", "frequency", length=2)
-        return RayleighDamping.from_ratios(z, w)
-    if not ab:
-        raise t.error("type='rayleigh' needs 'alpha' and/or 'beta', or 'ratios' with "
-                      "'frequencies'", "type")
-    alpha = 0.0
-    if t.has("alpha"):
-        alpha = t.quantity("alpha", "rate")
-    beta = t.quantity("beta", "time", 0.0)
-    for key, v in (("alpha", alpha), ("beta", beta)):
-        if v < 0:
-            raise t.error(f"must not be negative, got {v:g}", key)
-    return RayleighDamping(alpha, beta)
 
 
 # ------------------------------------------------------------------------ writing

@@ -26,9 +26,16 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..errors import ModelError, ModelFileError
 from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, si_text
 from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
+
+
+def _required(f, cls) -> bool:
+    """A key the file must hold: a class field without default (``f.required`` if no
+    class is given)."""
+    return f.required if cls is None else _default(cls, f.name) is dataclasses.MISSING
 
 
 def _default(cls, attr: str):
@@ -49,8 +56,9 @@ def read_fields(t, fields, cls, skip=()) -> dict:
         The table being read.
     fields : sequence of Field
         Its schema.
-    cls : type
-        The model class (for the required keys: a dataclass field without default).
+    cls : type or None
+        The model class (for the required keys: a dataclass field without default;
+        None: the fields' own ``required``).
     skip : iterable of str, optional
         Keys the caller reads itself.
 
@@ -63,7 +71,7 @@ def read_fields(t, fields, cls, skip=()) -> dict:
     for f in fields:
         if f.kind == "special" or f.key in skip:
             continue
-        required = _default(cls, f.name) is dataclasses.MISSING
+        required = _required(f, cls)
         if not required and f.key not in t.data:
             t.has(f.key)
             continue
@@ -200,7 +208,7 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         if not _is_list_kind(f.kind):
             out.update(read_fields(t, (f,), cls))
             continue
-        required = _default(cls, f.name) is dataclasses.MISSING
+        required = _required(f, cls)
         if not required and not t.has(f.key):
             continue
         if f.kind == "hz":
@@ -272,3 +280,100 @@ def _same(v, d) -> bool:
         return bool(v == d)
     except ValueError:   # an array field against its default
         return False
+
+
+def one_of(t, keys) -> list:
+    """The keys of ``keys`` that ``t`` holds: at most one, else an error at the second.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    keys : sequence of str
+        Keys that exclude each other.
+
+    Returns
+    -------
+    list of str
+        The one key given, or none.
+    """
+    given = [k for k in keys if t.has(k)]
+    if len(given) > 1:
+        raise t.error(f"give one of {', '.join(map(repr, keys))}, not {given[0]!r} and "
+                      f"{given[1]!r}", given[1])
+    return given
+
+
+def together(t, keys, why: str = "") -> bool:
+    """True if ``t`` holds all of ``keys``, False if none; some only is an error.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    keys : sequence of str
+        Keys that go together.
+    why : str, optional
+        Added to the message (`` (a spring in series with a dashpot)``).
+    """
+    given = [k for k in keys if t.has(k)]
+    if given and len(given) < len(keys):
+        missing = next(k for k in keys if k not in given)
+        raise t.error(f"is needed with {given[0]!r}{why}", missing)
+    return bool(given)
+
+
+def read_inline(t, key: str, fields, cls=None):
+    """The inline table ``key = {...}`` of ``t``, read by its fields into ``cls``.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table that holds it.
+    key : str
+        Its key.
+    fields : sequence of SourceField
+        Its keys (unknown keys are refused; located as ``key 'key.sub'``).
+    cls : type, optional
+        The class made of them (a ModelError of it is placed at ``key``); None: the
+        keyword arguments are returned.
+    """
+    from .tables import SubTable, unknown_key_message
+
+    spec = t.raw(key)
+    if not isinstance(spec, dict):
+        raise t.error("expected an inline table {" + ", ".join(
+            f"{f.key} = ..." for f in fields) + "}", key)
+    valid = [f.key for f in fields]
+    for k in spec:
+        if k not in valid:
+            raise t.error(unknown_key_message(k, valid), f"{key}.{k}")
+    sub = SubTable(spec, t, key)
+    kw = read_source(sub, fields, cls)
+    if cls is None:
+        return kw
+    return placed(t, key, lambda: cls(**kw))
+
+
+def placed(t, key, fn, *args, catch=ModelError):
+    """``fn(*args)``, an error of it (a ModelError, or ``catch``) placed at ``t``'s key.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    key : str or None
+        The key the error is placed at.
+    fn : callable
+        What to call (a model class, a method).
+    *args
+        Its arguments.
+    catch : type, optional
+        The exceptions to place (a ModelFileError is passed on as it is).
+    """
+    try:
+        return fn(*args)
+    except ModelFileError:
+        raise
+    except catch as exc:
+        raise t.error(str(exc), key) from None
