@@ -22,7 +22,7 @@ from ..criteria.schema import LIMIT_SCHEMA
 from ..criteria.stress import StressLimit
 from ..errors import did_you_mean
 from ..model.train import Train
-from ..units import si_text
+from ..units import short, si_text
 from .schema import read_source, write_fields
 from .tables import Table
 
@@ -101,46 +101,40 @@ def _angle(t, train):
 
 
 def _rolling_stations(t, train):
-    v = t.raw("rolling_stations", None)
-    if v is None:
+    if not t.has("rolling_stations"):
         return None
-    if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
-        raise t.error("expected a list of station names, e.g. [\"CYL1\", \"CYL2\"]",
-                      "rolling_stations")
-    names = set(train.station_names)
-    for x in v:
-        if x not in names:
-            raise t.error(f"no station called {x!r}{did_you_mean(x, sorted(names))}",
-                          "rolling_stations")
+    v = _names(t, "rolling_stations", train.station_names, "station")
     if t.data.get("part", "absolute") != "vibratory":
         raise t.error("rolling_stations needs part = \"vibratory\"", "rolling_stations")
+    return v
+
+
+def _names(t: Table, key: str, names, what: str, n: int | None = None) -> tuple:
+    """A list of names of ``names`` (``n`` of them, if given)."""
+    v = t.raw(key)
+    if (not isinstance(v, list) or not v or (n is not None and len(v) != n)
+            or not all(isinstance(x, str) for x in v)):
+        raise t.error(f"expected {'a list of' if n is None else 'two'} {what} names, e.g. "
+                      f"[\"A\", \"B\"], got {short(v)}", key)
+    for x in v:
+        if x not in names:
+            raise t.error(f"no {what} called {x!r}{did_you_mean(x, names, cutoff=0.5)}; "
+                          f"{what}s: {', '.join(names)}", key)
     return tuple(v)
 
 
 def _twist(t, train):
     names = train.station_names
-    has_between = t.has("between")
-    has_ends = [t.has("from"), t.has("to")]
-    if has_between and any(has_ends):
+    ends = [k for k in ("from", "to") if t.has(k)]
+    if t.has("between") and ends:
         raise t.error("give either 'between' or 'from' and 'to', not both", "between")
-    if has_between:
-        pair = t.raw("between")
-        if (not isinstance(pair, list) or len(pair) != 2
-                or not all(isinstance(x, str) for x in pair)):
-            raise t.error(f"expected two station names [\"A\", \"B\"], got {pair!r}",
-                          "between")
-        for x in pair:
-            if x not in names:
-                more = did_you_mean(x, names, cutoff=0.5)
-                raise t.error(f"no station called {x!r}{more}; stations: "
-                              f"{', '.join(names)}", "between")
-        a, b = pair
-    elif all(has_ends):
+    if t.has("between"):
+        a, b = _names(t, "between", names, "station", 2)
+    elif len(ends) == 2:
         a, b = _name(t, "from", names, "station"), _name(t, "to", names, "station")
     else:
         raise t.error("give the two stations: between = [\"A\", \"B\"] (or 'from' and "
-                      "'to')", "between" if not any(has_ends) else
-                      ("to" if has_ends[0] else "from"))
+                      "'to')", {"from": "to", "to": "from"}.get("".join(ends), "between"))
     if a == b:
         raise t.error(f"a twist needs two different stations, got {a!r} twice", "between")
     return TwistLimit((a, b), **_plain(t, "twist", TwistLimit))
@@ -182,9 +176,6 @@ def _goodman(t, train):
     if not 0.5 <= rel < 1.0:
         raise t.error(f"expected a probability 0.5 <= R < 1 (e.g. 0.99), got {rel!r}",
                       "reliability")
-    for key in ("surface_factor", "size_factor", "misc_factor"):
-        if kw.get(key, 0.0) > 1.0:
-            raise t.error(f"a fatigue factor is at most 1, got {kw[key]!r}", key)
     return GoodmanLimit(shaft.name, **kw)
 
 
@@ -205,9 +196,7 @@ def _m68(t, train):
                           f"{', '.join(CK_FACTORS)}", "ck")
         feature, ck = raw, CK_FACTORS[raw]
     else:
-        ck = t.number("ck", positive=True)
-        if ck > 1.0:
-            raise t.error(f"C_K is at most 1, got {ck!r}", "ck")
+        ck = t.number("ck", positive=True, maximum=1.0)
     if "diameter" not in kw and shaft.diameter is None:
         raise t.error(f"shaft {shaft.name!r} has no 'diameter': give 'diameter' here or "
                       "in its [[shaft]]", "diameter")
@@ -217,24 +206,15 @@ def _m68(t, train):
 def _coupling(t, train):
     shaft = _shaft(t, train)
     kw = _plain(t, "coupling", CouplingLimit)
-    if not {"tkw", "pkw", "tkmax"} & set(kw):
+    if not kw.keys() & {"tkw", "pkw", "tkmax"}:
         raise t.error("give at least one of 'tkw' (vibratory torque), 'pkw' (damping "
                       "power), 'tkmax' (maximum torque)", "tkw")
-    st = kw.get("temperature_factor", 1.0)
-    if st < 1.0:
-        raise t.error(f"the temperature factor S_t is at least 1, got {st!r}",
-                      "temperature_factor")
     return CouplingLimit(shaft.name, **kw)
 
 
 def _gear(t, train):
     name = _name(t, "gear", [g.name for g in train.gears], "gear")
-    kw = _plain(t, "gear", GearLimit)
-    fraction = kw.get("fraction", 0.35)
-    if fraction > 1.0:
-        raise t.error(f"a fraction of rated torque is at most 1 (0.30-0.40 typical), got "
-                      f"{fraction!r}", "fraction")
-    return GearLimit(name, **kw)
+    return GearLimit(name, **_plain(t, "gear", GearLimit))
 
 
 _READERS = {"angle": _angle, "stress": _stress, "dema": _dema, "uts_goodman": _goodman,
