@@ -28,8 +28,8 @@ from ..model.schema.damping import (
     SHAFT_DAMPING,
 )
 from ..units import si_text
-from .schema import one_of, placed, read_inline, read_source, together, write_source
-from .tables import Table
+from .schema import one_of, read_inline, read_source, together, write_source
+from .tables import Table, call
 
 _RATIO_LAWS = ("relative_damping", "dynamic_magnifier", "loss_factor")
 _TABLE_DAMPING = {"table_damping": "damping", "table_relative_damping": "relative_damping",
@@ -101,8 +101,8 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
                           "table_frequency")
         kw = read_source(t, SHAFT_DAMPING[5:10], None)
         kind = _TABLE_DAMPING.get(key)
-        table = placed(t, "table_frequency", DynamicTable, kw["table_frequency"],
-                       kw.get("table_stiffness"), kind, kw.get(key))
+        table = call(t, DynamicTable, kw["table_frequency"], kw.get("table_stiffness"),
+                     kind, kw.get(key), at_key="table_frequency")
         key = None if kind else key
     if together(t, ("maxwell_stiffness", "maxwell_damping"),
                 " (a spring in series with a dashpot)"):
@@ -123,13 +123,13 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
     value = read_source(t, SHAFT_DAMPING[:4], None)[key]
     if key == "damping":
         return ShaftDamping(value, None, table)
-    law = placed(t, key, DampingLaw, key, value, freq)
+    law = call(t, DampingLaw, key, value, freq, at_key=key)
     if freq is None:
         return ShaftDamping(0.0, law, table)
     k_ref = stiffness
     if isinstance(table, DynamicTable) and table.stiffness is not None:
-        k_ref = float(placed(t, "damping_frequency", table.dynamic, [freq], stiffness,
-                             t.name or "shaft", catch=Exception)[0][0])
+        k_ref = float(call(t, table.dynamic, [freq], stiffness, t.name or "shaft",
+                           at_key="damping_frequency", catch=Exception)[0][0])
     return ShaftDamping(law.coefficient(k_ref), law, table)
 
 
@@ -241,7 +241,7 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
                           "(the lowest modes in rising frequency)", "ratio")
         kw = read_source(t, DAMPING_SCHEMA["damping.modal"], ModalDamping,
                          skip=("ratios",) if empty else ())
-        out = placed(t, None, lambda: ModalDamping(**kw))
+        out = call(t, ModalDamping, **kw)
     else:
         ab = [k for k in ("alpha", "beta") if t.has(k)]
         rf = [k for k in ("ratios", "frequencies") if t.has(k)]
@@ -250,8 +250,7 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
                           f"({ab[0]!r} and {rf[0]!r})", rf[0])
         if together(t, ("ratios", "frequencies")):
             kw = read_source(t, DAMPING_SCHEMA["damping.rayleigh"], None)
-            out = placed(t, None, RayleighDamping.from_ratios, kw["ratios"],
-                         kw["frequencies"])
+            out = call(t, RayleighDamping.from_ratios, kw["ratios"], kw["frequencies"])
         elif not ab:
             raise t.error("type='rayleigh' needs 'alpha' and/or 'beta', or 'ratios' with "
                           "'frequencies'", "type")

@@ -12,7 +12,6 @@ from ..excitation.schema import SOURCE_SCHEMA
 from ..units import short, si_text
 from .excitation_tables import (
     REQUIRED_LIST,
-    _call,
     _card,
     _coef,
     _numbers,
@@ -21,7 +20,7 @@ from .excitation_tables import (
     _write_card,
 )
 from .schema import read_source, write_source
-from .tables import Table
+from .tables import Table, call
 
 
 def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
@@ -48,11 +47,11 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
         raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
                       "('rated_power' with 'rated_speed')")
     if rating:
-        p = _call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
+        p = call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
                   rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
     else:
-        p = _call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
-    _call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
+        p = call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
+    call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
     return p
 
 
@@ -87,7 +86,7 @@ def _tangential(s: Table, cycle: int):
             coeffs.append(_coef(c, rel, where, s))
     phases = s.quantity_list("phases", "angle", None, length=len(orders))
     s.finish()
-    return _call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
+    return call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
                  imep_points=pts, relative=rel, phases=phases)
 
 
@@ -111,10 +110,10 @@ def _read_engine(t: Table, base: Path):
     kw = read_source(t, fields[:2], EngineSource)
     at, cycle = kw.pop("at"), kw.pop("cycle")
     n = len(at)
-    period = _call(t, cycle_length, cycle)
+    period = call(t, cycle_length, cycle)
     kw = read_source(t, fields[2:], EngineSource, given={"at": at})
     bore, stroke, rod = (kw.pop(k) for k in ("bore", "stroke", "rod"))
-    crank = _call(t, SliderCrank, stroke / 2, rod, kw.get("pin_offset", 0.0))
+    crank = call(t, SliderCrank, stroke / 2, rod, kw.get("pin_offset", 0.0))
     fo = _numbers(t, "firing_order", None, integer=True)
     fa = t.quantity_list("firing_angles", "angle", None, length=n)
     ca = t.quantity_list("crank_angles", "angle", None, length=n)
@@ -146,9 +145,9 @@ def _read_engine(t: Table, base: Path):
     else:
         pressure = _tangential(te, cycle)
     if fo is not None:
-        return _call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
+        return call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
                      pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
-    return _call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
+    return call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
                  firing=tuple(fa), pressure=pressure, **kw)
 
 
@@ -199,7 +198,7 @@ def _read_compressor(t: Table, base: Path):
                 raise s.error("is missing (here or in the [[excitation]] table)", key)
         kw.update(read_source(s, SOURCE_SCHEMA["excitation.throw"], Throw,
                               skip=("crank_angle", *_THROW_SHARED)))
-        th = _call(s, Throw, crank_angle=s.quantity("crank_angle", "angle", 0.0),
+        th = call(s, Throw, crank_angle=s.quantity("crank_angle", "angle", 0.0),
                    head_card=_card(s, base, 2 * math.pi, "head_card"),
                    crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
         s.finish()

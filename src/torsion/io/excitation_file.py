@@ -22,9 +22,9 @@ from ..excitation.registry import register_file_format, source_entry, source_typ
 from ..excitation.schema import SOURCE_SCHEMA
 from ..units import short, si_text
 from . import excitation_engine_readers, excitation_source_readers
-from .excitation_tables import _call, read_csv_card  # noqa: F401  (public)
+from .excitation_tables import read_csv_card  # noqa: F401  (public)
 from .schema import keys, read_source, write_source
-from .tables import Table, array_tables, plain_table
+from .tables import Table, array_tables, call, plain_table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
@@ -78,7 +78,7 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
                           "orders")
         kw["orders"] = tuple(float(o) for o in orders)
     t.finish()
-    return _call(t, Operating, **kw)
+    return call(t, Operating, **kw)
 
 
 # --------------------------------------------------------------------- excitation
@@ -109,7 +109,7 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
             raise t.error(str(exc), "type") from None
         if read is None:
             raise t.error(f"excitation type {kind!r} has no model-file reader", "type")
-        src = _call(t, read, t, base)
+        src = call(t, read, t, base)
         t.finish()
         out.append(src)
     return tuple(out)
@@ -160,7 +160,7 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
                               "them is not defined; keep one", "law")
             balance = i
         t.finish()
-        out.append(_call(t, Load, at=st, torque=torque, speed=speed, where=t.where(), **kw))
+        out.append(call(t, Load, at=st, torque=torque, speed=speed, where=t.where(), **kw))
     return tuple(out)
 
 

@@ -13,9 +13,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..excitation.schema import SOURCE_SCHEMA
-from .excitation_tables import _call
 from .schema import read_source, write_source
-from .tables import Table
+from .tables import Table, call
 
 
 def _rated(t: Table):
@@ -95,7 +94,7 @@ def _read_short_circuit(t: Table, base: Path):
                           "base_torque")
         args = [kw.pop(k) for k in ("at", "kind", "x_subtransient")]
         f, ta = kw.pop("line_frequency"), kw.pop("armature_time_constant")
-        return _call(t, ShortCircuit.from_rating, *args, s_rated, pp, f, ta, **kw)
+        return call(t, ShortCircuit.from_rating, *args, s_rated, pp, f, ta, **kw)
     if s_rated is not None or pp is not None:
         raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
                       "not both", "base_torque")

@@ -14,16 +14,6 @@ from .tables import Table
 REQUIRED_LIST = object()
 
 
-def _call(t: Table, fn, *args, **kw):
-    """``fn(*args, **kw)``, a ModelError from it placed in ``t`` (at its key if known)."""
-    try:
-        return fn(*args, **kw)
-    except ModelFileError:
-        raise
-    except ModelError as exc:
-        raise t.error(str(exc), getattr(exc, "key", None)) from None
-
-
 def _hz_text(f: float) -> str:
     return f"{float(f)!r} Hz"
 

@@ -18,7 +18,6 @@ from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, Piece, material
 from .material_keys import (  # noqa: F401  (re-exported)
-    _make,
     _need_material,
     _piece,
     _write_piece,
@@ -32,7 +31,7 @@ from .nonlinear_keys import (
     write_nonlinear,
 )
 from .schema import SCHEMA, keys, read_fields, write_fields, write_material
-from .tables import SubTable, Table  # noqa: F401  (SubTable: re-exported)
+from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
 
 #: Component tables this module reads, with what they are for.
 COMPONENT_TABLES = {
@@ -120,7 +119,7 @@ def read_shaft(t: Table) -> GeometricShaft:
         except ModelError as exc:
             raise t.error(str(exc)) from None
     kw.update(sections=tuple(pieces), material=mat)
-    probe = _make(t, GeometricShaft, kw)
+    probe = call(t, GeometricShaft, **kw)
     d = shaft_damping(t, probe.geometry().stiffness())
     t.finish()
     if d.table is not None or (d.law is not None and d.law.frequency is None):
@@ -134,7 +133,7 @@ def read_shaft(t: Table) -> GeometricShaft:
         kw["damping_law"] = d.law
     elif d.coefficient:
         kw["damping"] = d.coefficient
-    return _make(t, GeometricShaft, kw)
+    return call(t, GeometricShaft, **kw)
 
 
 def write_shaft(s: GeometricShaft) -> dict:
@@ -325,7 +324,7 @@ def _read_crank(t: Table) -> comp.Crank:
     for key in ("front_stub", "rear_stub"):
         kw[key] = _stub(t, key)
     t.finish()
-    return _make(t, comp.Crank, kw)
+    return call(t, comp.Crank, **kw)
 
 
 def _read_coupling(t: Table) -> comp.Coupling:
@@ -336,7 +335,7 @@ def _read_coupling(t: Table) -> comp.Coupling:
         kw["tolerance"] = tuple(tol) if isinstance(tol, list) else tol
     kw.update(read_coupling_tables(t))
     t.finish()
-    return _make(t, comp.Coupling, kw)
+    return call(t, comp.Coupling, **kw)
 
 
 def _read_damper(t: Table) -> comp.ViscousDamper:
@@ -350,7 +349,7 @@ def _read_damper(t: Table) -> comp.ViscousDamper:
     else:
         kw["damping"] = t.quantity("damping", "damping", positive=True)
     t.finish()
-    return _make(t, comp.ViscousDamper, kw)
+    return call(t, comp.ViscousDamper, **kw)
 
 
 def _read_rotor(t: Table) -> comp.MotorRotor:
@@ -361,14 +360,14 @@ def _read_rotor(t: Table) -> comp.MotorRotor:
         raise t.error("needs 'material' or 'shear_modulus'", "material")
     kw["material"] = mat
     t.finish()
-    return _make(t, comp.MotorRotor, kw)
+    return call(t, comp.MotorRotor, **kw)
 
 
 def _read_pendulum_absorber(t: Table) -> comp.PendulumAbsorber:
     """A ``[[pendulum_absorber]]`` table as a :class:`~torsion.model.pendulum.PendulumAbsorber`."""
     kw = read_fields(t, SCHEMA["pendulum_absorber"], comp.PendulumAbsorber)
     t.finish()
-    return _make(t, comp.PendulumAbsorber, kw)
+    return call(t, comp.PendulumAbsorber, **kw)
 
 
 #: The reader of each component table.

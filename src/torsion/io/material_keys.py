@@ -4,9 +4,9 @@
 
 from __future__ import annotations
 
-from ..errors import ModelError, ModelFileError
+from ..errors import ModelError
 from ..model.geometry import Material, Piece, material
-from .tables import SubTable, Table  # noqa: F401  (SubTable: re-exported)
+from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
 
 
 # ------------------------------------------------------------------- materials
@@ -60,13 +60,9 @@ def _piece(t: Table, outer_key: str = "diameter") -> Piece:
 
 
 def _make(t: Table, cls, kw: dict):
-    """``cls(**kw)``, its ModelError located at the table and the key it names."""
-    try:
-        return cls(**kw)
-    except ModelError as exc:
-        if isinstance(exc, ModelFileError):
-            raise
-        raise t.error(getattr(exc, "bare", str(exc)), getattr(exc, "key", None)) from None
+    """``cls(**kw)`` placed at ``t`` (:func:`~torsion.io.tables.call`, for the readers
+    still calling it by this name)."""
+    return call(t, cls, **kw)
 
 
 def _need_material(t: Table, need_density: bool = False) -> Material:

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import dataclasses
 
-from ..errors import ModelError, ModelFileError
 from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, si_text
 from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
@@ -338,7 +337,7 @@ def read_inline(t, key: str, fields, cls=None):
         The class made of them (a ModelError of it is placed at ``key``); None: the
         keyword arguments are returned.
     """
-    from .tables import SubTable, unknown_key_message
+    from .tables import SubTable, call, unknown_key_message
 
     spec = t.raw(key)
     if not isinstance(spec, dict):
@@ -352,28 +351,5 @@ def read_inline(t, key: str, fields, cls=None):
     kw = read_source(sub, fields, cls)
     if cls is None:
         return kw
-    return placed(t, key, lambda: cls(**kw))
+    return call(t, cls, at_key=key, **kw)
 
-
-def placed(t, key, fn, *args, catch=ModelError):
-    """``fn(*args)``, an error of it (a ModelError, or ``catch``) placed at ``t``'s key.
-
-    Parameters
-    ----------
-    t : torsion.io.tables.Table
-        The table.
-    key : str or None
-        The key the error is placed at.
-    fn : callable
-        What to call (a model class, a method).
-    *args
-        Its arguments.
-    catch : type, optional
-        The exceptions to place (a ModelFileError is passed on as it is).
-    """
-    try:
-        return fn(*args)
-    except ModelFileError:
-        raise
-    except catch as exc:
-        raise t.error(str(exc), key) from None

@@ -19,7 +19,7 @@ import difflib
 import math
 import re
 
-from ..errors import ModelFileError, UnitError, did_you_mean
+from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..units import _RATE_KINDS, LIMITS, short, to_si
 
 REQUIRED = object()
@@ -411,6 +411,45 @@ class SubTable(Table):
         ModelFileError or None
         """
         return self._parent.unknown_key_error()
+
+
+def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
+    """A model error as a ModelFileError at ``t`` (at the key it names, else ``key``).
+
+    Parameters
+    ----------
+    t : Table
+        The table being read.
+    exc : Exception
+        The error (its ``bare`` message and ``key`` are used when it has them).
+    key : str, optional
+        The key, if the error names none.
+    """
+    return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
+
+
+def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw):
+    """``fn(*args, **kw)``, a ModelError (or ``catch``) from it placed by :func:`located`.
+
+    Parameters
+    ----------
+    t : Table
+        The table being read.
+    fn : callable
+        A model class or function.
+    *args, **kw
+        Its arguments.
+    at_key : str, optional
+        The key an error is placed at if it names none.
+    catch : type, optional
+        The exceptions to place (a ModelFileError is passed on as it is).
+    """
+    try:
+        return fn(*args, **kw)
+    except ModelFileError:
+        raise
+    except catch as exc:
+        raise located(t, exc, at_key) from None
 
 
 def array_tables(data: dict, key: str, source: str, lines, keys=None,
