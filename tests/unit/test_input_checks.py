@@ -221,7 +221,7 @@ def test_extreme_gear_ratio_is_refused(tmp_path, capsys):
     text = TWO + ('[[inertia]]\nname = "C"\ninertia = 1.0\n[[gear]]\nname = "g"\n'
                   'from = "B"\nto = "C"\nratio = 1e-160\n')
     line = _run_bad(tmp_path, capsys, text, "mass-elastic", ["--json"])
-    assert "key 'ratio': 1e-160 is too small: at least 0.0001" in line
+    assert "key 'ratio': must be at least 0.0001, got 1e-160" in line
 
 
 @pytest.mark.parametrize(("operating", "message"), [

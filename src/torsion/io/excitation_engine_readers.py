@@ -48,7 +48,7 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
                       "('rated_power' with 'rated_speed')")
     if rating:
         p = call(s, SyntheticPressure.from_rating, crank, bore, cr, period,
-                  rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
+                 rated_power=power, rated_speed=speed, cylinders=cylinders, **eta, **kw)
     else:
         p = call(s, SyntheticPressure, crank, bore, cr, period, imep=imep, **kw)
     call(s, p.heat)  # an unreachable peak pressure or IMEP is refused here, with its place
@@ -87,7 +87,7 @@ def _tangential(s: Table, cycle: int):
     phases = s.quantity_list("phases", "angle", None, length=len(orders))
     s.finish()
     return call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
-                 imep_points=pts, relative=rel, phases=phases)
+                imep_points=pts, relative=rel, phases=phases)
 
 
 def _write_tangential(te, cycle: int) -> dict:
@@ -146,9 +146,9 @@ def _read_engine(t: Table, base: Path):
         pressure = _tangential(te, cycle)
     if fo is not None:
         return call(t, EngineSource.from_firing_order, at, cycle, bore, stroke, rod, fo,
-                     pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
+                    pressure, crank_angles=ca, bank=bank, bank_angle=bank_angle, **kw)
     return call(t, EngineSource, at=at, cycle=cycle, bore=bore, stroke=stroke, rod=rod,
-                 firing=tuple(fa), pressure=pressure, **kw)
+                firing=tuple(fa), pressure=pressure, **kw)
 
 
 def _write_engine(e) -> dict:
@@ -199,8 +199,8 @@ def _read_compressor(t: Table, base: Path):
         kw.update(read_source(s, SOURCE_SCHEMA["excitation.throw"], Throw,
                               skip=("crank_angle", *_THROW_SHARED)))
         th = call(s, Throw, crank_angle=s.quantity("crank_angle", "angle", 0.0),
-                   head_card=_card(s, base, 2 * math.pi, "head_card"),
-                   crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
+                  head_card=_card(s, base, 2 * math.pi, "head_card"),
+                  crank_card=_card(s, base, 2 * math.pi, "crank_card"), **kw)
         s.finish()
         throws.append(th)
     return CompressorSource(throws=tuple(throws), **read_source(

@@ -59,9 +59,6 @@ TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rot
 TOP_LEVEL["measurement"] = "measured records compared in the report (docs/measurements.md)"
 TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file.py
 
-#: Largest speed ratio of one gear mesh (and 1/MAX_RATIO the smallest).
-MAX_RATIO = 1e4
-
 #: Every key each table may hold, over all its variants: a key outside these is named
 #: before any other error of its table (:class:`~torsion.io.tables.Table`).
 TABLE_KEYS: dict[str, frozenset] = {
@@ -414,10 +411,6 @@ def _shaft(t: Table) -> Shaft:
 
 def _gear(t: Table) -> Gear:
     kw = read_fields(t, SCHEMA["gear"], Gear)
-    ratio = kw["ratio"]
-    if ratio < 1 / MAX_RATIO:
-        raise t.error(f"{ratio:g} is too small: at least {1 / MAX_RATIO:g} (a speed ratio "
-                      f"beyond 1:{MAX_RATIO:g} in one mesh)", "ratio")
     kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
     rb = t.quantity("base_radius", "length", None, positive=True)
     t.finish()
@@ -442,16 +435,10 @@ def _gear(t: Table) -> Gear:
 def _characteristic(t: Table):
     """``characteristic = { twist = [...], torque = [...] }`` of a shaft."""
     from ..model.nonlinear import Characteristic
-    from .tables import SubTable
+    from .tables import SubTable, call
 
     sub = SubTable(t.raw("characteristic"), t, "characteristic")
     x = sub.quantity_list("twist", "angle")
     tq = sub.quantity_list("torque", "torque", length=len(x))
     sub.finish()
-    if len(x) < 2:
-        raise sub.error("give at least two points", "twist")
-    for i in range(1, len(x)):
-        if not x[i] > x[i - 1]:
-            raise sub.error(f"must be strictly increasing: point {i} ({x[i]:g} rad) is not "
-                            f"above point {i - 1} ({x[i - 1]:g} rad)", "twist")
-    return Characteristic(tuple(x), tuple(tq))
+    return call(sub, Characteristic, tuple(x), tuple(tq), at_key="twist")

@@ -89,7 +89,7 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("from", "string", "the gear on one side (by convention the faster)"),
         Field("to", "string", "the gear on the other side; never `\"ground\"`"),
         Field("ratio", "number", "speed ratio `speed(from) / speed(to)`; a step-up is < 1 "
-              "(1e-4 to 1e4)", positive=True, maximum=1e4),
+              "(1e-4 to 1e4)", positive=True, minimum=1e-4, maximum=1e4),
         Field("mesh_stiffness", "stiffness", "mesh stiffness referred to the `from` shaft; "
               "absent: a **rigid** mesh", positive=True, default_doc="none (rigid)"),
         Field("mesh_stiffness_linear", "special", "mesh stiffness on the line of action; "
