@@ -19,22 +19,24 @@ def _hz_text(f: float) -> str:
 
 
 # ------------------------------------------------------------------------ readers
-_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
+_PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
 
 
 def _hz(t: Table, key: str) -> float:
-    """A supply frequency in Hz; a bare number is refused (it would be rad/s).
+    """A frequency in Hz (supply, sample rate); a bare number is refused (it would be
+    rad/s).
 
-    A value written in plain ``Hz`` is taken as that number exactly (not through rad/s
-    and back), so that a saved frequency reads back equal.
+    A value written in ``Hz`` (``kHz``, ``MHz``) is taken as that number exactly (not
+    through rad/s and back), so that a saved frequency reads back equal.
     """
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
-        raise t.error(f"write the unit, e.g. \"{v:g} Hz\": a bare number would be read "
-                      "as rad/s", key)
+        raise t.error(f"write the unit, e.g. \"{v:g} Hz\" or \"{v / 1e3:g} kHz\": a bare "
+                      "number would be read as rad/s", key)
     f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
     m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
-    return float(m.group(1)) if m else f
+    return float(m.group(1)) * _PREFIX[m.group(2)] if m else f
 
 
 # ------------------------------------------------------------- shared helpers

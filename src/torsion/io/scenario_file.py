@@ -11,10 +11,7 @@ scenario, the sub-table and the key.
 
 from __future__ import annotations
 
-import math
-import re
-
-from ..errors import ModelError, ModelFileError
+from ..errors import ModelError
 from ..model.scenario import (
     SCENARIO_LAWS,
     Drive,
@@ -23,16 +20,13 @@ from ..model.scenario import (
     check_scenario,
 )
 from ..units import short, si_text
+from .excitation_tables import _hz
 from .schema import SCHEMA, keys, read_fields, write_fields
-from .tables import SubTable, Table, array_tables
+from .tables import SubTable, Table, array_tables, located
 
 #: The keys of each scenario table (unknown keys are named first, with a did-you-mean).
 SCENARIO_KEYS = {t: keys(t) for t in ("scenario", "scenario.initial", "scenario.drive",
                                       "scenario.load", "scenario.event")}
-
-_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
-_PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
-
 
 class _Nested(Table):
     """A ``[[scenario.load]]`` / ``[[scenario.event]]`` table, located through its
@@ -61,20 +55,6 @@ class _Nested(Table):
         if key is not None:
             s += f", key {short(key)}"
         return s
-
-
-def _hz(t: Table, key: str) -> float:
-    """A rate in Hz; a bare number is refused (it would be read as rad/s)."""
-    v = t.raw(key)
-    if isinstance(v, int | float) and not isinstance(v, bool):
-        raise t.error(f"write the unit, e.g. \"{v:g} Hz\" or \"{v / 1e3:g} kHz\"", key)
-    f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
-    m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
-    return float(m.group(1)) * _PREFIX[m.group(2)] if m else f
-
-
-def _located(t: Table, exc: ModelError, key: str | None = None) -> ModelFileError:
-    return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
 
 
 def _sub_lines(lines, section: str, start, stop) -> list:
@@ -128,7 +108,7 @@ def read_scenarios(data: dict, source: str, lines, model) -> tuple:
                 if kind == "event":  # a list of cylinders is one table, several events
                     j = _event_table_index(sc.events, j)
                 tab = _nested_tables(t, lines, line, nxt, kind)[j]
-            raise _located(tab, exc) from None
+            raise located(tab, exc) from None
         out.append(sc)
     return tuple(out)
 
@@ -195,7 +175,7 @@ def _read_one(t: Table, lines, line, nxt) -> Scenario:
                 ets = _nested_tables(t, lines, line, nxt, "event")
                 k = _event_table_index(events, bad[0])
                 raise ets[k].error(exc.bare, "time") from None
-        raise _located(t, exc) from None
+        raise located(t, exc) from None
 
 
 def _event_table_index(events, j: int) -> int:
@@ -221,7 +201,7 @@ def _read_load(t: Table):
     try:
         return Load(at, law, torque, speed, name, where=t.where())
     except ModelError as exc:
-        raise _located(t, exc, "torque") from None
+        raise located(t, exc, "torque") from None
 
 
 def _read_event(t: Table) -> list:
@@ -243,7 +223,7 @@ def _read_event(t: Table) -> list:
         try:
             ev = ScenarioEvent(**kw, cylinder=c)
         except ModelError as exc:
-            raise _located(t, exc) from None
+            raise located(t, exc) from None
         object.__setattr__(ev, "_table", t.index)  # not a field: not compared
         out.append(ev)
     return out
