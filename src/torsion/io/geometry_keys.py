@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from ..errors import ModelError, ModelFileError
 from ..model import components as comp
-from ..model.geometry import GeometricShaft, Material, Piece, material
+from ..model.geometry import GeometricShaft, Material, material
 from .material_keys import (  # noqa: F401  (re-exported)
     _need_material,
     _piece,
@@ -91,7 +91,6 @@ def read_shaft(t: Table) -> GeometricShaft:
     if mat is None:
         raise t.error("a shaft from geometry needs 'material' or 'shear_modulus'",
                       "material")
-    diameter, inner = kw.get("diameter"), kw.get("inner_diameter", 0.0)
     if t.has("sections"):
         secs = t.raw("sections")
         for key in ("length", "end_diameter", "end_inner_diameter"):
@@ -108,16 +107,10 @@ def read_shaft(t: Table) -> GeometricShaft:
             pieces.append(_piece(st))
             st.finish()
     else:
-        if diameter is None:
+        if "diameter" not in kw:
             raise t.error("a shaft from geometry needs 'diameter' and 'length' (or "
                           "'sections')", "diameter")
-        L = t.quantity("length", "length", positive=True)
-        De = t.quantity("end_diameter", "length", diameter, positive=True)
-        de = t.quantity("end_inner_diameter", "length", inner, minimum=0.0)
-        try:
-            pieces = [Piece(L, diameter, De, inner, de)]
-        except ModelError as exc:
-            raise t.error(str(exc)) from None
+        pieces = [_piece(t)]
     kw.update(sections=tuple(pieces), material=mat)
     probe = call(t, GeometricShaft, **kw)
     d = shaft_damping(t, probe.geometry().stiffness())

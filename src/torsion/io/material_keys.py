@@ -53,10 +53,7 @@ def _piece(t: Table, outer_key: str = "diameter") -> Piece:
     d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
     De = t.quantity("end_diameter", "length", D, positive=True)
     de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    try:
-        return Piece(L, D, De, d, de)
-    except ModelError as exc:
-        raise t.error(str(exc)) from None
+    return call(t, Piece, L, D, De, d, de)
 
 
 def _make(t: Table, cls, kw: dict):
