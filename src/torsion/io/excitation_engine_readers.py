@@ -175,14 +175,13 @@ def _write_engine(e) -> dict:
 
 
 #: The keys of a throw that the ``[[excitation]]`` table may give for every throw.
-_THROW_SHARED = ("suction_pressure", "discharge_pressure", "exponent")
+_THROW_SHARED = tuple(f.key for f in SOURCE_SCHEMA["excitation.throw"][7:10])
 
 
 def _read_compressor(t: Table, base: Path):
     from ..excitation.compressor import CompressorSource, Throw
 
-    shared = {k: t.quantity(k, "pressure", positive=True) if k != "exponent" else
-              t.number(k) for k in _THROW_SHARED if t.has(k)}
+    shared = read_source(t, SOURCE_SCHEMA["excitation.throw"][7:10], None)
     raw = t.raw("throw")
     if isinstance(raw, dict):
         raise t.error("write each throw as [[excitation.throw]] (an array of tables)",
@@ -192,7 +191,7 @@ def _read_compressor(t: Table, base: Path):
     throws = []
     for k, item in enumerate(raw):
         s = Table(item, "excitation.throw", k, t.file, t.line)
-        kw = {**shared, **read_source(s, SOURCE_SCHEMA["excitation.throw"][7:10], Throw)}
+        kw = {**shared, **read_source(s, SOURCE_SCHEMA["excitation.throw"][7:10], None)}
         for key in _THROW_SHARED:
             if key not in kw:
                 raise s.error("is missing (here or in the [[excitation]] table)", key)
