@@ -226,8 +226,10 @@ def test_extreme_gear_ratio_is_refused(tmp_path, capsys):
 
 @pytest.mark.parametrize(("operating", "message"), [
     ("points = 1000000", "key 'points': 1e\\+06 is too large: at most 100000"),
-    ("orders = [" + ", ".join(["1.5"] * 20_000) + "]", "20000 orders: at most 1000"),
-    ("orders = [" + ", ".join(["-1"] * 200_000) + "]", r"got \[-1, -1, .*\.\.\."),
+    ("orders = [" + ", ".join(["1.5"] * 20_000) + "]",
+     "key 'orders': 20000 values: at most 1000"),
+    ("orders = [" + ", ".join(["-1"] * 200_000) + "]",
+     "key 'orders': 200000 values: at most 1000"),
 ], ids=["points 1e6", "20000 orders", "200000 bad orders"])
 def test_operating_counts_are_bounded(tmp_path, capsys, operating, message):
     """points = 1e6 and 20,000 orders ran out of time or memory; a bad 200,000-long list
@@ -236,7 +238,7 @@ def test_operating_counts_are_bounded(tmp_path, capsys, operating, message):
 
     text = TWO + f'[operating]\nsweep = ["0 rpm", "3000 rpm"]\n{operating}\n'
     line = _run_bad(tmp_path, capsys, text)
-    assert re.search(message, line), line
+    assert re.search(message, line) and len(line) < 400, line
 
 
 def test_long_quantity_strings_are_refused_fast():

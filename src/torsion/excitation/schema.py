@@ -27,8 +27,9 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
         F("margin", "number", "required separation margin, percent", minimum=0.0),
         F("points", "integer", "number of speeds in the sweep grid", minimum=2,
           maximum=100_000),
-        F("orders", "special", "orders to show/check, e.g. `[0.5, 1, 1.5]`",
-          type_doc="list of numbers, > 0, <= 1000", default_doc="those the sources make"),
+        F("orders", "numbers", "orders to show/check, e.g. `[0.5, 1, 1.5]`", positive=True,
+          maximum=1000.0, length=1000, type_doc="list of numbers, > 0, <= 1000",
+          default_doc="those the sources make"),
     ),
     "excitation.harmonic": (
         F("at", "string", "inertia name"),

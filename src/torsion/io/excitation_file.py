@@ -20,7 +20,7 @@ from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
 from ..excitation.schema import SOURCE_SCHEMA
-from ..units import short, si_text
+from ..units import si_text
 from . import excitation_engine_readers, excitation_source_readers
 from .excitation_tables import read_csv_card  # noqa: F401  (public)
 from .schema import keys, read_source, write_source
@@ -28,8 +28,8 @@ from .tables import Table, array_tables, call, plain_table
 
 #: Most speeds of a sweep (``points``), orders listed, and the highest order.
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
-MAX_ORDERS = 1000
-MAX_ORDER = 1000.0
+_ORDERS = next(f for f in SOURCE_SCHEMA["operating"] if f.key == "orders")
+MAX_ORDERS, MAX_ORDER = _ORDERS.length, _ORDERS.maximum
 
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
@@ -66,17 +66,6 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
         return None
     t = plain_table(data, "operating", source, lines, OPERATING_KEYS)
     kw = read_source(t, SOURCE_SCHEMA["operating"], Operating)
-    orders = t.raw("orders", None)
-    if orders is not None:
-        if not isinstance(orders, list) or not orders or any(
-                isinstance(o, bool) or not isinstance(o, int | float) or not o > 0
-                or not o <= MAX_ORDER for o in orders):
-            raise t.error(f"expected a list of positive numbers (orders, at most "
-                          f"{MAX_ORDER:g}), got {short(orders)}", "orders")
-        if len(orders) > MAX_ORDERS:
-            raise t.error(f"{len(orders)} orders: at most {MAX_ORDERS} are analysed",
-                          "orders")
-        kw["orders"] = tuple(float(o) for o in orders)
     t.finish()
     return call(t, Operating, **kw)
 

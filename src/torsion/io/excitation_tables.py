@@ -65,12 +65,15 @@ def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
     return v
 
 
-def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False) -> list | None:
+def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False,
+             maximum=None, most=None) -> list | None:
     v = t.raw(key, default)
     if v is default:
         return default
     if not isinstance(v, list) or not v:
         raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
+    if most is not None and len(v) > most:
+        raise t.error(f"{len(v)} values: at most {most}", key)
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
@@ -79,6 +82,8 @@ def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False)
             raise t.error(f"expected whole numbers, got {short(x)}", key)
         if positive and not x > 0:
             raise t.error(f"expected positive numbers, got {short(x)}", key)
+        if maximum is not None and x > maximum:
+            raise t.error(f"expected numbers at most {maximum:g}, got {short(x)}", key)
         out.append(int(x) if integer else float(x))
     return out
 

@@ -69,7 +69,7 @@ class SourceField(Field):
         As for :class:`Field` (``kind`` may also be one of the list
         kinds of this module).
     length : int, optional
-        A list of exactly this many values.
+        A list of exactly this many values (of ``"numbers"``: at most this many).
     length_of : str, optional
         A list of as many values as the (already read) list of this key.
     missing : str, optional
