@@ -19,7 +19,7 @@ from ..criteria.schema import LIMIT_SCHEMA
 from ..excitation.schema import SOURCE_SCHEMA
 from ..model.schema import DAMPING_SCHEMA, SCHEMA, Field
 from ..units import KINDS
-from .schema import _is_list_kind
+from .schema import _default, _is_list_kind
 
 #: The pages holding generated tables.
 PAGES = ("docs/model-format.md", "docs/model-format-excitation.md",
@@ -55,14 +55,6 @@ def _classes() -> dict:
             **{f"excitation.{k}": source_entry(k).cls for k in source_types()},
             **{f"limit.{k}": cls for k, cls in CRITERIA.items()},
             "damping.rayleigh": RayleighDamping, "damping.modal": ModalDamping}
-
-
-def _default(cls, attr: str):
-    """The class default of ``attr``; MISSING if required or no field of the class."""
-    if cls is None:
-        return dataclasses.MISSING
-    field = {f.name: f for f in dataclasses.fields(cls)}.get(attr)
-    return dataclasses.MISSING if field is None else field.default
 
 
 def _unit(kind: str) -> str:

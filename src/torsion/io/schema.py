@@ -38,12 +38,11 @@ def _required(f, cls) -> bool:
 
 
 def _default(cls, attr: str):
-    for f in dataclasses.fields(cls):
-        if f.name == attr:
-            if f.default is not dataclasses.MISSING:
-                return f.default
-            return dataclasses.MISSING
-    raise KeyError(attr)
+    """The class default of ``attr``; MISSING if required or no field of the class."""
+    if cls is None:
+        return dataclasses.MISSING
+    field = {f.name: f for f in dataclasses.fields(cls)}.get(attr)
+    return dataclasses.MISSING if field is None else field.default
 
 
 def read_fields(t, fields, cls, skip=()) -> dict:
