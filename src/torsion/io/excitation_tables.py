@@ -14,37 +14,29 @@ from .tables import Table
 REQUIRED_LIST = object()
 
 
-def _call(t: Table, fn, *args, **kw):
-    """``fn(*args, **kw)``, a ModelError from it placed in ``t`` (at its key if known)."""
-    try:
-        return fn(*args, **kw)
-    except ModelFileError:
-        raise
-    except ModelError as exc:
-        raise t.error(str(exc), getattr(exc, "key", None)) from None
-
-
 def _hz_text(f: float) -> str:
     return f"{float(f)!r} Hz"
 
 
 # ------------------------------------------------------------------------ readers
-_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*Hz\s*")
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
+_PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
 
 
 def _hz(t: Table, key: str) -> float:
-    """A supply frequency in Hz; a bare number is refused (it would be rad/s).
+    """A frequency in Hz (supply, sample rate); a bare number is refused (it would be
+    rad/s).
 
-    A value written in plain ``Hz`` is taken as that number exactly (not through rad/s
-    and back), so that a saved frequency reads back equal.
+    A value written in ``Hz`` (``kHz``, ``MHz``) is taken as that number exactly (not
+    through rad/s and back), so that a saved frequency reads back equal.
     """
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
-        raise t.error(f"write the unit, e.g. \"{v:g} Hz\": a bare number would be read "
-                      "as rad/s", key)
+        raise t.error(f"write the unit, e.g. \"{v:g} Hz\" or \"{v / 1e3:g} kHz\": a bare "
+                      "number would be read as rad/s", key)
     f = t.quantity(key, "frequency", positive=True) / (2 * math.pi)
     m = _PLAIN_HZ.fullmatch(v) if isinstance(v, str) else None
-    return float(m.group(1)) if m else f
+    return float(m.group(1)) * _PREFIX[m.group(2)] if m else f
 
 
 # ------------------------------------------------------------- shared helpers
@@ -73,12 +65,15 @@ def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
     return v
 
 
-def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False) -> list | None:
+def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False,
+             maximum=None, most=None) -> list | None:
     v = t.raw(key, default)
     if v is default:
         return default
     if not isinstance(v, list) or not v:
         raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
+    if most is not None and len(v) > most:
+        raise t.error(f"{len(v)} values: at most {most}", key)
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
@@ -87,6 +82,8 @@ def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False)
             raise t.error(f"expected whole numbers, got {short(x)}", key)
         if positive and not x > 0:
             raise t.error(f"expected positive numbers, got {short(x)}", key)
+        if maximum is not None and x > maximum:
+            raise t.error(f"expected numbers at most {maximum:g}, got {short(x)}", key)
         out.append(int(x) if integer else float(x))
     return out
 

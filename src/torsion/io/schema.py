@@ -31,13 +31,18 @@ from ..units import _RATE_KINDS, KINDS, si_text
 from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
 
 
+def _required(f, cls) -> bool:
+    """A key the file must hold: a class field without default (``f.required`` if no
+    class is given)."""
+    return f.required if cls is None else _default(cls, f.name) is dataclasses.MISSING
+
+
 def _default(cls, attr: str):
-    for f in dataclasses.fields(cls):
-        if f.name == attr:
-            if f.default is not dataclasses.MISSING:
-                return f.default
-            return dataclasses.MISSING
-    raise KeyError(attr)
+    """The class default of ``attr``; MISSING if required or no field of the class."""
+    if cls is None:
+        return dataclasses.MISSING
+    field = {f.name: f for f in dataclasses.fields(cls)}.get(attr)
+    return dataclasses.MISSING if field is None else field.default
 
 
 def read_fields(t, fields, cls, skip=()) -> dict:
@@ -49,8 +54,9 @@ def read_fields(t, fields, cls, skip=()) -> dict:
         The table being read.
     fields : sequence of Field
         Its schema.
-    cls : type
-        The model class (for the required keys: a dataclass field without default).
+    cls : type or None
+        The model class (for the required keys: a dataclass field without default;
+        None: the fields' own ``required``).
     skip : iterable of str, optional
         Keys the caller reads itself.
 
@@ -63,7 +69,7 @@ def read_fields(t, fields, cls, skip=()) -> dict:
     for f in fields:
         if f.kind == "special" or f.key in skip:
             continue
-        required = _default(cls, f.name) is dataclasses.MISSING
+        required = _required(f, cls)
         if not required and f.key not in t.data:
             t.has(f.key)
             continue
@@ -200,7 +206,7 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         if not _is_list_kind(f.kind):
             out.update(read_fields(t, (f,), cls))
             continue
-        required = _default(cls, f.name) is dataclasses.MISSING
+        required = _required(f, cls)
         if not required and not t.has(f.key):
             continue
         if f.kind == "hz":
@@ -211,7 +217,8 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         if f.kind == "names":
             v = _strings(t, f.key)
         elif f.kind in ("numbers", "integers"):
-            v = _numbers(t, f.key, None, integer=f.kind == "integers", positive=f.positive)
+            v = _numbers(t, f.key, None, integer=f.kind == "integers", positive=f.positive,
+                         maximum=f.maximum, most=f.length)
             if v is None:
                 raise t.error("is missing", f.key)
         elif f.kind == "torques":
@@ -272,3 +279,77 @@ def _same(v, d) -> bool:
         return bool(v == d)
     except ValueError:   # an array field against its default
         return False
+
+
+def one_of(t, keys) -> list:
+    """The keys of ``keys`` that ``t`` holds: at most one, else an error at the second.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    keys : sequence of str
+        Keys that exclude each other.
+
+    Returns
+    -------
+    list of str
+        The one key given, or none.
+    """
+    given = [k for k in keys if t.has(k)]
+    if len(given) > 1:
+        raise t.error(f"give one of {', '.join(map(repr, keys))}, not {given[0]!r} and "
+                      f"{given[1]!r}", given[1])
+    return given
+
+
+def together(t, keys, why: str = "") -> bool:
+    """True if ``t`` holds all of ``keys``, False if none; some only is an error.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    keys : sequence of str
+        Keys that go together.
+    why : str, optional
+        Added to the message (`` (a spring in series with a dashpot)``).
+    """
+    given = [k for k in keys if t.has(k)]
+    if given and len(given) < len(keys):
+        missing = next(k for k in keys if k not in given)
+        raise t.error(f"is needed with {given[0]!r}{why}", missing)
+    return bool(given)
+
+
+def read_inline(t, key: str, fields, cls=None):
+    """The inline table ``key = {...}`` of ``t``, read by its fields into ``cls``.
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table that holds it.
+    key : str
+        Its key.
+    fields : sequence of SourceField
+        Its keys (unknown keys are refused; located as ``key 'key.sub'``).
+    cls : type, optional
+        The class made of them (a ModelError of it is placed at ``key``); None: the
+        keyword arguments are returned.
+    """
+    from .tables import SubTable, call, unknown_key_message
+
+    spec = t.raw(key)
+    if not isinstance(spec, dict):
+        raise t.error("expected an inline table {" + ", ".join(
+            f"{f.key} = ..." for f in fields) + "}", key)
+    valid = [f.key for f in fields]
+    for k in spec:
+        if k not in valid:
+            raise t.error(unknown_key_message(k, valid), f"{key}.{k}")
+    sub = SubTable(spec, t, key)
+    kw = read_source(sub, fields, cls)
+    if cls is None:
+        return kw
+    return call(t, cls, at_key=key, **kw)
+
