@@ -86,3 +86,80 @@ def test_critical_speed_past_the_sweep_is_in_the_frame():
                                     (0.25, "1/4"), (3.14159, "3.142")])
 def test_order_label(n, text):
     assert _order_label(n) == text
+
+
+
+_CPVA = """
+[model]
+name = "cpva"
+[[inertia]]
+name = "A"
+inertia = 0.15
+[[inertia]]
+name = "F"
+inertia = 0.3
+[[inertia]]
+name = "G"
+inertia = 0.04
+[[inertia]]
+name = "V"
+inertia = 8
+[[shaft]]
+name = "a"
+from = "A"
+to = "F"
+stiffness = 5e5
+[[shaft]]
+name = "b"
+from = "F"
+to = "G"
+stiffness = 2000
+[[shaft]]
+name = "c"
+from = "G"
+to = "V"
+stiffness = 1e4
+[[pendulum_absorber]]
+name = "P"
+attach = "F"
+mass = 0.2
+count = 3
+radius = 0.09
+order = 2
+[operating]
+sweep = ["700 rpm", "6500 rpm"]
+[[excitation]]
+type = "harmonic"
+at = "A"
+order = 2
+amplitude = 80
+"""
+
+
+def test_speed_dependent_mode_labels_give_the_frequency_at_the_label(tmp_path):
+    """A pendulum absorber makes the mode lines speed-dependent: each label sits at the
+    right end of its line and must give the frequency there (it gave the start value:
+    'mode 2: 23.56 Hz' written on a line at 87 Hz); one hidden mode is one value."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    matplotlib.use("Agg")
+    (tmp_path / "m.toml").write_text(_CPVA)
+    res = campbell(torsion.load_model(tmp_path / "m.toml"))
+    hz = res.frequencies / (2 * np.pi)
+    fig = res.plot()
+    try:
+        _, texts = _texts(fig)
+        labels = [t.get_text() for t in texts if t.get_text().startswith("mode ")]
+        for m_ in range(hz.shape[1]):
+            if hz[-1, m_] < 1.1 * 2 * 6500 / 60:
+                lab = [s for s in labels if s.startswith(f"mode {m_ + 1}:")]
+                assert lab, labels
+                if "absorber" not in lab[0]:
+                    assert lab[0] == f"mode {m_ + 1}: {hz[-1, m_]:.4g} Hz"
+        assert abs(hz[0, 1] - hz[-1, 1]) > 0.5 * hz[-1, 1]   # the case is speed-dependent
+        note = [s for s in labels if "above the frame" in s]
+        rng = note[0].split("(")[1].split(" Hz)")[0].split("-")
+        assert len(rng) == 1 or rng[0] != rng[1]     # never '550.7-550.7 Hz'
+    finally:
+        plt.close(fig)

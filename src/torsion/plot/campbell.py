@@ -113,7 +113,9 @@ def plot_campbell(result, ax=None, *, max_label_orders: int = 40):
                 if a["mode"] and a["mode"][-1]}
     for m_, y, p in zip(shown, y_end, placed, strict=True):
         a = absorber.get(m_ + 1)
-        text = (f"mode {m_ + 1}: {hz[0, m_]:.4g} Hz" if a is None else
+        # the label sits at the right end: the frequency there (a speed-dependent
+        # line, e.g. beside a pendulum absorber, is not at its start value)
+        text = (f"mode {m_ + 1}: {hz[-1, m_]:.4g} Hz" if a is None else
                 f"mode {m_ + 1}: absorber {a['name']} (order {a['order']:.4g})")
         ax.annotate(text, (x1, y),
                     textcoords="offset points", xytext=(-4, p - y / fmax * h_pt),
@@ -124,7 +126,10 @@ def plot_campbell(result, ax=None, *, max_label_orders: int = 40):
     if hidden:
         a, b = hidden[0], hidden[-1]
         which = f"mode {a + 1}" if a == b else f"modes {a + 1}-{b + 1}"
-        ax.text(0.995, 0.995, f"{which} ({hz[0, a]:.4g}-{hz[0, b]:.4g} Hz) above the "
+        f_lo, f_hi = float(np.min(hz[:, hidden])), float(np.max(hz[:, hidden]))
+        freq = (f"{f_lo:.4g}" if f"{f_lo:.4g}" == f"{f_hi:.4g}"
+                else f"{f_lo:.4g}-{f_hi:.4g}")
+        ax.text(0.995, 0.995, f"{which} ({freq} Hz) above the "
                 "frame: no order shown reaches them", transform=ax.transAxes,
                 ha="right", va="top", fontsize=7, color="tab:blue",
                 bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none",
