@@ -75,3 +75,14 @@ def test_a_transparent_figure_keeps_its_alpha():
 
     im = Image.open(io.BytesIO(png))
     assert im.mode == "RGBA" and _pixels(png)[..., 3].min() == 0
+
+
+def test_campbell_note_defines_the_relative_strength_as_computed():
+    """The report's note said 'over the largest of the train's crossings'; the strength
+    is per element (the CLI, the JSON and CampbellCrossing say so): the note agrees."""
+    from torsion.report.excitation_sections import excitation_sections
+
+    secs = excitation_sections(torsion.load_model("example:diesel-generator"))
+    body = next(s for s in secs if s.id == "campbell").body
+    assert "in an element over the most that element carries" in body
+    assert "largest of the train's crossings" not in body

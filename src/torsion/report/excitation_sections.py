@@ -63,8 +63,9 @@ def excitation_sections(model, system=None) -> list[Section]:
             + f"<p class='note'>Required margin {r.required_margin:g} % (API 684-style, "
               "from the nearer range edge); relative strength = resonant vibratory torque "
               "of the crossing (phase-vector sum of the order weighted by the mode "
-              "shape, same dynamic magnifier in every mode) over the largest of the "
-              "train's crossings from standstill to the top of the margin band; "
+              "shape, same dynamic magnifier in every mode) in an element over the "
+              "most that element carries in any crossing from standstill to the top of "
+              "the margin band, largest over the elements; "
               f"significant from {r.significance.get('threshold', 0.02):g}. "
               "See docs/campbell.md.</p>"
             + figure_html(r.plot(), "Campbell diagram")
