@@ -94,3 +94,21 @@ def test_the_operating_sweep_is_the_default_grid(rotor_file, capsys):
     assert main(["campbell", str(rotor_file), "--lateral", "--count", "2", "--json"]) == 0
     sp = json.loads(capsys.readouterr().out)["lateral_campbell"]["speeds_rad_s"]
     assert len(sp) == 61 and sp[-1] == pytest.approx(200 * math.pi)
+
+
+def test_lateral_modes_text_lists_the_lowest_and_says_so(rotor_file, capsys):
+    """Without --count the text listed every lateral mode (4 per node: 68 lines up to
+    45 kHz for a 5-disk rotor); it lists the lowest 12 and says how many there are, the
+    JSON keeps all of them; the speed is also given in rpm."""
+    from torsion.rotor.cli import TEXT_COUNT
+
+    assert main(["modes", str(rotor_file), "--lateral", "--json"]) == 0
+    total = len(json.loads(capsys.readouterr().out)["lateral_modes"])
+    assert total > TEXT_COUNT
+    assert main(["modes", str(rotor_file), "--lateral", "--speed", "3000 rpm"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "(3000 rpm)" in out[0]
+    assert out[-1] == f"lowest {TEXT_COUNT} of {total} lateral modes (--count N for more)"
+    assert len(out) == TEXT_COUNT + 3
+    assert main(["modes", str(rotor_file), "--lateral", "--count", "3"]) == 0
+    assert len(capsys.readouterr().out.splitlines()) == 5

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+from math import pi
+
 from ..errors import AnalysisError
+
+#: Lateral modes the text lists without ``--count`` (the JSON has all of them): a
+#: finite-element rotor has four per node, the upper ones of no practical interest.
+TEXT_COUNT = 12
 
 
 def cmd_lateral_modes(args) -> int:
@@ -32,11 +38,14 @@ def cmd_lateral_modes(args) -> int:
     if args.json:
         _emit_json({"model": model.name, "speed_rad_s": speed, "lateral_modes": modes})
         return 0
-    print(f"lateral modes of {model.name} at {speed:g} rad/s")
+    shown = modes if args.count is not None else modes[:TEXT_COUNT]
+    print(f"lateral modes of {model.name} at {speed:g} rad/s ({speed * 30 / pi:g} rpm)")
     print(f"{'mode':>4}  {'frequency (Hz)':>14}  {'whirl':<8}  damping ratio")
-    for i, m in enumerate(modes, 1):
+    for i, m in enumerate(shown, 1):
         print(f"{i:>4}  {m['frequency_hz']:>14.4f}  {m['whirl']:<8}  "
               f"{m['damping_ratio']:.4g}")
+    if len(shown) < len(modes):
+        print(f"lowest {len(shown)} of {len(modes)} lateral modes (--count N for more)")
     return 0
 
 
