@@ -112,3 +112,112 @@ def test_lateral_modes_text_lists_the_lowest_and_says_so(rotor_file, capsys):
     assert len(out) == TEXT_COUNT + 3
     assert main(["modes", str(rotor_file), "--lateral", "--count", "3"]) == 0
     assert len(capsys.readouterr().out.splitlines()) == 5
+
+
+TWO_DISKS = """
+[model]
+name = "two-disk rotor on three bearings"
+format_version = 1
+
+[[disk]]
+name = "B1"
+
+[[disk]]
+name = "D1"
+mass = "15 kg"
+polar_inertia = "0.12 kg*m^2"
+transverse_inertia = "0.06 kg*m^2"
+unbalance = ["0.05 mm", "15 kg"]
+
+[[disk]]
+name = "B2"
+
+[[disk]]
+name = "D2"
+mass = "25 kg"
+polar_inertia = "0.3 kg*m^2"
+transverse_inertia = "0.15 kg*m^2"
+
+[[disk]]
+name = "B3"
+
+[[beam]]
+from = "B1"
+to = "D1"
+diameter = "50 mm"
+length = "0.3 m"
+material = "steel"
+
+[[beam]]
+from = "D1"
+to = "B2"
+diameter = "50 mm"
+length = "0.3 m"
+material = "steel"
+
+[[beam]]
+from = "B2"
+to = "D2"
+diameter = "60 mm"
+length = "0.4 m"
+material = "steel"
+
+[[beam]]
+from = "D2"
+to = "B3"
+diameter = "60 mm"
+length = "0.4 m"
+material = "steel"
+
+[[bearing]]
+at = "B1"
+stiffness = "5e7 N/m"
+damping = "500 N*s/m"
+
+[[bearing]]
+at = "B2"
+kxx = "8e7 N/m"
+kyy = "4e7 N/m"
+damping = "800 N*s/m"
+
+[[bearing]]
+at = "B3"
+stiffness = "5e7 N/m"
+damping = "500 N*s/m"
+"""
+
+
+def test_lateral_plots_readable(rotor_file, tmp_path):
+    """The line numbers of a close forward/backward pair were drawn on top of each other;
+    the CLI's figures name the model; the response's log axis spans six decades below
+    its peak, not the ten that the near-zero radii at standstill made."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from torsion.rotor.cli_analyses import _titled
+
+    model = loads(rotor_file.read_text())
+    two = loads(TWO_DISKS)    # its pairs 1-2 and 3-4 run 2.4 and 14 Hz apart
+    res = lateral_campbell_diagram(two.rotor, np.linspace(0.0, 1257.0, 13), 4)
+    fig = _titled(res.plot(), "my rotor")
+    try:
+        ax = fig.axes[0]
+        assert ax.get_title() == "lateral Campbell diagram: my rotor"
+        fig.canvas.draw()
+        r = fig.canvas.get_renderer()
+        nums = [t.get_window_extent(r) for t in ax.texts if t.get_text().isdigit()]
+        assert len(nums) == 4
+        for i, a in enumerate(nums):
+            for b in nums[i + 1:]:
+                assert not a.overlaps(b)
+    finally:
+        plt.close(fig)
+    resp = unbalance_response(model.rotor, np.linspace(0.0, 1200.0, 61))
+    fig = resp.plot()
+    try:
+        lo, hi = fig.axes[0].get_ylim()
+        assert hi / lo < 1e7
+    finally:
+        plt.close(fig)

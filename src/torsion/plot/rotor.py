@@ -11,6 +11,7 @@ import numpy as np
 
 from ..units import RPM
 from ._mpl import axes, outside_legend
+from .campbell import _spread
 
 _WHIRL_STYLE = {"forward": ("C0", "-"), "backward": ("C3", "--")}
 
@@ -53,6 +54,7 @@ def plot_lateral_campbell(result, ax=None):
     rpm = result.speeds / RPM
     seen = set()
     top = 0.0
+    ends = []   # (frequency at the line's end, number, rpm there, colour)
     for i, m in enumerate(result.modes, 1):
         colour, style = _WHIRL_STYLE.get(m["whirl"], ("0.4", ":"))
         f = np.asarray(m["frequency_hz"], dtype=float)
@@ -61,9 +63,7 @@ def plot_lateral_campbell(result, ax=None):
         ax.plot(rpm, f, color=colour, ls=style, lw=1.4, label=lab)
         ok = np.flatnonzero(np.isfinite(f))
         if ok.size:
-            ax.annotate(f"{i}", (rpm[ok[-1]], f[ok[-1]]), xytext=(3, 0),
-                        textcoords="offset points", fontsize=7, va="center",
-                        color=colour)
+            ends.append((float(f[ok[-1]]), i, rpm[ok[-1]], colour))
             top = max(top, float(np.nanmax(f)))
     sync = result.speeds / (2 * math.pi)
     ax.plot(rpm, sync, color="k", lw=1.0, label="1x (synchronous)")
@@ -88,6 +88,16 @@ def plot_lateral_campbell(result, ax=None):
     start = [f for f in start if math.isfinite(f)]
     hi = max([float(sync[-1])] + start)
     ax.set_ylim(0, 1.15 * min(hi, top) if top else (1.15 * hi if hi > 0 else 1))
+    # line numbers at the right ends, moved apart (a forward/backward pair a few Hz
+    # apart had its two numbers drawn on top of each other)
+    fig.canvas.draw()
+    y0, y1 = ax.get_ylim()
+    h_pt = ax.get_window_extent().height * 72.0 / fig.dpi
+    ends = sorted(e for e in ends if e[0] <= y1)
+    want = [(f - y0) / (y1 - y0) * h_pt for f, *_ in ends]
+    for (f, i, x, colour), p in zip(ends, _spread(want, 8.0, 0.0, h_pt), strict=True):
+        ax.annotate(f"{i}", (x, f), xytext=(3, p - (f - y0) / (y1 - y0) * h_pt),
+                    textcoords="offset points", fontsize=7, va="center", color=colour)
     ax.set_xlabel("speed (rpm)")
     ax.set_ylabel("whirl frequency (Hz)")
     ax.set_title("lateral Campbell diagram")
@@ -123,6 +133,11 @@ def plot_unbalance_response(result, ax=None, stations=None):
     _mark_criticals(ax, result.critical_speeds)
     if np.any(r > 0):
         ax.set_yscale("log")
+        # six decades below the peak: the near-zero radii of the lowest speeds (0 at
+        # standstill) stretched the axis over ten decades and flattened the peaks
+        peak = float(np.max([np.max(r[result.station(n)]) for n in names] or [0.0])) * 1e6
+        if peak > 0:
+            ax.set_ylim(bottom=max(ax.get_ylim()[0], 1e-6 * peak))
     ax.set_xlim(rpm[0], rpm[-1])
     ax.set_xlabel("speed (rpm)")
     ax.set_ylabel("orbit radius (µm)")

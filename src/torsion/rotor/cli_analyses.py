@@ -128,7 +128,7 @@ def cmd_lateral_campbell(args) -> int:
     if args.plot:
         from ..plot._mpl import save
 
-        save(result.plot(), args.plot)
+        save(_titled(result.plot(), model.name), args.plot)
     if args.json:
         _emit_json({"model": model.name, "lateral_campbell": result.to_dict()})
         return 0
@@ -178,7 +178,7 @@ def cmd_lateral_response(args) -> int:
     if args.plot:
         from ..plot._mpl import save
 
-        save(result.plot(), args.plot)
+        save(_titled(result.plot(), model.name), args.plot)
     if args.json:
         _emit_json({"model": model.name, **result.to_dict()})
         return 0
@@ -223,3 +223,10 @@ def lateral_dispatch(args, torsional, command: str) -> int:
         raise AnalysisError("--speeds is for --lateral (the torsional "
                             f"{command} takes --sweep LO:HI in rpm)")
     return torsional(args)
+
+
+def _titled(fig, name):
+    """Add the model's name to the figure's title (the results do not carry it)."""
+    ax = fig.axes[0]
+    ax.set_title(f"{ax.get_title()}: {name}")
+    return fig
