@@ -97,6 +97,9 @@ def test_get_and_scale_one_item():
     ("NOPE.sections[0].length", "has no part or component 'NOPE'"),
     ("FLYWHEEL.geometry[2].diameter", "index 2 is out of range"),
     ("MOTOR_SHAFT.sectons[0].length", "has no numeric key 'sectons'"),
+    # a list addressed without its index said "no part or component 'MOTOR_SHAFT.sections'"
+    ("MOTOR_SHAFT.sections.diameter", "'sections' of 'MOTOR_SHAFT' is a list: address one "
+                                      "of its items, 'MOTOR_SHAFT.sections[i].diameter'"),
 ])
 def test_bad_item_paths_one_line(path, words):
     m = load_model("example:compressor-from-geometry")
@@ -132,3 +135,16 @@ def test_item_paths_in_candidate_and_study_files(tmp_path):
     (r,) = resolve(load_study(st), m)
     assert r.path == "MOTOR_SHAFT.sections[1].diameter"
     assert list(r.values) == pytest.approx([0.19, 0.21])
+
+
+def test_a_key_set_through_another_one_is_named_so():
+    """A pendulum given by its order: its 'length' is a key of the table, but not given;
+    the message said "has no numeric key 'length'" as if the key did not exist."""
+    from pathlib import Path
+
+    m = load_model(Path(__file__).parents[2] / "examples/studies/pendulum-engine.toml")
+    with pytest.raises(ModelError) as exc:
+        parameter(m, "CPVA.length")
+    msg = str(exc.value)
+    assert "'length' is not given for 'CPVA' in the model" in msg and "order" in msg, msg
+    assert "\n" not in msg

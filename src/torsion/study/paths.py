@@ -143,6 +143,14 @@ class _Index:
         hit = self.by_name.get(name)
         if hit is None:
             names = list(self.by_name)
+            owner, _, lkey = name.rpartition(".")
+            if owner in self.by_name:
+                o = self.by_name[owner][2]
+                attr = list_keys(_table(o)).get(lkey)
+                if attr is not None and hasattr(o, attr):
+                    raise ModelError(f"parameter {path!r}: {lkey!r} of {owner!r} is a "
+                                     f"list: address one of its items, "
+                                     f"'{owner}.{lkey}[i].{key}' (0 is the first)")
             generated = ""
             if name in {i.name for i in self.model.train.inertias} | {
                     s.name for s in self.model.train.shafts}:
@@ -161,6 +169,12 @@ class _Index:
     def _no_key(self, path, obj, key, keys):
         table = _table(obj)
         lists = [f"{k}[i].KEY" for k, a in list_keys(table).items() if hasattr(obj, a)]
+        field = next((f for f in SCHEMA.get(table, ()) if f.key == key), None)
+        if field is not None and getattr(obj, field.name, 0) is None:
+            return ModelError(f"parameter {path!r}: {key!r} is not given for "
+                              f"{obj.name!r} in the model (a key given instead sets "
+                              f"it), so it cannot be varied: give {key!r} in the model "
+                              f"file, or vary one of {', '.join(list(keys) + lists)}")
         return ModelError(f"parameter {path!r}: [[{table.replace('shaft_geometry', 'shaft')}]]"
                           f" {obj.name!r} has no numeric key {key!r}"
                           f"{did_you_mean(key, list(keys) + lists)}; keys: "
