@@ -212,3 +212,14 @@ stiffness = "1e4 N*m/rad"
     out = torsion.dumps(plain)
     assert "unbalance" not in out and 'stiffness = 1000000000.0' in out
     assert torsion.loads(out).rotor == plain.rotor
+
+
+@pytest.mark.parametrize("edit, words", [
+    # B1 -> M -> B1 is a loop beside B2 -> D: the message named no beam
+    (('to = "B2"', 'to = "B1"'), "the chain B2 -> D leaves out the beams B1-M, M-B1"),
+])
+def test_broken_chain_names_the_beams(edit, words):
+    with pytest.raises(ModelFileError) as exc:
+        loads(ROTOR.replace(*edit, 1), "r.toml")
+    msg = str(exc.value)
+    assert words in msg and "\n" not in msg and msg.startswith("r.toml"), msg

@@ -129,14 +129,22 @@ def _chain(rotor: LateralRotor) -> list:
     if not rotor.beams:
         raise ModelError("the lateral rotor has no [[beam]]")
     first = [b for b in rotor.beams if b.from_ not in ends]
-    if len(first) != 1:
-        raise ModelError("the [[beam]] tables do not form one chain along the axis")
+    what = "the [[beam]] tables do not form one chain along the axis (each runs from -> to"
+    if not first:
+        raise ModelError(f"{what} along +z): they close a loop, no beam starts the chain")
+    if len(first) > 1:
+        raise ModelError(f"{what} along +z): {len(first)} chains start, at "
+                         + ", ".join(repr(b.from_) for b in first))
     order, b = [], first[0]
     while b is not None:
         order.append(b)
         b = starts.get(b.to)
     if len(order) != len(rotor.beams):
-        raise ModelError("the [[beam]] tables do not form one chain along the axis")
+        chain = " -> ".join([order[0].from_] + [c.to for c in order])
+        kept = {id(c) for c in order}
+        rest = ", ".join(f"{c.from_}-{c.to}" for c in rotor.beams if id(c) not in kept)
+        raise ModelError(f"{what} along +z): the chain {chain} leaves out the beams "
+                         f"{rest}")
     return order
 
 
