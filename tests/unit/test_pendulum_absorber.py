@@ -286,3 +286,16 @@ def test_modes_command_speed_option(tmp_path, capsys):
     assert main(["modes", "example:turbine-generator", "--speed", "100"]) == 2
     err = capsys.readouterr().err
     assert "--speed is for --lateral" in err and err.count("\n") == 1
+
+
+def test_modes_negative_speed_names_the_option_as_typed(tmp_path, capsys):
+    """'--speed "-5 rpm"' said "speed must be a finite speed >= 0 rad/s, got
+    -0.5235987755982988": the option and the value as typed, one line."""
+    from torsion.cli import main
+
+    path = tmp_path / "p.toml"
+    path.write_text(BASE + PEND + OPER, encoding="utf-8")
+    assert main(["modes", str(path), "--speed", "-5 rpm"]) == 2
+    err = capsys.readouterr().err
+    assert "--speed: must be a finite speed >= 0, got '-5 rpm'" in err
+    assert err.count("\n") == 1

@@ -256,4 +256,8 @@ def at_speed_option(model, system, text=None):
         from ..units import to_si
 
         speed = to_si(text, "speed", "--speed")
+        if not speed >= 0.0 or speed == float("inf"):   # the option as typed, not in SI
+            from ..errors import ModelError
+
+            raise ModelError(f"--speed: must be a finite speed >= 0, got {text!r}")
     return speed, (system if speed is None else system_at_speed(system, speed))
