@@ -70,7 +70,7 @@ from .campbell_result import (  # noqa: F401  (re-exported: public names of this
     Crossing,
     Margin,
 )
-from .campbell_speed import absorber_note, is_absorber_crossing, prepare
+from .campbell_speed import absorber_note, crossing_modes, is_absorber_crossing, prepare
 
 
 def separation_margin(critical_speed: float, operating_range) -> tuple[float, str]:
@@ -157,7 +157,9 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     frequencies : array_like, shape (n_speeds, n_modes), optional
         Speed-dependent natural frequencies on ``operating.speed_grid()``, rad/s
         (the mode shapes are still those of the linear train).  The sweep must then
-        cover the margin band.
+        cover the margin band.  (A model with a pendulum absorber needs none: its
+        frequencies are solved at each speed of the grid and each crossing's strength
+        uses the mode shape at its own speed.)
     significance : float, optional
         Relative strength from which a crossing counts as significant.
 
@@ -184,6 +186,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
     if system is None:
         system = assemble(model.train)
     speedy = None if frequencies is not None else prepare(model, system, op)
+    standstill = system
     if speedy is not None:  # pendulum absorbers: per-speed frequencies (campbell_speed)
         op, system, per_speed, describe = speedy
     grid = op.speed_grid()
@@ -278,11 +281,19 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
             "element_references": {}}
     if src_all.size and raw:
         items = [(n, m, sp, fr) for n, m, sp, fr, _ in raw] + ref
-        st, torque, floor, gain = _modal_excitation(model, system, modes, items,
-                                                    src_all.size)
+        shapes_of, col_mode = modes, np.arange(len(modes))   # a column per mode
+        if speedy is not None:   # a column per crossing: its shape at its own speed
+            shapes_of = crossing_modes(standstill, items, nm)
+            col_mode = np.array([it[1] for it in items], dtype=int)
+        cols = (list(range(len(items))) if speedy is not None
+                else [it[1] for it in items])
+        st, torque, floor, gain = _modal_excitation(
+            model, system, shapes_of,
+            [(n, c, sp, fr) for (n, _m, sp, fr), c in zip(items, cols, strict=True)],
+            src_all.size)
         # per-element resonant torque per unit Q: torque_{c,e} = gain_c * K[e, m_c]
-        kt = np.abs(modes.element_stiffness[:, None] * modes.twist)  # (n_el, n_modes)
-        ref_mode = np.array([it[1] for it in ref], dtype=int)
+        kt = np.abs(shapes_of.element_stiffness[:, None] * shapes_of.twist)
+        ref_mode = np.array(cols[len(raw):], dtype=int)
         ref_gain = gain[len(raw):]
         at = {s_: i for i, s_ in enumerate(system.stations)}
         n_e = np.array([system.speed_ratio[at[e.to if e.from_ == GROUND else e.from_]]
@@ -291,15 +302,16 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
                                                             speed=n_e)
         if ref:
             j = len(raw) + int(np.argmax(torque[len(raw):]))
-            e_top = int(np.argmax(kt[:, items[j][1]]))
+            e_top = int(np.argmax(kt[:, cols[j]]))
             info["reference"] = {"mode": items[j][1] + 1, "order": items[j][0],
                                  "speed_rpm": items[j][2] / RPM,
                                  "resonant_torque_n_m_per_q": float(torque[j]),
                                  "element": modes.elements[e_top]}
         used = set()
-        for i, (n, m, _sp, _fr, _) in enumerate(raw):
+        for i, (n, _m, _sp, _fr, _) in enumerate(raw):
             if n in unmatched:  # no source makes it: checked like a hand-given order
                 continue
+            m = cols[i]
             strengths[i] = float(st[i])
             torques[i] = float(torque[i])
             rel[i] = float(gain[i] * r_mode[m]) if r_mode[m] > 0 else 0.0
@@ -311,7 +323,7 @@ def campbell(model, system=None, operating=None, *, orders=None, count: int | No
             mm = int(np.argmax(load_em[e]))
             j = len(raw) + int(best[mm])
             info["element_references"][modes.elements[e]] = {
-                "mode": mm + 1, "order": items[j][0], "speed_rpm": items[j][2] / RPM,
+                "mode": int(col_mode[mm]) + 1, "order": items[j][0], "speed_rpm": items[j][2] / RPM,
                 "resonant_torque_n_m_per_q": float(e_ref[e])}
     if speedy is not None:
         info["absorbers"] = describe(share)

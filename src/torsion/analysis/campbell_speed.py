@@ -6,8 +6,9 @@ speed of the grid is solved on its own, ``K(Omega) = K_0 + Omega^2 K_2`` against
 (one dense symmetric eigen-solve per speed in the reduced coordinates; a train with
 massless coordinates is re-assembled at each speed and solved by
 :func:`~torsion.analysis.modal.natural_modes`).  The mode shapes used for the crossings'
-strengths are those at :func:`~torsion.assembly.speed.modal_speed` (top of the operating
-range).
+strengths are those at each crossing's own speed (:func:`crossing_modes`; the shapes
+change with the speed, e.g. a mode that leaves the hub at rest near the absorber's
+tuned order).
 
 The absorber's own mode runs along ``n x speed`` (its tuning order; exactly so on a
 rigid hub, nearly so when the absorber is light).  It is not a structural resonance of
@@ -219,3 +220,57 @@ def absorber_note(order: float, mode: int, speed: float) -> dict:
     return {"order": float(order), "mode": mode + 1, "speed_rpm": float(speed / RPM),
             "note": "absorber mode (the pendulum's own line, n x speed): not a "
                     "structural resonance"}
+
+
+def crossing_modes(system, items, count: int):
+    """The mode shapes of each crossing at its own speed, one column per crossing.
+
+    For the strengths of a speed-dependent train: a mode's shape changes with the speed
+    (near an absorber's veering, a mode can move the hub at one speed and leave it at
+    rest at another), so the shape of the top of the range misjudges a crossing far
+    below it.
+
+    Parameters
+    ----------
+    system : System
+        At standstill (the speed terms not in ``K``).
+    items : list of (order, mode index, speed, frequency)
+        The crossings (speeds rad/s, > 0).
+    count : int
+        Modes solved at each speed (at least the largest mode index + 1).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``shapes`` (n_stations, n_items), ``twist`` (n_elements, n_items) **times the
+        element stiffness at the crossing's speed** (so ``element_stiffness`` is 1:
+        the pendulum spring's stiffness depends on the speed), ``modal_inertia``
+        (n_items), ``elements``; column ``j`` is mode ``items[j][1]`` at speed
+        ``items[j][2]``, of the functions' ``modes`` argument in
+        :mod:`torsion.analysis.campbell`.
+    """
+    from types import SimpleNamespace
+
+    from .modal import natural_modes
+
+    shapes = twist = None
+    modal_inertia = np.ones(len(items))
+    solved = {}
+    names = ()
+    for j, (_n, m, sp, _f) in enumerate(items):
+        md = solved.get(sp)
+        if md is None:
+            md = solved[sp] = natural_modes(system_at_speed(system, sp), count=count,
+                                            damped=False)
+        if shapes is None:
+            names = md.elements
+            shapes = np.zeros((md.shapes.shape[0], len(items)))
+            twist = np.zeros((md.twist.shape[0], len(items)))
+        if m < len(md):
+            shapes[:, j] = np.real(md.shapes[:, m])
+            twist[:, j] = md.element_stiffness * np.real(md.twist[:, m])
+            modal_inertia[j] = md.modal_inertia[m]
+    if shapes is None:
+        shapes, twist = np.zeros((len(system.stations), 0)), np.zeros((0, 0))
+    return SimpleNamespace(shapes=shapes, twist=twist, modal_inertia=modal_inertia,
+                           element_stiffness=np.ones(twist.shape[0]), elements=names)
