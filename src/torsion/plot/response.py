@@ -23,8 +23,9 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
     result : ResponseResult
         From :func:`torsion.analysis.forced.harmonic_response`.
     quantity : str, optional
-        ``"angle"`` (shown in deg), ``"torque"`` (kN m), ``"stress"`` (MPa) or
-        ``"gear_torque"`` (kN m).
+        ``"angle"`` (shown in deg), ``"torque"`` (kN m; N m when its largest
+        amplitude is below 1 kN m), ``"stress"`` (MPa) or ``"gear_torque"`` (as
+        ``"torque"``).
     item : str, optional
         Station/element/gear name; default: the one with the largest synthesised
         amplitude.
@@ -51,6 +52,12 @@ def plot_response(result, quantity: str = "angle", item: str | None = None, ax=N
         j = list(items).index(item)
     fig, ax = axes(ax)
     rpm = result.speeds_rpm
+    if factor == 1e-3:   # a torque: in N m below 1 kN m (0.0025 kN m is hard to read)
+        peak = np.nanmax(np.abs(x[:, :, j]), initial=0.0)
+        if syn is not None and syn.amplitude.size:
+            peak = max(peak, float(np.nanmax(syn.amplitude[:, j], initial=0.0)))
+        if peak < 1e3:
+            unit, factor = "N m", 1.0
     mag = np.abs(x[:, :, j]) * factor
     if orders is None:
         top = (np.max(np.nan_to_num(mag, nan=0.0), axis=0) if mag.size
