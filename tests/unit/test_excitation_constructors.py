@@ -236,8 +236,8 @@ def test_constructor_errors_name_the_key_in_a_file():
                   'stroke = 0.1\nrod = 0.2\nfiring_order = [1]\n[excitation.synthetic]\n'
                   'compression_ratio = 15\nrated_power = "10 kW"\nrated_speed = "1500 rpm"\n'
                   'mechanical_efficiency = 1.2\n')
-    with pytest.raises(ModelFileError, match=r"\[excitation.synthetic\].*key "
-                       r"'mechanical_efficiency': must be a fraction <= 1"):
+    with pytest.raises(ModelFileError, match=r"key "
+                       r"'synthetic.mechanical_efficiency': must be a fraction <= 1"):
         torsion.loads(bad, source="m.toml")
 
 

@@ -251,7 +251,7 @@ BAD = [
      r"exactly one of 'peak_pressure', 'imep'"),
     ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
      "rod = 0.2\nfiring_order = [1]\n[excitation.synthetic]\ncompression_ratio = 15\n"
-     "imep = \"10 bar\"\nwiebe = 3\n", r"\[excitation.synthetic\].*unknown key"),
+     "imep = \"10 bar\"\nwiebe = 3\n", r"key 'synthetic.wiebe': unknown key"),
     ("[[excitation]]\ntype = \"compressor\"\nsuction_pressure = \"2 bar\"\n"
      "discharge_pressure = \"5 bar\"\nexponent = 1.3\n[[excitation.throw]]\nat = \"A\"\n"
      "bore = 0.2\nstroke = 0.1\nrod = 0.4\naction = \"dubble\"\n",
@@ -263,7 +263,7 @@ BAD = [
     ("[[excitation]]\ntype = \"cardan\"\nat = \"A\"\nangle = \"95 deg\"\n", r"\[0, 90\)"),
     ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
      "rod = 0.2\nfiring_order = [1]\n[excitation.synthetic]\ncompression_ratio = 15\n"
-     "peak_pressure = \"20 bar\"\n", r"\[excitation.synthetic\].*below the motored peak"),
+     "peak_pressure = \"20 bar\"\n", r"key 'synthetic'.*below the motored peak"),
     ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
      "rod = 0.2\nfiring_order = [1]\ncard_angle = [0, 1, 2, 3]\n"
      "card_pressure = [1, 2, 3, 4]\ntiming_offset = [\"2 deg\"]\n",

@@ -16,11 +16,10 @@ from .excitation_tables import (
     _coef,
     _numbers,
     _strings,
-    _sub,
     _write_card,
 )
 from .schema import read_source, write_source
-from .tables import Table, call
+from .tables import SubTable, Table, call
 
 
 def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
@@ -129,8 +128,8 @@ def _read_engine(t: Table, base: Path):
         raise t.error("a V engine needs both 'bank' and 'bank_angle'",
                       "bank" if bank is None else "bank_angle")
     card = _card(t, base, period)
-    syn = _sub(t, "synthetic")
-    te = _sub(t, "tangential_effort")
+    syn, te = (SubTable(t.raw(k), t, k) if t.has(k) else None
+               for k in ("synthetic", "tangential_effort"))
     given = [k for k, v in (("card", card), ("synthetic", syn), ("tangential_effort", te))
              if v is not None]
     if len(given) != 1:

@@ -40,17 +40,6 @@ def _hz(t: Table, key: str) -> float:
 
 
 # ------------------------------------------------------------- shared helpers
-def _sub(t: Table, key: str, default=None) -> Table | None:
-    """A sub-table ``key`` of ``t`` (``[excitation.key]`` or an inline table)."""
-    v = t.raw(key, default)
-    if v is None:
-        return None
-    if not isinstance(v, dict):
-        raise t.error(f"expected a table ({key} = {{...}} or [excitation.{key}]), got "
-                      f"{short(v)}", key)
-    return Table(v, f"{t.section}.{key}", None, t.file, t.line)
-
-
 def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
     v = t.raw(key, None)
     if v is None:
