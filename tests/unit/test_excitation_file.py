@@ -268,6 +268,22 @@ BAD = [
      "rod = 0.2\nfiring_order = [1]\ncard_angle = [0, 1, 2, 3]\n"
      "card_pressure = [1, 2, 3, 4]\ntiming_offset = [\"2 deg\"]\n",
      r"key 'timing_offset': needs the synthetic pressure model"),
+    ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
+     "rod = 0.2\nfiring_order = [1]\n[excitation.synthetic]\ncompression_ratio = 15\n"
+     "imep = \"10 bar\"\nrated_power = \"10 kW\"\nrated_speed = \"1500 rpm\"\n",
+     r"key 'synthetic.rated_power': give one of 'peak_pressure', 'imep', 'rated_power'"),
+    ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
+     "rod = 0.2\nfiring_order = [1]\n[excitation.synthetic]\ncompression_ratio = 15\n"
+     "imep = \"10 bar\"\nmechanical_efficiency = 0.9\n",
+     r"key 'synthetic.mechanical_efficiency': goes with the rating"),
+    ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
+     "rod = 0.2\nfiring_order = [1]\ncard_angle = [0, 1, 2, 3]\ncard_pressure = [1, 2, 3, 4]\n"
+     "[excitation.synthetic]\ncompression_ratio = 15\nimep = \"10 bar\"\n",
+     r"key 'synthetic': give one of 'card', 'card_angle', 'synthetic'"),
+    ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
+     "rod = 0.2\nfiring_order = [1]\nfiring_angles = [\"0 deg\"]\n"
+     "card_angle = [0, 1, 2, 3]\ncard_pressure = [1, 2, 3, 4]\n",
+     r"key 'firing_angles': give one of 'firing_order', 'firing_angles'"),
     # the Hz trap: a bare line frequency would be rad/s, so it is refused
     ("[[excitation]]\ntype = \"vfd\"\nat = \"A\"\npole_pairs = 2\namplitudes = [\"1 N*m\"]\n"
      "line_frequency = 50\n", r"key 'line_frequency': write the unit, e.g. \"50 Hz\""),
@@ -337,7 +353,7 @@ imep = "20 bar"
     fa = np.sort(np.degrees(e.firing))
     np.testing.assert_allclose(np.diff(fa), 60.0, atol=1e-9)
     bad = text.replace('bank_angle = "60 deg"\n', "")
-    with pytest.raises(ModelFileError, match="needs both 'bank' and 'bank_angle'"):
+    with pytest.raises(ModelFileError, match="key 'bank_angle': is needed with 'bank'"):
         torsion.loads(bad)
 
 

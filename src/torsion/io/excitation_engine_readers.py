@@ -18,7 +18,7 @@ from .excitation_tables import (
     _strings,
     _write_card,
 )
-from .schema import read_source, write_source
+from .schema import one_of, read_source, together, write_source
 from .tables import SubTable, Table, call
 
 
@@ -27,22 +27,18 @@ def _synthetic(s: Table, crank, bore: float, period: float, cylinders: int = 1):
 
     kw = read_source(s, SOURCE_SCHEMA["excitation.synthetic"], SyntheticPressure)
     imep = kw.pop("imep", None)
+    rating = together(s, ("rated_power", "rated_speed"), " (the engine's rating, to "
+                      "derive the IMEP)")
     power = s.quantity("rated_power", "power", None, positive=True)
     speed = s.quantity("rated_speed", "speed", None, positive=True)
-    rating = power is not None or speed is not None or s.has("mechanical_efficiency")
-    if rating:
-        if power is None or speed is None:
-            raise s.error("give both 'rated_power' and 'rated_speed' (the engine's "
-                          "rating) to derive the IMEP", "rated_power" if power is None
-                          else "rated_speed")
-        if imep is not None:
-            raise s.error("give 'imep' or the rating ('rated_power', 'rated_speed'), "
-                          "not both", "imep")
+    if s.has("mechanical_efficiency") and not rating:
+        raise s.error("goes with the rating ('rated_power' and 'rated_speed')",
+                      "mechanical_efficiency")
     eta = ({"mechanical_efficiency": s.number("mechanical_efficiency", positive=True)}
            if s.has("mechanical_efficiency") else {})
     cr = kw.pop("compression_ratio")
     s.finish()
-    if ("peak_pressure" in kw) == (imep is not None or rating):
+    if not one_of(s, ("peak_pressure", "imep", "rated_power")):
         raise s.error("give exactly one of 'peak_pressure', 'imep' and the rating "
                       "('rated_power' with 'rated_speed')")
     if rating:
@@ -118,25 +114,20 @@ def _read_engine(t: Table, base: Path):
     ca = t.quantity_list("crank_angles", "angle", None, length=n)
     bank = _strings(t, "bank", None)
     bank_angle = t.quantity("bank_angle", "angle", None)
-    if (fo is None) == (fa is None):
+    if not one_of(t, ("firing_order", "firing_angles")):
         raise t.error("give 'firing_order' (cylinder numbers) or 'firing_angles', one of "
                       "them", "firing_order")
     if fa is not None and (ca is not None or bank is not None):
         raise t.error("'crank_angles'/'bank' go with 'firing_order'; 'firing_angles' "
                       "already fixes every cylinder", "firing_angles")
-    if (bank is None) != (bank_angle is None):
-        raise t.error("a V engine needs both 'bank' and 'bank_angle'",
-                      "bank" if bank is None else "bank_angle")
+    together(t, ("bank", "bank_angle"), " (a V engine)")
+    if not one_of(t, ("card", "card_angle", "synthetic", "tangential_effort")):
+        raise t.error("give exactly one pressure input: 'card' (CSV), 'card_angle' + "
+                      "'card_pressure', [excitation.synthetic] or "
+                      "[excitation.tangential_effort]", "card")
     card = _card(t, base, period)
     syn, te = (SubTable(t.raw(k), t, k) if t.has(k) else None
                for k in ("synthetic", "tangential_effort"))
-    given = [k for k, v in (("card", card), ("synthetic", syn), ("tangential_effort", te))
-             if v is not None]
-    if len(given) != 1:
-        raise t.error("give exactly one pressure input: 'card' (CSV), 'card_angle' + "
-                      "'card_pressure', [excitation.synthetic] or "
-                      "[excitation.tangential_effort]" + (f"; got {', '.join(given)}"
-                                                          if given else ""), "card")
     if card is not None:
         pressure = card
     elif syn is not None:
