@@ -252,6 +252,20 @@ SOURCE_SCHEMA.update({
     ),
 })
 
+#: The keys of ``[excitation.tangential_effort]`` read from the schema (``coefficients``,
+#: whose unit depends on ``relative`` and ``imep_points``, is read by the engine reader);
+#: no class field each (:meth:`~torsion.excitation.engine.TangentialEffort.from_table`'s
+#: arguments), so not in :data:`SOURCE_SCHEMA` (the docs describe the sub-table in prose).
+TANGENTIAL_EFFORT_SCHEMA: tuple[SourceField, ...] = (
+    F("orders", "numbers", "orders of the coefficients", positive=True, required=True),
+    F("imep", "pressure", "the IMEP of the coefficients", positive=True),
+    F("imep_points", "pressure[]", "IMEP points of the coefficient lists"),
+    F("relative", "bool", "coefficients as fractions of the mean tangential pressure"),
+    F("coefficients", "special", "tangential pressure (or fraction) per order"),
+    F("phases", "angle[]", "phase of each order", length_of="orders"),
+)
+
+
 SOURCE_SCHEMA["load"] = (
     F("at", "special", "the inertia the load acts on", type_doc="string", required=True),
     F("law", "string", "`\"constant\"`, `\"quadratic\"`, `\"table\"` or `\"balance\"`",

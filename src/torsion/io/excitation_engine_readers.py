@@ -8,10 +8,9 @@ import math
 from pathlib import Path
 
 from ..errors import ModelError
-from ..excitation.schema import SOURCE_SCHEMA
+from ..excitation.schema import SOURCE_SCHEMA, TANGENTIAL_EFFORT_SCHEMA
 from ..units import short, si_text
 from .excitation_tables import (
-    REQUIRED_LIST,
     _card,
     _coef,
     _numbers,
@@ -57,14 +56,8 @@ def _write_synthetic(p) -> dict:
 def _tangential(s: Table, cycle: int):
     from ..excitation.engine import TangentialEffort
 
-    orders = _numbers(s, "orders", REQUIRED_LIST, positive=True)
-    if orders is REQUIRED_LIST:
-        raise s.error("is missing", "orders")
-    imep = s.quantity("imep", "pressure", None, positive=True)
-    pts = s.quantity_list("imep_points", "pressure", None)
-    rel = s.raw("relative", False)
-    if not isinstance(rel, bool):
-        raise s.error(f"expected true or false, got {short(rel)}", "relative")
+    kw = read_source(s, TANGENTIAL_EFFORT_SCHEMA, None)
+    orders, pts, rel = kw.pop("orders"), kw.get("imep_points"), kw.get("relative", False)
     raw = s.raw("coefficients")
     if not isinstance(raw, list) or len(raw) != len(orders):
         raise s.error(f"expected one entry per order ({len(orders)}), got {short(raw)}",
@@ -79,10 +72,8 @@ def _tangential(s: Table, cycle: int):
             coeffs.append([_coef(x, rel, where, s) for x in c])
         else:
             coeffs.append(_coef(c, rel, where, s))
-    phases = s.quantity_list("phases", "angle", None, length=len(orders))
     s.finish()
-    return call(s, TangentialEffort.from_table, orders, coeffs, cycle, imep=imep,
-                imep_points=pts, relative=rel, phases=phases)
+    return call(s, TangentialEffort.from_table, orders, coeffs, cycle, **kw)
 
 
 def _write_tangential(te, cycle: int) -> dict:
