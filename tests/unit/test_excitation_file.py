@@ -284,6 +284,18 @@ BAD = [
      "rod = 0.2\nfiring_order = [1]\nfiring_angles = [\"0 deg\"]\n"
      "card_angle = [0, 1, 2, 3]\ncard_pressure = [1, 2, 3, 4]\n",
      r"key 'firing_angles': give one of 'firing_order', 'firing_angles'"),
+    ("[[excitation]]\ntype = \"propeller\"\nat = \"A\"\nblades = 4\nfractions = [0.1]\n"
+     "rated_speed = \"100 rpm\"\nrated_torque = \"1 kN*m\"\nrated_power = \"100 kW\"\n",
+     r"key 'rated_power': give one of 'rated_torque', 'rated_power'"),
+    ("[[excitation]]\ntype = \"short_circuit\"\nat = \"A\"\nkind = \"three-phase\"\n"
+     "line_frequency = \"50 Hz\"\nx_subtransient = 0.15\narmature_time_constant = 0.1\n"
+     "rated_apparent_power = \"1 MW\"\n",
+     r"key 'pole_pairs': is needed with 'rated_apparent_power'"),
+    ("[[excitation]]\ntype = \"compressor\"\nsuction_pressure = \"2 bar\"\n"
+     "discharge_pressure = \"5 bar\"\nexponent = 1.3\n[[excitation.throw]]\nat = \"A\"\n"
+     "bore = 0.2\nstroke = 0.1\nrod = 0.4\nhead_card = \"x.csv\"\n"
+     "head_card_angle = [0, 1, 2, 3]\nhead_card_pressure = [1, 2, 3, 4]\n",
+     r"key 'head_card_angle': give one of 'head_card', 'head_card_angle'"),
     # the Hz trap: a bare line frequency would be rad/s, so it is refused
     ("[[excitation]]\ntype = \"vfd\"\nat = \"A\"\npole_pairs = 2\namplitudes = [\"1 N*m\"]\n"
      "line_frequency = 50\n", r"key 'line_frequency': write the unit, e.g. \"50 Hz\""),

@@ -13,7 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..excitation.schema import SOURCE_SCHEMA
-from .schema import read_source, write_source
+from .schema import one_of, read_source, together, write_source
 from .tables import Table, call
 
 
@@ -58,11 +58,11 @@ def _read_propeller(t: Table, base: Path):
 
     kw = read_source(t, SOURCE_SCHEMA["excitation.propeller"], PropellerSource,
                      skip=("rated_torque",))
-    tq = t.quantity("rated_torque", "torque", None, positive=True)
-    pw = t.quantity("rated_power", "power", None, positive=True)
-    if (tq is None) == (pw is None):
+    if not one_of(t, ("rated_torque", "rated_power")):
         raise t.error("give 'rated_torque' or 'rated_power' (with 'rated_speed')",
                       "rated_torque")
+    tq = t.quantity("rated_torque", "torque", None, positive=True)
+    pw = t.quantity("rated_power", "power", None, positive=True)
     if tq is None:
         at, blades, fr, sp = (kw.pop(k) for k in ("at", "blades", "fractions",
                                                   "rated_speed"))
@@ -84,18 +84,15 @@ def _read_short_circuit(t: Table, base: Path):
 
     kw = read_source(t, SOURCE_SCHEMA["excitation.short_circuit"], ShortCircuit,
                      skip=("base_torque",))
-    base_t = t.quantity("base_torque", "torque", None, positive=True)
-    s_rated = t.quantity("rated_apparent_power", "power", None, positive=True)
-    pp = t.number("pole_pairs", None, integer=True, minimum=1)
-    if base_t is None:
-        if s_rated is None or pp is None:
-            raise t.error("give 'base_torque', or 'rated_apparent_power' and "
-                          "'pole_pairs' (base torque = S / synchronous speed)",
-                          "base_torque")
+    rating = together(t, ("rated_apparent_power", "pole_pairs"),
+                      " (base torque = S / synchronous speed)")
+    if not one_of(t, ("base_torque", "rated_apparent_power")):
+        raise t.error("give 'base_torque', or 'rated_apparent_power' and 'pole_pairs' "
+                      "(base torque = S / synchronous speed)", "base_torque")
+    if rating:
+        s_rated = t.quantity("rated_apparent_power", "power", positive=True)
+        pp = t.number("pole_pairs", integer=True, minimum=1)
         args = [kw.pop(k) for k in ("at", "kind", "x_subtransient")]
         f, ta = kw.pop("line_frequency"), kw.pop("armature_time_constant")
         return call(t, ShortCircuit.from_rating, *args, s_rated, pp, f, ta, **kw)
-    if s_rated is not None or pp is not None:
-        raise t.error("give 'base_torque' or 'rated_apparent_power' + 'pole_pairs', "
-                      "not both", "base_torque")
-    return ShortCircuit(base_torque=base_t, **kw)
+    return ShortCircuit(base_torque=t.quantity("base_torque", "torque", positive=True), **kw)

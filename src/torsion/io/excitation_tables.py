@@ -130,14 +130,13 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
 def _card(t: Table, base: Path, period: float, prefix: str = "card"):
     """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``."""
     from ..excitation.pressure import PressureCard
+    from .schema import one_of
 
+    one_of(t, (prefix, f"{prefix}_angle"))
     f = t.string(prefix, None)
     a = t.raw(f"{prefix}_angle", None)
     units = t.raw(f"{prefix}_units", None)
     if f is not None:
-        if a is not None:
-            raise t.error(f"give '{prefix}' (a CSV file) or '{prefix}_angle' and "
-                          f"'{prefix}_pressure', not both", f"{prefix}_angle")
         if units is not None and (not isinstance(units, list) or len(units) != 2
                                   or not all(isinstance(u, str) for u in units)):
             raise t.error("expected two unit names, e.g. [\"deg\", \"bar\"]",
