@@ -14,9 +14,12 @@ with its source text.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, material
+from ..model.schema import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES
 from .material_keys import (  # noqa: F401  (re-exported)
     _need_material,
     _piece,
@@ -165,13 +168,6 @@ def write_shaft(s: GeometricShaft) -> dict:
 
 
 # ---------------------------------------------------------------------- inertias
-#: The dimensions each body shape needs.
-_SHAPE_KEYS = {"disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
-               "ring": ("diameter", "inner_diameter", "length"),
-               "block": ("width", "height", "thickness"),
-               "web": ("width", "height", "thickness"), "point": ()}
-
-
 def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     """One body of an ``[[inertia]] geometry`` entry.
 
@@ -186,32 +182,29 @@ def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     -------
     Body
     """
-    shape = st.string("shape", choices=tuple(_SHAPE_KEYS))
-    mass = st.quantity("mass", "mass", None, positive=True)
+    kw = read_fields(st, BODY_FIELDS[:2], None)
+    shape, mass = kw["shape"], kw.get("mass")
     if "density" in st.data and not ({"material", "shear_modulus"} & set(st.data)):
         mat = Material(0.0, st.quantity("density", "density", positive=True), "given density")
     else:
         mat = read_material(st, need_density=False) or parent_material
-    kw: dict = {}
-    need = _SHAPE_KEYS[shape]
-    for key in ("diameter", "inner_diameter", "length", "width", "height", "thickness"):
-        if key in need:
-            if mass is not None and key in ("length", "thickness"):
-                kw[key] = st.quantity(key, "length", 0.0, minimum=0.0)
-            else:
-                kw[key] = st.quantity(key, "length", positive=True)
-        elif st.has(key):
+    need = BODY_SHAPES[shape]
+    for f in BODY_DIMENSIONS:
+        if f.key in need:
+            if mass is not None and f.key in ("length", "thickness"):  # 0 allowed
+                f = replace(f, positive=False, minimum=0.0, required=False)  # noqa: PLW2901
+            kw.update(read_fields(st, (f,), None))
+        elif st.has(f.key):
             raise st.error(f"is not used by shape {shape!r} (it needs "
-                           f"{', '.join(need) or 'mass and offset'})", key)
-    kw["offset"] = st.quantity("offset", "length", 0.0, minimum=0.0)
-    kw["count"] = st.number("count", 1, integer=True, minimum=1)
+                           f"{', '.join(need) or 'mass and offset'})", f.key)
+    kw.update(read_fields(st, BODY_FIELDS[2:], None))
     st.finish()
     if mass is None and (mat is None or mat.density is None):
         raise st.error("needs 'mass', or a density ('material', or 'shear_modulus' and "
                        "'density' are not needed: give 'density' on the [[inertia]])")
     if shape == "point" and mass is None:
         raise st.error("a point mass needs 'mass'", "mass")
-    return comp.Body(shape, density=None if mat is None else mat.density, mass=mass, **kw)
+    return comp.Body(density=None if mat is None else mat.density, **kw)
 
 
 def read_inertia_geometry(t: Table) -> tuple[tuple, Material | None]:
@@ -370,16 +363,9 @@ READERS = {"crank": _read_crank, "coupling": _read_coupling, "damper": _read_dam
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
-    need = _SHAPE_KEYS[b.shape]
-    out: dict = {"shape": b.shape}
-    if b.mass is not None:
-        out["mass"] = b.mass
-    for key in need:
-        out[key] = getattr(b, key)
-    if b.offset:
-        out["offset"] = b.offset
-    if b.count != 1:
-        out["count"] = b.count
+    out: dict = {"shape": b.shape, **write_fields(b, BODY_FIELDS[1:2])}
+    out.update({key: getattr(b, key) for key in BODY_SHAPES[b.shape]})
+    out.update(write_fields(b, BODY_FIELDS[2:]))
     if b.density is not None and (parent is None or b.density != parent.density):
         out["density"] = b.density
     return out

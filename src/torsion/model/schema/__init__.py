@@ -7,8 +7,10 @@
 reads, writes and documents a table from these declarations.
 """
 
+from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES
 from .damping import DAMPING_SCHEMA
 from .field import Field, SourceField
 from .train import SCHEMA
 
-__all__ = ["DAMPING_SCHEMA", "SCHEMA", "Field", "SourceField"]
+__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "DAMPING_SCHEMA", "SCHEMA", "Field",
+           "SourceField"]
