@@ -19,7 +19,7 @@ from dataclasses import replace
 from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, material
-from ..model.schema import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES
+from ..model.schema import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, STUB_FIELDS
 from .material_keys import (  # noqa: F401  (re-exported)
     _need_material,
     _piece,
@@ -262,14 +262,13 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
 
 # -------------------------------------------------------------------- components
 def _stub(t: Table, key: str) -> comp.Stub | None:
-    if key not in t.data:
-        t.has(key)
+    if not t.has(key):
         return None
     st = SubTable(t.raw(key), t, key)
-    p = _piece(st)
-    hub = st.quantity("hub_length", "length", None, positive=True)
+    piece = _piece(st)
+    hub = read_fields(st, STUB_FIELDS[-1:], None).get("hub_length")
     st.finish()
-    return comp.Stub(p, hub)
+    return comp.Stub(piece, hub)
 
 
 def _bodies(t: Table, key: str, mat: Material | None) -> tuple:

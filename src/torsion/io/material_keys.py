@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from ..errors import ModelError
 from ..model.geometry import Material, Piece, material
+from ..model.schema import PIECE_FIELDS
+from .schema import read_fields
 from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
 
 
@@ -47,13 +49,11 @@ def read_material(t: Table, need_density: bool) -> Material | None:
     return Material(g, rho, "given")
 
 
-def _piece(t: Table, outer_key: str = "diameter") -> Piece:
-    L = t.quantity("length", "length", positive=True)
-    D = t.quantity(outer_key, "length", positive=True)
-    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    De = t.quantity("end_diameter", "length", D, positive=True)
-    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    return call(t, Piece, L, D, De, d, de)
+def _piece(t: Table) -> Piece:
+    kw = read_fields(t, PIECE_FIELDS, None)
+    kw.setdefault("end_diameter", kw["diameter"])
+    kw.setdefault("end_inner_diameter", kw.get("inner_diameter", 0.0))
+    return call(t, Piece, **kw)
 
 
 def _make(t: Table, cls, kw: dict):

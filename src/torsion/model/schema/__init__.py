@@ -7,10 +7,10 @@
 reads, writes and documents a table from these declarations.
 """
 
-from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES
+from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, PIECE_FIELDS, STUB_FIELDS
 from .damping import DAMPING_SCHEMA
 from .field import Field, SourceField
 from .train import SCHEMA
 
-__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "DAMPING_SCHEMA", "SCHEMA", "Field",
-           "SourceField"]
+__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "DAMPING_SCHEMA", "PIECE_FIELDS",
+           "SCHEMA", "STUB_FIELDS", "Field", "SourceField"]
