@@ -145,9 +145,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     dict
     """
     out = {"name": s.name, "from": s.from_, "to": s.to, **write_material(s.material)}
-    fields = [f for f in SCHEMA["shaft_geometry"] if f.key not in ("diameter",
-                                                                   "inner_diameter")]
-    plain = write_fields(s, fields)
     p = s.sections[0]
     if len(s.sections) == 1 and s.diameter == p.diameter and s.inner_diameter == \
             p.inner_diameter:
@@ -158,10 +155,8 @@ def write_shaft(s: GeometricShaft) -> dict:
             out["diameter"] = s.diameter
         if s.inner_diameter:
             out["inner_diameter"] = s.inner_diameter
-    plain.pop("name", None)
-    plain.pop("from", None)
-    plain.pop("to", None)
-    out.update(plain)
+    out.update(write_fields(s, [f for f in SCHEMA["shaft_geometry"] if f.key not in (
+        "name", "from", "to", "diameter", "inner_diameter")]))
     from .damping_keys import write_shaft_damping
 
     return {**out, **write_shaft_damping(s)}
@@ -339,10 +334,8 @@ def _read_damper(t: Table) -> comp.ViscousDamper:
 
 def _read_rotor(t: Table) -> comp.MotorRotor:
     """A ``[[rotor]]`` table as a :class:`~torsion.model.components.MotorRotor`."""
-    mat = read_material(t, need_density=False)
+    mat = _need_material(t)
     kw = read_fields(t, SCHEMA["rotor"], comp.MotorRotor)
-    if mat is None:
-        raise t.error("needs 'material' or 'shear_modulus'", "material")
     kw["material"] = mat
     t.finish()
     return call(t, comp.MotorRotor, **kw)
