@@ -439,10 +439,9 @@ def _gear(t: Table) -> Gear:
 def _characteristic(t: Table):
     """``characteristic = { twist = [...], torque = [...] }`` of a shaft."""
     from ..model.nonlinear import Characteristic
-    from .tables import SubTable, call
+    from ..model.schema import CHARACTERISTIC_FIELDS
+    from .schema import read_inline
+    from .tables import call
 
-    sub = SubTable(t.raw("characteristic"), t, "characteristic")
-    x = sub.quantity_list("twist", "angle")
-    tq = sub.quantity_list("torque", "torque", length=len(x))
-    sub.finish()
-    return call(sub, Characteristic, tuple(x), tuple(tq), at_key="twist")
+    kw = read_inline(t, "characteristic", CHARACTERISTIC_FIELDS)
+    return call(t, Characteristic, kw["twist"], kw["torque"], at_key="characteristic.twist")

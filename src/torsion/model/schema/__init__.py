@@ -10,7 +10,8 @@ reads, writes and documents a table from these declarations.
 from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, PIECE_FIELDS, STUB_FIELDS
 from .damping import DAMPING_SCHEMA
 from .field import Field, SourceField
-from .train import SCHEMA
+from .train import CHARACTERISTIC_FIELDS, SCHEMA
 
-__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "DAMPING_SCHEMA", "PIECE_FIELDS",
+__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "CHARACTERISTIC_FIELDS",
+           "DAMPING_SCHEMA", "PIECE_FIELDS",
            "SCHEMA", "STUB_FIELDS", "Field", "SourceField"]

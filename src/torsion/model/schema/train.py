@@ -13,7 +13,7 @@ reader in :mod:`torsion.io.geometry_keys` handles them.
 
 from __future__ import annotations
 
-from .field import Field
+from .field import Field, SourceField
 from .tables import COMPONENT_SCHEMA, SCENARIO_SCHEMA
 
 _MATERIAL_NAMES = ("`steel`, `stainless_steel`, `cast_iron`, `nodular_iron`, `malleable_iron`, "
@@ -243,3 +243,10 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
     ),
     **COMPONENT_SCHEMA,
 }
+
+#: ``[[shaft]] characteristic = {twist = [...], torque = [...]}``.
+CHARACTERISTIC_FIELDS: tuple[SourceField, ...] = (
+    SourceField("twist", "angle[]", "twist points, strictly increasing", required=True),
+    SourceField("torque", "torque[]", "the torque at each twist point", required=True,
+                length_of="twist"),
+)
