@@ -195,8 +195,8 @@ def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     kw.update(read_fields(st, BODY_FIELDS[2:], None))
     st.finish()
     if mass is None and (mat is None or mat.density is None):
-        raise st.error("needs 'mass', or a density ('material', or 'shear_modulus' and "
-                       "'density' are not needed: give 'density' on the [[inertia]])")
+        raise st.error("needs 'mass' or a density: 'material' or 'density' on the body or "
+                       "on the [[inertia]] ('shear_modulus' is not needed)")
     if shape == "point" and mass is None:
         raise st.error("a point mass needs 'mass'", "mass")
     return comp.Body(density=None if mat is None else mat.density, **kw)
@@ -219,14 +219,9 @@ def read_inertia_geometry(t: Table) -> tuple[tuple, Material | None]:
     rho = t.quantity("density", "density", None, positive=True)
     if name is not None and rho is not None:
         raise t.error("give 'material' or 'density', not both", "density")
-    mat = None
+    mat = None if rho is None else Material(0.0, rho, "given density")
     if name is not None:
-        try:
-            mat = material(name)
-        except ModelError as exc:
-            raise t.error(str(exc), "material") from None
-    elif rho is not None:
-        mat = Material(0.0, rho, "given density")
+        mat = call(t, material, name, at_key="material")
     return _bodies(t, "geometry", mat), mat
 
 

@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-from ..errors import ModelError
 from ..model.geometry import Material, Piece, material
 from ..model.schema import PIECE_FIELDS
 from .schema import read_fields
@@ -35,10 +34,7 @@ def read_material(t: Table, need_density: bool) -> Material | None:
         if rho is not None:
             raise t.error("'material' sets the density: give 'shear_modulus' and 'density' "
                           "instead of 'material' to use your own", "density")
-        try:
-            return material(name)
-        except ModelError as exc:
-            raise t.error(str(exc), "material") from None
+        return call(t, material, name, at_key="material")
     if g is None:
         if rho is not None:
             raise t.error("needs 'shear_modulus' too (or use 'material')", "density")
