@@ -16,7 +16,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..errors import ModelError, ModelFileError
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, material
 from ..model.schema import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, STUB_FIELDS
@@ -269,14 +268,8 @@ def _bodies(t: Table, key: str, mat: Material | None) -> tuple:
     out = []
     for i, item in enumerate(items):
         st = SubTable(item, t, key, i if isinstance(raw, list) else None)
-        try:
-            body = read_body(st, mat)
-            body.inertia()
-        except ModelError as exc:
-            if isinstance(exc, ModelFileError):
-                raise
-            raise st.error(str(exc)) from None
-        out.append(body)
+        out.append(call(st, read_body, st, mat))
+        call(st, out[-1].inertia)
     return tuple(out)
 
 
