@@ -45,12 +45,10 @@ COMPONENT_TABLES = {
     **NONLINEAR_TABLES,  # [[dmf]], [[clutch]], [[broadband_damper]]
 }
 
-_GEOMETRY_KEYS = ("length", "sections", "end_diameter", "end_inner_diameter", "material",
-                  "shear_modulus", "density", "elements", "own_inertia", "hub_length_from",
-                  "hub_length_to")
-
 #: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
-SHAFT_GEOMETRY_KEYS = frozenset((*_GEOMETRY_KEYS, "diameter", "inner_diameter"))
+SHAFT_GEOMETRY_KEYS = keys("shaft_geometry")
+#: The keys only a ``[[shaft]]`` given by geometry holds (any one makes it one).
+_GEOMETRY_KEYS = SHAFT_GEOMETRY_KEYS - keys("shaft")
 #: The geometry keys an ``[[inertia]]`` may hold.
 INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
@@ -378,9 +376,7 @@ def write_component(c) -> tuple[str, dict]:
         for key in ("front_stub", "rear_stub"):
             stub = getattr(c, key)
             if stub is not None:
-                out[key] = _write_piece(stub.piece)
-                if stub.hub_length is not None:
-                    out[key]["hub_length"] = stub.hub_length
+                out[key] = {**_write_piece(stub.piece), **write_fields(stub, STUB_FIELDS[-1:])}
     elif table == "coupling":
         if c.tolerance != (0.0, 0.0):
             minus, plus = c.tolerance
