@@ -14,9 +14,11 @@ with its source text.
 
 from __future__ import annotations
 
-from ..errors import ModelError, ModelFileError
+from dataclasses import replace
+
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, material
+from ..model.schema import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, STUB_FIELDS
 from .material_keys import (  # noqa: F401  (re-exported)
     _need_material,
     _piece,
@@ -43,12 +45,10 @@ COMPONENT_TABLES = {
     **NONLINEAR_TABLES,  # [[dmf]], [[clutch]], [[broadband_damper]]
 }
 
-_GEOMETRY_KEYS = ("length", "sections", "end_diameter", "end_inner_diameter", "material",
-                  "shear_modulus", "density", "elements", "own_inertia", "hub_length_from",
-                  "hub_length_to")
-
 #: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
-SHAFT_GEOMETRY_KEYS = frozenset((*_GEOMETRY_KEYS, "diameter", "inner_diameter"))
+SHAFT_GEOMETRY_KEYS = keys("shaft_geometry")
+#: The keys only a ``[[shaft]]`` given by geometry holds (any one makes it one).
+_GEOMETRY_KEYS = SHAFT_GEOMETRY_KEYS - keys("shaft")
 #: The geometry keys an ``[[inertia]]`` may hold.
 INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
@@ -142,9 +142,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     dict
     """
     out = {"name": s.name, "from": s.from_, "to": s.to, **write_material(s.material)}
-    fields = [f for f in SCHEMA["shaft_geometry"] if f.key not in ("diameter",
-                                                                   "inner_diameter")]
-    plain = write_fields(s, fields)
     p = s.sections[0]
     if len(s.sections) == 1 and s.diameter == p.diameter and s.inner_diameter == \
             p.inner_diameter:
@@ -155,23 +152,14 @@ def write_shaft(s: GeometricShaft) -> dict:
             out["diameter"] = s.diameter
         if s.inner_diameter:
             out["inner_diameter"] = s.inner_diameter
-    plain.pop("name", None)
-    plain.pop("from", None)
-    plain.pop("to", None)
-    out.update(plain)
+    out.update(write_fields(s, [f for f in SCHEMA["shaft_geometry"] if f.key not in (
+        "name", "from", "to", "diameter", "inner_diameter")]))
     from .damping_keys import write_shaft_damping
 
     return {**out, **write_shaft_damping(s)}
 
 
 # ---------------------------------------------------------------------- inertias
-#: The dimensions each body shape needs.
-_SHAPE_KEYS = {"disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
-               "ring": ("diameter", "inner_diameter", "length"),
-               "block": ("width", "height", "thickness"),
-               "web": ("width", "height", "thickness"), "point": ()}
-
-
 def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     """One body of an ``[[inertia]] geometry`` entry.
 
@@ -186,32 +174,29 @@ def read_body(st: Table, parent_material: Material | None) -> comp.Body:
     -------
     Body
     """
-    shape = st.string("shape", choices=tuple(_SHAPE_KEYS))
-    mass = st.quantity("mass", "mass", None, positive=True)
+    kw = read_fields(st, BODY_FIELDS[:2], None)
+    shape, mass = kw["shape"], kw.get("mass")
     if "density" in st.data and not ({"material", "shear_modulus"} & set(st.data)):
         mat = Material(0.0, st.quantity("density", "density", positive=True), "given density")
     else:
         mat = read_material(st, need_density=False) or parent_material
-    kw: dict = {}
-    need = _SHAPE_KEYS[shape]
-    for key in ("diameter", "inner_diameter", "length", "width", "height", "thickness"):
-        if key in need:
-            if mass is not None and key in ("length", "thickness"):
-                kw[key] = st.quantity(key, "length", 0.0, minimum=0.0)
-            else:
-                kw[key] = st.quantity(key, "length", positive=True)
-        elif st.has(key):
+    need = BODY_SHAPES[shape]
+    for f in BODY_DIMENSIONS:
+        if f.key in need:
+            if mass is not None and f.key in ("length", "thickness"):  # 0 allowed
+                f = replace(f, positive=False, minimum=0.0, required=False)  # noqa: PLW2901
+            kw.update(read_fields(st, (f,), None))
+        elif st.has(f.key):
             raise st.error(f"is not used by shape {shape!r} (it needs "
-                           f"{', '.join(need) or 'mass and offset'})", key)
-    kw["offset"] = st.quantity("offset", "length", 0.0, minimum=0.0)
-    kw["count"] = st.number("count", 1, integer=True, minimum=1)
+                           f"{', '.join(need) or 'mass and offset'})", f.key)
+    kw.update(read_fields(st, BODY_FIELDS[2:], None))
     st.finish()
     if mass is None and (mat is None or mat.density is None):
-        raise st.error("needs 'mass', or a density ('material', or 'shear_modulus' and "
-                       "'density' are not needed: give 'density' on the [[inertia]])")
+        raise st.error("needs 'mass' or a density: 'material' or 'density' on the body or "
+                       "on the [[inertia]] ('shear_modulus' is not needed)")
     if shape == "point" and mass is None:
         raise st.error("a point mass needs 'mass'", "mass")
-    return comp.Body(shape, density=None if mat is None else mat.density, mass=mass, **kw)
+    return comp.Body(density=None if mat is None else mat.density, **kw)
 
 
 def read_inertia_geometry(t: Table) -> tuple[tuple, Material | None]:
@@ -231,14 +216,9 @@ def read_inertia_geometry(t: Table) -> tuple[tuple, Material | None]:
     rho = t.quantity("density", "density", None, positive=True)
     if name is not None and rho is not None:
         raise t.error("give 'material' or 'density', not both", "density")
-    mat = None
+    mat = None if rho is None else Material(0.0, rho, "given density")
     if name is not None:
-        try:
-            mat = material(name)
-        except ModelError as exc:
-            raise t.error(str(exc), "material") from None
-    elif rho is not None:
-        mat = Material(0.0, rho, "given density")
+        mat = call(t, material, name, at_key="material")
     return _bodies(t, "geometry", mat), mat
 
 
@@ -269,14 +249,13 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
 
 # -------------------------------------------------------------------- components
 def _stub(t: Table, key: str) -> comp.Stub | None:
-    if key not in t.data:
-        t.has(key)
+    if not t.has(key):
         return None
     st = SubTable(t.raw(key), t, key)
-    p = _piece(st)
-    hub = st.quantity("hub_length", "length", None, positive=True)
+    piece = _piece(st)
+    hub = read_fields(st, STUB_FIELDS[-1:], None).get("hub_length")
     st.finish()
-    return comp.Stub(p, hub)
+    return comp.Stub(piece, hub)
 
 
 def _bodies(t: Table, key: str, mat: Material | None) -> tuple:
@@ -287,14 +266,8 @@ def _bodies(t: Table, key: str, mat: Material | None) -> tuple:
     out = []
     for i, item in enumerate(items):
         st = SubTable(item, t, key, i if isinstance(raw, list) else None)
-        try:
-            body = read_body(st, mat)
-            body.inertia()
-        except ModelError as exc:
-            if isinstance(exc, ModelFileError):
-                raise
-            raise st.error(str(exc)) from None
-        out.append(body)
+        out.append(call(st, read_body, st, mat))
+        call(st, out[-1].inertia)
     return tuple(out)
 
 
@@ -347,10 +320,8 @@ def _read_damper(t: Table) -> comp.ViscousDamper:
 
 def _read_rotor(t: Table) -> comp.MotorRotor:
     """A ``[[rotor]]`` table as a :class:`~torsion.model.components.MotorRotor`."""
-    mat = read_material(t, need_density=False)
+    mat = _need_material(t)
     kw = read_fields(t, SCHEMA["rotor"], comp.MotorRotor)
-    if mat is None:
-        raise t.error("needs 'material' or 'shear_modulus'", "material")
     kw["material"] = mat
     t.finish()
     return call(t, comp.MotorRotor, **kw)
@@ -370,16 +341,9 @@ READERS = {"crank": _read_crank, "coupling": _read_coupling, "damper": _read_dam
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
-    need = _SHAPE_KEYS[b.shape]
-    out: dict = {"shape": b.shape}
-    if b.mass is not None:
-        out["mass"] = b.mass
-    for key in need:
-        out[key] = getattr(b, key)
-    if b.offset:
-        out["offset"] = b.offset
-    if b.count != 1:
-        out["count"] = b.count
+    out: dict = {"shape": b.shape, **write_fields(b, BODY_FIELDS[1:2])}
+    out.update({key: getattr(b, key) for key in BODY_SHAPES[b.shape]})
+    out.update(write_fields(b, BODY_FIELDS[2:]))
     if b.density is not None and (parent is None or b.density != parent.density):
         out["density"] = b.density
     return out
@@ -412,9 +376,7 @@ def write_component(c) -> tuple[str, dict]:
         for key in ("front_stub", "rear_stub"):
             stub = getattr(c, key)
             if stub is not None:
-                out[key] = _write_piece(stub.piece)
-                if stub.hub_length is not None:
-                    out[key]["hub_length"] = stub.hub_length
+                out[key] = {**_write_piece(stub.piece), **write_fields(stub, STUB_FIELDS[-1:])}
     elif table == "coupling":
         if c.tolerance != (0.0, 0.0):
             minus, plus = c.tolerance

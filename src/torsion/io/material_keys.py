@@ -4,8 +4,9 @@
 
 from __future__ import annotations
 
-from ..errors import ModelError
 from ..model.geometry import Material, Piece, material
+from ..model.schema import PIECE_FIELDS
+from .schema import read_fields
 from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
 
 
@@ -33,10 +34,7 @@ def read_material(t: Table, need_density: bool) -> Material | None:
         if rho is not None:
             raise t.error("'material' sets the density: give 'shear_modulus' and 'density' "
                           "instead of 'material' to use your own", "density")
-        try:
-            return material(name)
-        except ModelError as exc:
-            raise t.error(str(exc), "material") from None
+        return call(t, material, name, at_key="material")
     if g is None:
         if rho is not None:
             raise t.error("needs 'shear_modulus' too (or use 'material')", "density")
@@ -47,13 +45,11 @@ def read_material(t: Table, need_density: bool) -> Material | None:
     return Material(g, rho, "given")
 
 
-def _piece(t: Table, outer_key: str = "diameter") -> Piece:
-    L = t.quantity("length", "length", positive=True)
-    D = t.quantity(outer_key, "length", positive=True)
-    d = t.quantity("inner_diameter", "length", 0.0, minimum=0.0)
-    De = t.quantity("end_diameter", "length", D, positive=True)
-    de = t.quantity("end_inner_diameter", "length", d, minimum=0.0)
-    return call(t, Piece, L, D, De, d, de)
+def _piece(t: Table) -> Piece:
+    kw = read_fields(t, PIECE_FIELDS, None)
+    kw.setdefault("end_diameter", kw["diameter"])
+    kw.setdefault("end_inner_diameter", kw.get("inner_diameter", 0.0))
+    return call(t, Piece, **kw)
 
 
 def _make(t: Table, cls, kw: dict):
