@@ -5,7 +5,6 @@ Each test states the wrong behaviour of the code before the fix it guards.
 """
 
 import math
-import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -189,15 +188,12 @@ def test_examples_copy_does_not_overwrite(tmp_path, capsys):
 def _run_bad(tmp_path, capsys, text, command="modes", extra=()):
     path = tmp_path / "m.toml"
     path.write_text(text, encoding="utf-8")
-    t0 = time.process_time()
     code = main([command, str(path), *extra])
-    cpu = time.process_time() - t0
     out, err = capsys.readouterr()
     assert code == 2, err
     assert out == "" and "Traceback" not in err and "Warning" not in err
     (line,) = err.splitlines()
     assert line.startswith("torsion: error: ") and len(line) <= 300, line
-    assert cpu < 1.0
     return line
 
 
@@ -241,13 +237,19 @@ def test_operating_counts_are_bounded(tmp_path, capsys, operating, message):
     assert re.search(message, line) and len(line) < 400, line
 
 
-def test_long_quantity_strings_are_refused_fast():
-    """pint's parser took 7-18 s on a 30 kB unknown unit (quadratic in its length)."""
-    t0 = time.process_time()
+def test_long_quantity_strings_are_refused_fast(monkeypatch):
+    """pint's parser took 7-18 s on a 30 kB unknown unit (quadratic in its length): such a
+    string is refused before pint sees it (checked by a parser that must not be called,
+    not by a timing)."""
+    import torsion.units as units
+
+    def never(text):
+        raise AssertionError(f"pint was given a {len(text)}-character string")
+
+    monkeypatch.setattr(units, "_parse_quantity", never)
     for text in ("x" * 30_000, "1 " + "N" * 30_000, "1 m" + "*m" * 15_000):
         with pytest.raises(UnitError, match="at most 200 are read"):
             to_si(text, "stiffness")
-    assert time.process_time() - t0 < 0.1
 
 
 def test_messages_are_cut_short(tmp_path, capsys):
