@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..errors import ModelError, ModelFileError
 from ..units import short, si_text, to_si
+from .key_rules import one_of
 from .tables import Table
 
 REQUIRED_LIST = object()
@@ -130,8 +131,6 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
 def _card(t: Table, base: Path, period: float, prefix: str = "card"):
     """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``."""
     from ..excitation.pressure import PressureCard
-    from .schema import one_of
-
     one_of(t, (prefix, f"{prefix}_angle"))
     f = t.string(prefix, None)
     a = t.raw(f"{prefix}_angle", None)

@@ -29,6 +29,7 @@ import dataclasses
 from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, si_text
 from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
+from .key_rules import one_of, together  # noqa: F401  (re-exported)
 
 
 def _required(f, cls) -> bool:
@@ -279,47 +280,6 @@ def _same(v, d) -> bool:
         return bool(v == d)
     except ValueError:   # an array field against its default
         return False
-
-
-def one_of(t, keys) -> list:
-    """The keys of ``keys`` that ``t`` holds: at most one, else an error at the second.
-
-    Parameters
-    ----------
-    t : torsion.io.tables.Table
-        The table.
-    keys : sequence of str
-        Keys that exclude each other.
-
-    Returns
-    -------
-    list of str
-        The one key given, or none.
-    """
-    given = [k for k in keys if t.has(k)]
-    if len(given) > 1:
-        raise t.error(f"give one of {', '.join(map(repr, keys))}, not {given[0]!r} and "
-                      f"{given[1]!r}", given[1])
-    return given
-
-
-def together(t, keys, why: str = "") -> bool:
-    """True if ``t`` holds all of ``keys``, False if none; some only is an error.
-
-    Parameters
-    ----------
-    t : torsion.io.tables.Table
-        The table.
-    keys : sequence of str
-        Keys that go together.
-    why : str, optional
-        Added to the message (`` (a spring in series with a dashpot)``).
-    """
-    given = [k for k in keys if t.has(k)]
-    if given and len(given) < len(keys):
-        missing = next(k for k in keys if k not in given)
-        raise t.error(f"is needed with {given[0]!r}{why}", missing)
-    return bool(given)
 
 
 def read_inline(t, key: str, fields, cls=None):
