@@ -6,12 +6,11 @@ as the fallback and the reference.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from .._numba import switched_off
 from ..assembly.system import System
 from .damped_pencil import _Fallback, _Pencil  # noqa: F401  (re-exported)
 from .modal_result import DampedModes
@@ -363,7 +362,7 @@ def _newton(P: _Pencil, s: np.ndarray, x: np.ndarray, w_fixed: float | None = No
 def _use_kernel() -> bool:
     """Whether the compiled kernel runs (numba importable, not switched off by
     ``TORSION_NO_NUMBA=1``)."""
-    if os.environ.get("TORSION_NO_NUMBA", "") not in ("", "0"):
+    if switched_off():
         return False
     from .damped_kernel import rf_chain
 

@@ -18,9 +18,9 @@ the numpy expressions and never import numba.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
+
+from .._numba import switched_off
 
 # numbers in the shapes from which the compiled passes are used: importing numba and
 # loading the cached kernels costs ~0.5-1 s of CPU once per process, what the passes save
@@ -45,7 +45,7 @@ def use_kernel(a: np.ndarray) -> bool:
     if a.ndim != 2 or a.size < _MIN_SIZE or a.dtype != np.float64 \
             or not a.flags.f_contiguous:
         return False
-    if os.environ.get("TORSION_NO_NUMBA", "") not in ("", "0"):
+    if switched_off():
         return False
     return _kernels() is not None
 

@@ -10,14 +10,14 @@ overhead of some forty small numpy calls).
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
+
+from .._numba import switched_off
 
 AVAILABLE = False
 rhs = None
 
-if os.environ.get("TORSION_NO_NUMBA", "") != "1":
+if not switched_off():
     try:
         import numba
     except ImportError:   # pragma: no cover - numba is a dependency

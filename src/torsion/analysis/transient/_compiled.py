@@ -9,12 +9,12 @@ products by ``K`` and ``C`` in CSR form.
 
 from __future__ import annotations
 
-import os
+from ..._numba import switched_off
 
 AVAILABLE = False
 _block = None
 
-if os.environ.get("TORSION_NO_NUMBA", "") != "1":
+if not switched_off():
     try:
         import numba
     except ImportError:   # pragma: no cover - numba is a dependency
