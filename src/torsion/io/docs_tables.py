@@ -81,7 +81,16 @@ def _plain_type(f: Field, cls) -> str:
     return text + (", required" if required else "")
 
 
+def _nested_type(f: Field) -> str:
+    keys = ", ".join(g.key for g in f.fields)
+    return f.type_doc or (f"table {{{keys}}}" if f.kind == "table"
+                          else f"list of tables {{{keys}}}")
+
+
 def _type(f: Field, cls) -> str:
+    if f.kind in ("table", "table[]"):
+        required = _default(cls, f.name) is dataclasses.MISSING if cls else f.required
+        return _nested_type(f) + (", required" if required else "")
     if f.kind == "special" or not hasattr(f, "length_of"):   # a train-table Field
         return _plain_type(f, cls)
     if not _is_list_kind(f.kind):

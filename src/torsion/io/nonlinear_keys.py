@@ -13,7 +13,7 @@ from __future__ import annotations
 from ..model.clutch import BroadbandDamper, Clutch, DamperRing
 from ..model.dmf import DualMassFlywheel
 from .material_keys import _make
-from .schema import SCHEMA, read_fields, write_fields
+from .schema import SCHEMA, read_fields, read_table, write_fields
 from .tables import SubTable, Table
 
 #: The tables of this module, with what they are for.
@@ -101,20 +101,7 @@ def write_coupling_tables(c) -> dict:
 
 def _read_dmf(t: Table) -> DualMassFlywheel:
     """A ``[[dmf]]`` table as a :class:`~torsion.model.dmf.DualMassFlywheel`."""
-    kw = read_fields(t, SCHEMA["dmf"], DualMassFlywheel)
-    raw = t.raw("stages")
-    if not isinstance(raw, list) or not raw:
-        raise t.error("expected a non-empty list of tables {stiffness = ..., angle = ...}",
-                      "stages")
-    stages = []
-    for i, item in enumerate(raw):
-        st = SubTable(item, t, "stages", i)
-        stages.append((st.quantity("stiffness", "stiffness", positive=True),
-                       st.quantity("angle", "angle", positive=True)))
-        st.finish()
-    kw["stages"] = tuple(stages)
-    t.finish()
-    return _make(t, DualMassFlywheel, kw)
+    return read_table(t, SCHEMA["dmf"], DualMassFlywheel)
 
 
 def _read_clutch(t: Table) -> Clutch:
@@ -166,9 +153,7 @@ def write_nonlinear(c) -> dict:
     dict
     """
     out = write_fields(c, SCHEMA[c.table])
-    if c.table == "dmf":
-        out["stages"] = [{"stiffness": k, "angle": a} for k, a in c.stages]
-    elif c.table == "broadband_damper":
+    if c.table == "broadband_damper":
         rings = []
         for r in c.rings:
             d = {"inertia": r.inertia}

@@ -29,7 +29,7 @@ import dataclasses
 from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, si_text
 from .excitation_tables import _amplitudes, _hz, _hz_text, _numbers, _strings
-from .key_rules import one_of, together  # noqa: F401  (re-exported)
+from .key_rules import check_rules, one_of, together  # noqa: F401  (re-exported)
 
 
 def _required(f, cls) -> bool:
@@ -40,8 +40,10 @@ def _required(f, cls) -> bool:
 
 def _default(cls, attr: str):
     """The class default of ``attr``; MISSING if required or no field of the class."""
-    if cls is None:
+    if cls is None or not isinstance(cls, type):
         return dataclasses.MISSING
+    if not dataclasses.is_dataclass(cls):       # a NamedTuple
+        return getattr(cls, "_field_defaults", {}).get(attr, dataclasses.MISSING)
     field = {f.name: f for f in dataclasses.fields(cls)}.get(attr)
     return dataclasses.MISSING if field is None else field.default
 
@@ -74,7 +76,9 @@ def read_fields(t, fields, cls, skip=()) -> dict:
         if not required and f.key not in t.data:
             t.has(f.key)
             continue
-        if f.kind == "string":
+        if f.kind in _NESTED:
+            out[f.name] = _read_nested(t, f)
+        elif f.kind == "string":
             out[f.name] = t.string(f.key, choices=f.choices or None)
         elif f.kind == "bool":
             v = t.raw(f.key)
@@ -94,6 +98,43 @@ def read_fields(t, fields, cls, skip=()) -> dict:
         else:
             out[f.name] = t.quantity(f.key, f.kind, minimum=f.minimum, positive=f.positive)
     return out
+
+
+_NESTED = ("table", "table[]")
+
+
+def _read_one_table(t, f, raw, index=None):
+    from .tables import SubTable, call
+
+    sub = SubTable(raw, t, f.key, index)
+    check_rules(sub, f.rules)
+    make = f.make if isinstance(f.make, type) else None
+    kw = read_source(sub, f.fields, make)
+    sub.finish()
+    return kw if f.make is None else call(sub, f.make, **kw)
+
+
+def _read_nested(t, f):
+    """A nested table (``kind = "table"``) or list of tables (``"table[]"``) of ``t``."""
+    raw = t.raw(f.key)
+    if f.kind == "table":
+        return _read_one_table(t, f, raw)
+    if f.single and isinstance(raw, dict):
+        return (_read_one_table(t, f, raw),)
+    keys = ", ".join(f"{g.key} = ..." for g in f.fields[:2])
+    if (not isinstance(raw, list) or len(raw) < f.least
+            or (f.most is not None and len(raw) > f.most)):
+        many = ("a non-empty list" if f.most is None and f.least == 1 else
+                f"a list of {f.least} to {f.most}" if f.most is not None else
+                f"a list of at least {f.least}")
+        raise t.error(f"expected {many} of tables {{{keys}}}", f.key)
+    return tuple(_read_one_table(t, f, item, i) for i, item in enumerate(raw))
+
+
+def _write_nested(f, v):
+    if f.kind == "table":
+        return write_source(v, f.fields) if f.make is not None else dict(v)
+    return [write_source(x, f.fields) for x in v]
 
 
 def _value(kind: str, v):
@@ -129,9 +170,9 @@ def write_fields(obj, fields) -> dict:
             continue
         v = getattr(obj, f.name)
         d = _default(type(obj), f.name)
-        if v is None or (d is not dataclasses.MISSING and v == d):
+        if v is None or (d is not dataclasses.MISSING and _same(v, d)):
             continue
-        out[f.key] = _value(f.kind, v)
+        out[f.key] = _write_nested(f, v) if f.kind in _NESTED else _value(f.kind, v)
     return out
 
 
@@ -204,7 +245,7 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
     for f in fields:
         if f.kind == "special" or f.key in skip:
             continue
-        if not _is_list_kind(f.kind):
+        if not _is_list_kind(f.kind) or f.kind in _NESTED:
             out.update(read_fields(t, (f,), cls))
             continue
         required = _required(f, cls)
@@ -258,7 +299,9 @@ def write_source(obj, fields, skip=()) -> dict:
         d = _default(type(obj), f.name)
         if v is None or (d is not dataclasses.MISSING and _same(v, d)):
             continue
-        if f.kind == "hz":
+        if f.kind in _NESTED:
+            out[f.key] = _write_nested(f, v)
+        elif f.kind == "hz":
             out[f.key] = _hz_text(v)
         elif f.kind == "torques":
             out[f.key] = [si_text(x, "torque") for x in v]
@@ -313,3 +356,30 @@ def read_inline(t, key: str, fields, cls=None):
         return kw
     return call(t, cls, at_key=key, **kw)
 
+
+
+def read_table(t, fields, cls, rules=(), skip=(), **extra):
+    """A whole table read by its declarations: rules, keys, unknown keys refused, and
+    ``cls`` called (a ModelError of it placed at the table).
+
+    Parameters
+    ----------
+    t : torsion.io.tables.Table
+        The table.
+    fields : sequence of Field
+        Its keys.
+    cls : callable
+        What they make (a dataclass: its fields without default are required keys).
+    rules : sequence of Rule, optional
+        Rules between the keys (:func:`~.key_rules.check_rules`).
+    skip : iterable of str, optional
+        Keys the caller has read.
+    **extra
+        More keyword arguments of ``cls`` (the caller's reading of special keys).
+    """
+    from .tables import call
+
+    check_rules(t, rules)
+    kw = read_source(t, fields, cls if isinstance(cls, type) else None, skip)
+    t.finish()
+    return call(t, cls, **kw, **extra)

@@ -19,9 +19,17 @@ analyses (modes, Campbell, forced response) see the slope at zero twist, ``k_1``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..errors import located
 from .component_checks import _bad, _name, _number, _pre
+
+
+class Stage(NamedTuple):
+    """One arc-spring stage: its stiffness (N*m/rad) and the twist (rad) where it ends."""
+
+    stiffness: float
+    angle: float
 
 
 @dataclass(frozen=True)
@@ -100,7 +108,7 @@ class DualMassFlywheel:
                 raise _bad(f"stage {i + 1}: the angles at which the stages end must "
                            f"increase, got {a:g} rad after {last:g} rad", "stages")
             last = a
-            out.append((float(k), float(a)))
+            out.append(Stage(float(k), float(a)))
         object.__setattr__(self, "stages", tuple(out))
         _number(self.stop_angle, "stop_angle", positive=True, optional=True)
         if self.stop_angle is not None and self.stop_angle < last:

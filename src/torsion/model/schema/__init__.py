@@ -9,9 +9,9 @@ reads, writes and documents a table from these declarations.
 
 from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, PIECE_FIELDS, STUB_FIELDS
 from .damping import DAMPING_SCHEMA
-from .field import Field, SourceField
+from .field import Field, Rule, SourceField
 from .train import CHARACTERISTIC_FIELDS, SCHEMA
 
 __all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "CHARACTERISTIC_FIELDS",
            "DAMPING_SCHEMA", "PIECE_FIELDS",
-           "SCHEMA", "STUB_FIELDS", "Field", "SourceField"]
+           "SCHEMA", "STUB_FIELDS", "Field", "Rule", "SourceField"]

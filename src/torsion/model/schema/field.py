@@ -1,4 +1,5 @@
-"""One key of a model-file table: :class:`Field`, and :class:`SourceField` (with lists)."""
+"""One key of a model-file table: :class:`Field`, :class:`SourceField` (with lists), and
+:class:`Rule`, a rule between the keys of one table."""
 
 from __future__ import annotations
 
@@ -37,6 +38,18 @@ class Field:
         The docs' "type / unit" of a special key.
     default_doc : str, optional
         The docs' default of a special key.
+    fields : tuple of Field, optional
+        The keys of a nested table: ``kind = "table"`` (``key = {...}``) or
+        ``"table[]"`` (``key = [{...}, ...]``).
+    make : callable, optional
+        What a nested table's keys make (a class, called with them; its instances give
+        them back as attributes for saving); None: the keyword arguments themselves.
+    rules : tuple of Rule, optional
+        Rules between a nested table's keys.
+    least, most : int, optional
+        Fewest and most tables of a ``"table[]"`` (default: at least one).
+    single : bool, optional
+        A ``"table[]"`` may also be one table.
     """
 
     key: str
@@ -51,6 +64,12 @@ class Field:
     required: bool = False
     type_doc: str = ""
     default_doc: str = ""
+    fields: tuple = ()
+    make: object = None
+    rules: tuple = ()
+    least: int = 1
+    most: int | None = None
+    single: bool = False
 
     @property
     def name(self) -> str:
@@ -65,7 +84,7 @@ class SourceField(Field):
     Parameters
     ----------
     key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
-    type_doc, default_doc
+    type_doc, default_doc, fields, make, rules, least, most, single
         As for :class:`Field` (``kind`` may also be one of the list
         kinds of this module).
     length : int, optional
@@ -82,3 +101,27 @@ class SourceField(Field):
     length_of: str | None = None
     missing: str = ""
     alternative: str = ""
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A rule between the keys of one table, checked before its keys are read.
+
+    Parameters
+    ----------
+    kind : str
+        ``"one_of"``: at most one of ``keys``; ``"exactly_one"``: one of them, no more;
+        ``"together"``: all of them or none; ``"requires"``: ``keys[0]`` needs every one
+        of ``keys[1:]``; ``"excludes"``: ``keys[0]`` not with any of ``keys[1:]``.
+    keys : tuple of str
+        The keys.
+    message : str, optional
+        The error (``"one_of"``/``"together"``: added to the standard message).
+    at : str, optional
+        The key the error is placed at (default: the offending key).
+    """
+
+    kind: str
+    keys: tuple
+    message: str = ""
+    at: str | None = None

@@ -10,6 +10,12 @@ from __future__ import annotations
 
 from .field import Field
 
+
+def _stage(**kw):
+    from ..dmf import Stage
+
+    return Stage(**kw)
+
 #: The fields of the scenario tables.
 SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
     # the transient scenarios (docs/model-format-scenario.md, io/scenario_file.py)
@@ -93,9 +99,13 @@ COMPONENT_SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("primary_inertia", "inertia", "primary mass (crank side)", positive=True),
         Field("secondary_inertia", "inertia", "secondary mass (clutch side)",
               positive=True),
-        Field("stages", "special", "arc-spring stages `[{stiffness, angle}, ...]`: each "
+        Field("stages", "table[]", "arc-spring stages `[{stiffness, angle}, ...]`: each "
               "stage's stiffness and the twist at which it ends (increasing)",
-              required=True, type_doc="list of tables (N\\*m/rad, rad)"),
+              type_doc="list of tables (N\\*m/rad, rad)", make=_stage, fields=(
+                  Field("stiffness", "stiffness", "the stage's stiffness", positive=True,
+                        required=True),
+                  Field("angle", "angle", "the twist where it ends", positive=True,
+                        required=True))),
         Field("stop_angle", "angle", "twist at which the springs block (the last stage "
               "runs on to it)", positive=True, default_doc="the last stage's `angle`"),
         Field("stop_stiffness", "stiffness", "stiffness beyond the stop", positive=True,
