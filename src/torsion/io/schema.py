@@ -16,7 +16,8 @@ This module only translates:
 Besides the one-value kinds, a :class:`SourceField` may be ``"names"`` (a list of station
 names; one string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
 plain numbers), ``"KIND[]"`` (a list of quantities, of a fixed ``length`` or as long as
-another key's list, ``length_of``), ``"hz"`` (a frequency written with its unit, kept in
+another key's list, ``length_of``), ``"(KIND, KIND)"`` (a list of one value of each
+kind, e.g. ``"(length, mass)"``), ``"hz"`` (a frequency written with its unit, kept in
 Hz) or ``"torques"`` (torques, or plain fractions of the table's ``rated_torque``).  Keys
 of ``kind = "special"`` are read by the table's own reader.  The docs' key tables are
 made by :mod:`torsion.io.docs_tables`.
@@ -138,15 +139,37 @@ def _write_nested(f, v):
 
 
 def _value(kind: str, v):
-    if isinstance(v, tuple):
-        return [_value(kind, x) for x in v]
+    if isinstance(v, tuple):   # a list: of one kind ("speed[]"), or one of each kind
+        kinds = _kinds(kind) or [kind.removesuffix("[]")] * len(v)
+        return [_value(k, x) for k, x in zip(kinds, v, strict=True)]
     if kind in _RATE_KINDS:
         return si_text(v, kind)
     if kind == "integer":
         return int(v)
-    if kind in ("string", "bool"):
+    if kind in ("string", "bool", "names"):
         return v
     return float(v)
+
+
+def _kinds(kind: str) -> list:
+    """The kinds of a ``"(length, mass)"`` list (one value of each), else []."""
+    return kind[1:-1].split(", ") if kind.startswith("(") else []
+
+
+def _tuple(t, key: str, kinds) -> list:
+    """A list of one value of each of ``kinds``, in SI."""
+    from ..errors import UnitError
+    from ..units import short, to_si
+
+    v = t.raw(key)
+    if not isinstance(v, list) or len(v) != len(kinds):
+        raise t.error(f"expected a list of {len(kinds)} values [{', '.join(kinds)}], got "
+                      f"{short(v)}", key)
+    try:
+        return [to_si(x, k, f"{t.where(key)}[{i}]", bare=k not in _RATE_KINDS)
+                for i, (x, k) in enumerate(zip(v, kinds, strict=True))]
+    except UnitError as exc:
+        raise t._located(exc) from None
 
 
 def write_fields(obj, fields) -> dict:
@@ -214,7 +237,7 @@ _LISTS = ("names", "numbers", "integers", "hz", "torques")
 
 
 def _is_list_kind(kind: str) -> bool:
-    return kind in _LISTS or kind.endswith("[]")
+    return kind in _LISTS or kind.endswith("[]") or kind.startswith("(")
 
 
 def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
@@ -256,7 +279,9 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
             continue
         if required and f.key not in t.data and f.missing:
             raise t.error(f"is missing ({f.missing})", f.key)
-        if f.kind == "names":
+        if f.kind.startswith("("):
+            v = _tuple(t, f.key, _kinds(f.kind))
+        elif f.kind == "names":
             v = _strings(t, f.key)
         elif f.kind in ("numbers", "integers"):
             v = _numbers(t, f.key, None, integer=f.kind == "integers", positive=f.positive,

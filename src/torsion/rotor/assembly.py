@@ -148,6 +148,50 @@ def _chain(rotor: LateralRotor) -> list:
     return order
 
 
+def torsional_parts(rotor: LateralRotor, keep=()) -> tuple[list, list]:
+    """The torsional stations and shafts of a lateral rotor.
+
+    Each disk with a polar inertia is an :class:`~torsion.model.parts.Inertia`; the
+    beams between two such disks are one :class:`~torsion.model.parts.Shaft` of
+    stiffness ``1 / sum(L / (G J))`` (nodes of zero polar inertia in between are
+    springs in series); beam pieces beyond the last disk carry no torque and are left
+    out.
+
+    Parameters
+    ----------
+    rotor : LateralRotor
+        The rotor.
+    keep : collection of str, optional
+        Disks that are torsional stations even without a polar inertia (the disks a
+        ``[[broadband_damper]]`` hub is attached to: the hub's inertia is added there).
+
+    Returns
+    -------
+    inertias, shafts : list
+        The torsional parts.
+    """
+    from ..model.parts import Inertia, Shaft
+
+    keep = set(keep)
+    polar = {d.name: (d.polar_inertia if d.polar_inertia > 0 or d.name not in keep
+                      else -1.0) for d in rotor.disks}  # -1: a kept station
+    inertias = [Inertia(d.name, d.polar_inertia, source="[[disk]] polar_inertia")
+                for d in rotor.disks if polar[d.name] != 0]
+    shafts, last, flex, names = [], None, 0.0, []
+    for b in _chain(rotor):
+        if last is None and polar[b.from_] != 0:
+            last = b.from_
+        if last is not None:
+            flex += 1 / b.torsional_stiffness
+            names.append(b.name or f"{b.from_}-{b.to}")
+        if polar[b.to] != 0:
+            if last is not None:
+                shafts.append(Shaft("+".join(names), last, b.to, 1 / flex,
+                                    source="[[beam]] G J / L"))
+            last, flex, names = b.to, 0.0, []
+    return inertias, shafts
+
+
 def assemble(rotor: LateralRotor) -> LateralSystem:
     """Assemble the lateral M, C, K and G of a rotor.
 

@@ -4,7 +4,7 @@ Generalised coordinates ``Q = [q, theta]``: the lateral finite-element coordinat
 ``q`` of :mod:`torsion.rotor.assembly` (``x, y, a, b`` per node, then the housings'
 ``x, y``) and the absolute angle ``theta_j`` of every station of the rotor's torsional
 train (the disks with a polar inertia, joined by the beams' ``G J / L`` in series as
-:func:`torsion.io.rotor_file.torsional_parts` makes them, and the rings of the
+:func:`torsion.rotor.assembly.torsional_parts` makes them, and the rings of the
 ``[[broadband_damper]]`` tables attached to a disk).  The equations come from the
 Lagrangian ``L = T - V`` with
 

@@ -12,11 +12,21 @@ from dataclasses import dataclass, field
 
 from ..errors import ModelError
 
+#: Poisson's ratio assumed to get E = 2 G (1 + nu) for a beam of a named material.
+POISSON = 0.3
 
-def _positive(value, what: str, allow_zero: bool = True) -> float:
+
+def _bad(who: str, key: str, message: str, kind=None, index=None) -> ModelError:
+    """A ModelError about ``key`` of a part (``kind``, ``index``: which table of a rotor)."""
+    exc = ModelError(f"{who}, key {key!r}: {message}")
+    exc.key, exc.bare, exc.part_kind, exc.part_index = key, message, kind, index
+    return exc
+
+
+def _positive(value, who: str, key: str, allow_zero: bool = True) -> float:
     x = float(value)
     if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
-        raise ModelError(f"{what} must be {'>= 0' if allow_zero else '> 0'}, got {value!r}")
+        raise _bad(who, key, f"must be {'>= 0' if allow_zero else '> 0'}, got {value!r}")
     return x
 
 
@@ -52,7 +62,7 @@ class Disk:
 
     def __post_init__(self):
         for k in ("mass", "polar_inertia", "transverse_inertia"):
-            object.__setattr__(self, k, _positive(getattr(self, k), f"disk {self.name!r}: {k}"))
+            object.__setattr__(self, k, _positive(getattr(self, k), f"disk {self.name!r}", k))
 
 
 @dataclass(frozen=True)
@@ -102,13 +112,52 @@ class Beam:
     def __post_init__(self):
         w = f"beam {self.name or self.from_ + '-' + self.to!r}"
         for k in ("diameter", "length", "youngs_modulus", "shear_modulus", "density"):
-            object.__setattr__(self, k, _positive(getattr(self, k), f"{w}: {k}", False))
-        _positive(self.inner_diameter, f"{w}: inner_diameter")
+            object.__setattr__(self, k, _positive(getattr(self, k), w, k, False))
+        _positive(self.inner_diameter, w, "inner_diameter")
         if self.inner_diameter >= self.diameter:
-            raise ModelError(f"{w}: inner_diameter must be smaller than diameter")
+            raise _bad(w, "inner_diameter", "must be smaller than 'diameter'")
         if int(self.elements) != self.elements or self.elements < 1:
-            raise ModelError(f"{w}: elements must be a whole number >= 1")
-        _positive(self.cubic_stiffness, f"{w}: cubic_stiffness")
+            raise _bad(w, "elements", "must be a whole number >= 1")
+        _positive(self.cubic_stiffness, w, "cubic_stiffness")
+
+    @classmethod
+    def build(cls, from_: str, to: str, diameter: float, length: float, *,
+              material: str | None = None, youngs_modulus: float | None = None,
+              shear_modulus: float | None = None, density: float | None = None,
+              **kw) -> Beam:
+        """A beam of a named material, or of its own E, G and density.
+
+        Parameters
+        ----------
+        from_, to, diameter, length
+            As for :class:`Beam`.
+        material : str, optional
+            A tabulated material (:func:`torsion.model.sections.material`): its G and
+            density, and E = 2 G (1 + :data:`POISSON`) unless ``youngs_modulus`` is given.
+        youngs_modulus, shear_modulus, density : float, optional
+            Without ``material``: all three are needed.
+        **kw
+            The other fields of :class:`Beam`.
+        """
+        w = f"beam {kw.get('name') or from_ + '-' + to!r}"
+        if material is not None:
+            from ..model.sections import material as tabulated
+
+            for k, v in (("shear_modulus", shear_modulus), ("density", density)):
+                if v is not None:
+                    raise _bad(w, k, f"give 'material' or '{k}', not both")
+            try:
+                m = tabulated(material)
+            except ModelError as exc:
+                raise _bad(w, "material", str(exc)) from None
+            shear_modulus, density = m.shear_modulus, m.density
+            if youngs_modulus is None:
+                youngs_modulus = 2 * shear_modulus * (1 + POISSON)
+        for k, v in (("youngs_modulus", youngs_modulus), ("shear_modulus", shear_modulus),
+                     ("density", density)):
+            if v is None:
+                raise _bad(w, k, f"needs '{k}' (or 'material')")
+        return cls(from_, to, diameter, length, youngs_modulus, shear_modulus, density, **kw)
 
     @property
     def area(self) -> float:
@@ -167,13 +216,44 @@ class Bearing:
     angular_damping: tuple = field(default=(0.0, 0.0))
 
     def __post_init__(self):
+        w = f"bearing at {self.at!r}"
         for k in ("kxx", "kyy", "cxx", "cyy", "housing_mass", "housing_stiffness",
                   "housing_damping"):
-            object.__setattr__(self, k, _positive(getattr(self, k), f"bearing at "
-                                                  f"{self.at!r}: {k}"))
+            object.__setattr__(self, k, _positive(getattr(self, k), w, k))
         if self.housing_mass > 0 and self.housing_stiffness <= 0:
-            raise ModelError(f"bearing at {self.at!r}: a housing mass needs "
-                             "housing_stiffness > 0")
+            raise _bad(w, "mass", "a housing 'mass' needs 'housing_stiffness' > 0")
+
+    @classmethod
+    def build(cls, at: str, *, stiffness: float | None = None, kxx: float | None = None,
+              kyy: float | None = None, damping: float | None = None,
+              cxx: float | None = None, cyy: float | None = None, **kw) -> Bearing:
+        """A bearing of one ``stiffness`` (and ``damping``) for both axes, or of its own
+        ``kxx``, ``kyy`` (``cxx``, ``cyy``).
+
+        Parameters
+        ----------
+        at : str
+            Station the bearing holds.
+        stiffness, damping : float, optional
+            The value of both axes (instead of ``kxx``/``kyy``, ``cxx``/``cyy``).
+        kxx, kyy, cxx, cyy : float, optional
+            Each axis's own (both stiffnesses needed without ``stiffness``; damping
+            default 0).
+        **kw
+            The housing and angular damping of :class:`Bearing`.
+        """
+        w = f"bearing at {at!r}"
+        for one, x, y, vx, vy in (("stiffness", "kxx", "kyy", kxx, kyy),
+                                  ("damping", "cxx", "cyy", cxx, cyy)):
+            v = stiffness if one == "stiffness" else damping
+            if v is not None and (vx is not None or vy is not None):
+                raise _bad(w, one, f"give '{one}' or '{x}'/'{y}', not both")
+        if stiffness is None and (kxx is None or kyy is None):
+            raise _bad(w, "stiffness", "needs 'stiffness' (or 'kxx' and 'kyy')")
+        c = 0.0 if damping is None else damping
+        return cls(at, kxx if stiffness is None else stiffness,
+                   kyy if stiffness is None else stiffness,
+                   c if cxx is None else cxx, c if cyy is None else cyy, **kw)
 
 
 @dataclass(frozen=True)
@@ -195,14 +275,28 @@ class LateralRotor:
     bearings: tuple = ()
 
     def __post_init__(self):
-        names = [d.name for d in self.disks]
-        if len(set(names)) != len(names):
-            raise ModelError("two [[disk]] tables have the same name")
-        known = set(names)
-        for b in self.beams:
-            for s in (b.from_, b.to):
+        """Check the names: disks unique, beams and bearings on disks, one chain (an
+        error names the part's table, its index and key, for a file reader)."""
+        known: set = set()
+        for i, d in enumerate(self.disks):
+            if d.name in known:
+                raise _bad(f"disk {d.name!r}", "name", f"a second [[disk]] named {d.name!r}",
+                           "disk", i)
+            known.add(d.name)
+        starts, ends = set(), set()
+        chain = "; the lateral model is one chain, from -> to along +z"
+        for i, b in enumerate(self.beams):
+            w = f"beam {b.from_}-{b.to}"
+            for key, s in (("from", b.from_), ("to", b.to)):
                 if s not in known:
-                    raise ModelError(f"beam {b.from_}-{b.to}: no disk named {s!r}")
-        for b in self.bearings:
+                    raise _bad(w, key, f"no [[disk]] named {s!r}", "beam", i)
+            if b.from_ in starts:
+                raise _bad(w, "from", f"station {b.from_!r} starts two beams{chain}", "beam", i)
+            if b.to in ends:
+                raise _bad(w, "to", f"station {b.to!r} ends two beams{chain}", "beam", i)
+            starts.add(b.from_)
+            ends.add(b.to)
+        for i, b in enumerate(self.bearings):
             if b.at not in known:
-                raise ModelError(f"bearing at {b.at!r}: no disk of that name")
+                raise _bad(f"bearing at {b.at!r}", "at", f"no [[disk]] named {b.at!r}",
+                           "bearing", i)
