@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import AnalysisError, did_you_mean
+from ..errors import AnalysisError, ModelError, did_you_mean
 from .base import Verdict, speed_mask, verdict_from_curve
+
+
+def bad_limit(lim, key: str, message: str) -> ModelError:
+    """A ModelError about ``key`` of a limit (``bare`` and ``key`` kept for a file reader)."""
+    exc = ModelError(f"{lim.type} limit, key {key!r}: {message}")
+    exc.key, exc.bare = key, message
+    return exc
 
 
 def index_of(names, name: str, what: str) -> int:

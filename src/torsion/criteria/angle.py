@@ -35,7 +35,14 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import AnalysisError
-from ._common import index_of, per_order_verdict, rpm_window, synthesis_amplitude, window_extra
+from ._common import (
+    bad_limit,
+    index_of,
+    per_order_verdict,
+    rpm_window,
+    synthesis_amplitude,
+    window_extra,
+)
 from .base import Series, speed_mask, verdict_from_curve
 
 #: Seed 001: 0.1 deg at the crank front end, per order.
@@ -333,6 +340,11 @@ class AngleLimit:
     rolling_stations: tuple | None = None
     type: ClassVar[str] = "angle"
 
+    def __post_init__(self):
+        if self.rolling_stations is not None and self.part != "vibratory":
+            raise bad_limit(self, "rolling_stations",
+                            "rolling_stations needs part = \"vibratory\"")
+
     def check(self, response, train) -> list:
         """Verdict rows for a forced response (see :class:`torsion.criteria.Verdict`).
 
@@ -419,6 +431,15 @@ class TwistLimit:
     range: tuple | None = None
     speeds: str = "operating"
     type: ClassVar[str] = "twist"
+
+    def __post_init__(self):
+        b = self.between
+        if isinstance(b, str) or len(b) != 2:
+            raise bad_limit(self, "between", "expected two station names, e.g. [\"A\", "
+                            f"\"B\"], got {list(b) if isinstance(b, tuple) else b!r}")
+        if b[0] == b[1]:
+            raise bad_limit(self, "between", "a twist needs two different stations, got "
+                            f"{b[0]!r} twice")
 
     def check(self, response, train) -> list:
         """Verdict rows for a forced response.

@@ -39,8 +39,9 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..errors import did_you_mean
 from ..units import RPM
-from ._common import index_of, rpm_window, window_extra
+from ._common import bad_limit, index_of, rpm_window, window_extra
 from .base import Verdict, exceedance_intervals, speed_mask, verdict_from_curve
 from .stress import element_scf
 
@@ -192,9 +193,9 @@ class IacsM68Limit:
         Shaft name.
     sigma_b : float
         Specified minimum tensile strength, Pa.
-    ck : float
-        Design-feature factor C_K (a number, or from :data:`CK_FACTORS` by name at
-        load time).
+    ck : float or str
+        Design-feature factor C_K, 0 < C_K <= 1, or a :data:`CK_FACTORS` name (its value
+        is taken and ``feature`` set to the name).
     rated_speed : float
         Rated speed of the reference shaft, rad/s (lambda = speed / rated speed).
     diameter : float, optional
@@ -217,6 +218,24 @@ class IacsM68Limit:
     feature: str | None = None
     speeds: str = "sweep"
     type: ClassVar[str] = "iacs_m68"
+
+    def __post_init__(self):
+        if not 400e6 <= self.sigma_b <= 1100e6:
+            raise bad_limit(self, "sigma_b", "UR M68 applies to shaft steels of 400-1100 "
+                            "N/mm^2 specified tensile strength (alloy intermediate shafts at "
+                            f"most 800); got {self.sigma_b / 1e6:g} N/mm^2")
+        ck = self.ck
+        if isinstance(ck, str):   # a design feature
+            if ck not in CK_FACTORS:
+                raise bad_limit(self, "ck", f"unknown design feature {ck!r}"
+                                f"{did_you_mean(ck, CK_FACTORS)}; give a number or one of "
+                                + ", ".join(CK_FACTORS))
+            object.__setattr__(self, "feature", ck)
+            ck = CK_FACTORS[ck]
+        if isinstance(ck, bool) or not isinstance(ck, int | float) or not 0 < ck <= 1:
+            raise bad_limit(self, "ck", f"expected a number > 0 and at most 1, or a design "
+                            f"feature, got {ck!r}")
+        object.__setattr__(self, "ck", float(ck))
 
     def check(self, response, train) -> list:
         """Verdict rows for a forced response.

@@ -27,7 +27,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ._common import index_of, rpm_window, synthesis_amplitude, window_extra
+from ._common import bad_limit, index_of, rpm_window, synthesis_amplitude, window_extra
 from .base import speed_mask, verdict_from_curve
 
 
@@ -153,6 +153,11 @@ class CouplingLimit:
     range: tuple | None = None
     speeds: str = "operating"
     type: ClassVar[str] = "coupling"
+
+    def __post_init__(self):
+        if self.tkw is None and self.pkw is None and self.tkmax is None:
+            raise bad_limit(self, "tkw", "give at least one of 'tkw' (vibratory torque), "
+                            "'pkw' (damping power), 'tkmax' (maximum torque)")
 
     def check(self, response, train) -> list:
         """Verdict rows for a forced response.

@@ -44,7 +44,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import AnalysisError
-from ._common import index_of, rpm_window, window_extra
+from ._common import bad_limit, index_of, rpm_window, window_extra
 from .base import speed_mask, verdict_from_curve
 from .stress import stress_arrays
 
@@ -227,6 +227,11 @@ class GoodmanLimit:
     range: tuple | None = None
     speeds: str = "operating"
     type: ClassVar[str] = "uts_goodman"
+
+    def __post_init__(self):
+        if not 0.5 <= self.reliability < 1.0:
+            raise bad_limit(self, "reliability", "expected a probability 0.5 <= R < 1 (e.g. "
+                            f"0.99), got {self.reliability!r}")
 
     def factors(self, diameter: float | None) -> dict:
         """The Marin factors and endurance limit used.

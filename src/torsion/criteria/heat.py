@@ -16,7 +16,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import AnalysisError
-from ._common import index_of, rpm_window, window_extra
+from ._common import bad_limit, index_of, rpm_window, window_extra
 from .base import speed_mask, verdict_from_curve
 
 
@@ -46,6 +46,12 @@ class HeatLimit:
     range: tuple | None = None
     speeds: str = "operating"
     type: ClassVar[str] = "heat"
+
+    def __post_init__(self):
+        if (self.element is None) == (self.at is None):
+            raise bad_limit(self, "element" if self.element is None else "at",
+                            "give exactly one of 'element' (a [[shaft]], flexible [[gear]] "
+                            "or [[damper]] element) and 'at' (a station with damping)")
 
     def check(self, response, train) -> list:
         """Verdict rows for a forced response.

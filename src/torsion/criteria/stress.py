@@ -20,7 +20,14 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import AnalysisError
-from ._common import index_of, per_order_verdict, rpm_window, synthesis_amplitude, window_extra
+from ._common import (
+    bad_limit,
+    index_of,
+    per_order_verdict,
+    rpm_window,
+    synthesis_amplitude,
+    window_extra,
+)
 from .base import speed_mask, verdict_from_curve
 
 PSI = 6894.757293168361
@@ -118,6 +125,11 @@ class StressLimit:
     label: str = ""
     speeds: str = "operating"
     type: ClassVar[str] = "stress"
+
+    def __post_init__(self):
+        if self.per_order is None and self.combined is None:
+            raise bad_limit(self, "per_order", "give 'per_order' and/or 'combined' (a "
+                            "stress, e.g. \"5000 psi\")")
 
     def check(self, response, train) -> list:
         """Verdict rows (one per given limit) for a forced response.

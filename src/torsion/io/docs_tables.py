@@ -114,7 +114,7 @@ def _type(f: Field, cls) -> str:
             text += f", {f.length} values"
         elif f.length_of is not None:
             text += f", one per `{f.length_of}`"
-    required = _default(cls, f.name) is dataclasses.MISSING
+    required = f.required if cls is None else _default(cls, f.name) is dataclasses.MISSING
     return text + (", required" if required else "")
 
 
