@@ -249,3 +249,38 @@ BAD_NEW = [
 @pytest.mark.parametrize("body,key,text", BAD_NEW, ids=[b[1] + ":" + b[2] for b in BAD_NEW])
 def test_bad_new_limit_exit_2_one_line(tmp_path, capsys, body, key, text):
     test_bad_limit_exit_2_one_line(tmp_path, capsys, body, key, text)
+
+
+def test_the_criteria_check_themselves_in_python():
+    """The checks between values are the criteria's own: the file's messages, with their
+    key, from Python too (a design feature's name as ``ck`` gives its C_K)."""
+    from torsion.criteria import (
+        AngleLimit,
+        CouplingLimit,
+        GoodmanLimit,
+        HeatLimit,
+        IacsM68Limit,
+        StressLimit,
+        TwistLimit,
+    )
+    from torsion.errors import ModelError
+
+    m68 = IacsM68Limit("s", 6e8, "shrink_fit", 100.0)
+    assert (m68.ck, m68.feature) == (1.0, "shrink_fit")
+    for make, key, words in [
+        (lambda: StressLimit("s"), "per_order", "and/or 'combined'"),
+        (lambda: CouplingLimit("s"), "tkw", "at least one"),
+        (lambda: HeatLimit(1.0), "element", "exactly one"),
+        (lambda: HeatLimit(1.0, element="s", at="A"), "at", "exactly one"),
+        (lambda: GoodmanLimit("s", 8e8, reliability=0.3), "reliability", "0.5 <= R < 1"),
+        (lambda: IacsM68Limit("s", 2e9, 0.5, 100.0), "sigma_b", "N/mm^2"),
+        (lambda: IacsM68Limit("s", 6e8, 1.5, 100.0), "ck", "at most 1"),
+        (lambda: IacsM68Limit("s", 6e8, "keyway", 100.0), "ck", "keyway_tapered"),
+        (lambda: TwistLimit(("A", "A"), 0.1), "between", "different"),
+        (lambda: TwistLimit(("A",), 0.1), "between", "two station names"),
+        (lambda: AngleLimit("A", 0.1, rolling_stations=("A",)), "rolling_stations",
+         "vibratory"),
+    ]:
+        with pytest.raises(ModelError) as exc:
+            make()
+        assert exc.value.key == key and words in str(exc.value), str(exc.value)

@@ -223,3 +223,36 @@ def test_broken_chain_names_the_beams(edit, words):
         loads(ROTOR.replace(*edit, 1), "r.toml")
     msg = str(exc.value)
     assert words in msg and "\n" not in msg and msg.startswith("r.toml"), msg
+
+
+def test_the_parts_check_themselves_in_python():
+    """Beam.build (a named material), Bearing.build (one stiffness for both axes) and
+    LateralRotor's name checks: the file's messages, with their key, from Python too."""
+    from torsion.errors import ModelError
+    from torsion.rotor.parts import Beam, Bearing, Disk, LateralRotor
+
+    steel = Beam.build("A", "B", 0.04, 0.3, material="steel")
+    assert steel.youngs_modulus == pytest.approx(2 * steel.shear_modulus * 1.3)
+    b = Bearing.build("A", stiffness=1e8, damping=5.0)
+    assert (b.kxx, b.kyy, b.cxx, b.cyy) == (1e8, 1e8, 5.0, 5.0)
+    for make, key, words in [
+        (lambda: Beam.build("A", "B", 0.04, 0.3), "youngs_modulus", "needs 'youngs_modulus'"),
+        (lambda: Beam.build("A", "B", 0.04, 0.3, material="steel", density=1.0), "density",
+         "not both"),
+        (lambda: Beam.build("A", "B", 0.04, 0.3, material="stell"), "material",
+         "did you mean 'steel'"),
+        (lambda: Beam("A", "B", 0.04, 0.3, 2e11, 8e10, 7850, 0.05), "inner_diameter",
+         "smaller than 'diameter'"),
+        (lambda: Bearing.build("A"), "stiffness", "needs 'stiffness'"),
+        (lambda: Bearing.build("A", stiffness=1.0, kxx=1.0), "stiffness", "not both"),
+        (lambda: Bearing("A", 1.0, 1.0, housing_mass=2.0), "mass", "housing_stiffness"),
+        (lambda: LateralRotor((Disk("A"), Disk("A")), ()), "name", "a second [[disk]]"),
+        (lambda: LateralRotor((Disk("A"),), (steel,)), "to", "no [[disk]] named 'B'"),
+        (lambda: LateralRotor((Disk("A"), Disk("B")), (steel, steel)), "from",
+         "starts two beams"),
+        (lambda: LateralRotor((Disk("A"),), (), (Bearing("X", 1.0, 1.0),)), "at",
+         "no [[disk]] named 'X'"),
+    ]:
+        with pytest.raises(ModelError) as exc:
+            make()
+        assert exc.value.key == key and words in str(exc.value), str(exc.value)

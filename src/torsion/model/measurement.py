@@ -49,9 +49,9 @@ class Measurement:
 
     def __post_init__(self):
         if (self.speed is None) == (self.tacho is None):
-            exc = ModelError("give the speed as 'speed' (a column) or 'tacho' (a pulse "
-                             "column), one of them")
-            exc.key = "speed"
+            msg = "give the speed as 'speed' (a column) or 'tacho' (a pulse column), one of them"
+            exc = ModelError(f"measurement {self.file!r}, key 'speed': {msg}")
+            exc.key, exc.bare = "speed", msg
             raise exc
 
 

@@ -286,7 +286,7 @@ class LateralRotor:
         starts, ends = set(), set()
         chain = "; the lateral model is one chain, from -> to along +z"
         for i, b in enumerate(self.beams):
-            w = f"beam {b.from_}-{b.to}"
+            w = f"beam {b.name or b.from_ + '-' + b.to!r}"
             for key, s in (("from", b.from_), ("to", b.to)):
                 if s not in known:
                     raise _bad(w, key, f"no [[disk]] named {s!r}", "beam", i)
