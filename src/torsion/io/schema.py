@@ -139,7 +139,7 @@ def _write_nested(f, v):
 
 
 def _value(kind: str, v):
-    if isinstance(v, tuple):   # a list: of one kind ("speed[]"), or one of each kind
+    if isinstance(v, tuple | list):    # of one kind ("speed[]"), or one of each kind
         kinds = _kinds(kind) or [kind.removesuffix("[]")] * len(v)
         return [_value(k, x) for k, x in zip(kinds, v, strict=True)]
     if kind in _RATE_KINDS:
