@@ -8,10 +8,12 @@ part and the key.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import replace
 from importlib import resources
+from itertools import repeat
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +23,7 @@ from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
-from ..units import LIMITS
+from ..units import _RATE_KINDS, LIMITS
 from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
@@ -39,8 +41,8 @@ from .geometry_keys import (
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, keys, read_fields
-from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
+from .schema import SCHEMA, Field, _default, keys, read_fields
+from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -224,8 +226,8 @@ def _build(data: dict, source: str, lines) -> Model:
     meta.finish()
 
     tabs = _LazyTables(data, source, lines)
-    inertias = _quick(data, "inertia", _quick_inertia) or [_inertia(t) for t in tabs["inertia"]]
-    shafts = _quick(data, "shaft", _quick_shaft) or [_shaft(t) for t in tabs["shaft"]]
+    inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
+    shafts = _quick(data, "shaft") or [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
     from .geometry_keys import READERS
 
@@ -277,76 +279,83 @@ def _build(data: dict, source: str, lines) -> Model:
 
 
 # ------------------------------------------------------------- large plain files
-_QUICK_KEYS = {"inertia": frozenset(("name", "inertia", "damping", "source")),
-               "shaft": frozenset(("name", "from", "to", "stiffness", "damping", "diameter",
-                                   "inner_diameter", "scf", "source"))}
+#: The tables the quick path may read: their class, and their special keys that are a
+#: plain quantity when given as a bare number.
+_QUICK = {"inertia": Inertia, "shaft": Shaft}
+_QUICK_SPECIAL = {"damping": Field("damping", "damping", "", minimum=0.0)}
 
 
-def _quick(data: dict, kind: str, make) -> list | None:
-    """All the ``[[kind]]`` tables as parts, if every one is plain and within bounds.
-
-    The quick path of large files: no Table per part, no messages; each key is checked
-    over the whole list at once.  It only accepts; any table it is not sure of (another
-    key, a string quantity, a value out of bounds, a bad name) sends the whole list back
-    to the table readers, which give the message.
-    """
-    items = data.get(kind)
+def _quick(data: dict, kind: str) -> list | None:
+    """All the ``[[kind]]`` tables as parts if every one holds only plain keys within
+    their declared bounds, each key checked over the whole list at once; else None (the
+    Table readers then read them and give the message)."""
+    items, cls = data.get(kind), _QUICK[kind]
     if (not isinstance(items, list) or len(items) < 64
-            or not all(type(d) is dict for d in items)
-            or not all(map(_QUICK_KEYS[kind].issuperset, items))):
+            or not all(type(d) is dict for d in items)):
         return None
-    return make(items)
-
-
-def _column(items, key, default=None) -> list:
-    return [d.get(key, default) for d in items]
-
-
-def _nums(v: list, kind: str, positive: bool = False) -> np.ndarray | None:
-    """``v`` as floats if every one is a bare number :meth:`Table.quantity` accepts."""
-    if not {type(x) for x in v} <= {float, int}:
+    fields = {f.key: f for f in SCHEMA[kind] if f.kind != "special"} | _QUICK_SPECIAL
+    given = set().union(*items)
+    if not given <= fields.keys():
         return None
-    x = np.array(v, dtype=float)
-    a = np.abs(x)
-    lo, hi = LIMITS[kind]
-    ok = (a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))
-    return x if ok.all() and ((x > 0) if positive else (x >= 0)).all() else None
-
-
-def _texts(v: list) -> bool:
-    return {type(x) for x in v} <= {str} and all(map(str.strip, v))
-
-
-def _quick_inertia(items) -> list | None:
-    name, src = _column(items, "name"), _column(items, "source", "given")
-    j, c = _nums(_column(items, "inertia"), "inertia"), _nums(_column(items, "damping", 0.0),
-                                                             "damping")
-    if j is None or c is None or not (_texts(name) and _texts(src)):
-        return None
-    return list(map(Inertia, name, j.tolist(), c.tolist(), src))
-
-
-def _quick_shaft(items) -> list | None:
-    name, a, b = _column(items, "name"), _column(items, "from"), _column(items, "to")
-    src, scf, dia = _column(items, "source", "given"), _column(items, "scf", 1.0), \
-        _column(items, "diameter")
-    k = _nums(_column(items, "stiffness"), "stiffness")
-    c = _nums(_column(items, "damping", 0.0), "damping")
-    inner = _nums(_column(items, "inner_diameter", 0.0), "length")
-    if (k is None or c is None or inner is None or not ((k > 0) | (c > 0)).all()
-            or not {type(x) for x in scf} <= {float, int}
-            or not all(1.0 <= x <= MAX_NUMBER for x in scf)
-            or not (_texts(name) and _texts(a) and _texts(b) and _texts(src))):
-        return None
-    given = [x is not None for x in dia]
-    if any(given):
-        d = _nums([x for x in dia if x is not None], "length", positive=True)
-        if d is None or not (inner[given] < d).all():
+    cols = {}
+    for key in given:
+        f = fields[key]
+        cols[f.name] = _quick_column(items, f, _default(cls, f.name))
+        if cols[f.name] is None:
             return None
-    return [Shaft(n, f, to, kk, cc, diameter=None if dd is None else float(dd),
-                  inner_diameter=ii, scf=float(s), source=so)
-            for n, f, to, kk, cc, dd, ii, s, so in zip(
-                name, a, b, k.tolist(), c.tolist(), dia, inner.tolist(), scf, src, strict=True)]
+    if kind == "shaft" and not _quick_shafts_ok(cols, len(items)):
+        return None
+    args = [cols[f.name] if f.name in cols else repeat(f.default)
+            for f in dataclasses.fields(cls)]
+    if any(a.__class__ is repeat and f.default is dataclasses.MISSING
+           for a, f in zip(args, dataclasses.fields(cls), strict=True)):
+        return None
+    try:
+        return list(map(cls, *args))
+    except ModelError:
+        return None
+
+
+def _quick_column(items, f, default) -> list | None:
+    """The values of ``f`` over ``items`` if its Table reader takes each one as it is."""
+    col = [d.get(f.key, default) for d in items]
+    given = [v for v in col if v is not None] if default is None else col
+    types = set(map(type, given))
+    if f.kind == "string":
+        ok = types <= {str} and all(map(str.strip, given)) and (
+            not f.choices or set(given) <= set(f.choices))
+        return col if ok else None
+    if f.kind == "bool":
+        return col if types <= {bool} else None
+    if not types <= {float, int} or f.kind in _RATE_KINDS:
+        return None
+    x = np.array(given, dtype=float)
+    a = np.abs(x)
+    if f.kind in ("number", "integer"):
+        top = f.maximum if f.maximum is not None else (
+            MAX_COUNT if f.kind == "integer" else MAX_NUMBER)
+        ok = ((x if f.maximum is not None or f.kind == "integer" else a) <= top).all() and (
+            f.kind == "number" or (x == np.round(x)).all())
+    else:
+        lo, hi = LIMITS[f.kind]
+        ok = ((a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))).all()
+    if not (ok and (not f.positive or (x > 0).all())
+            and (f.minimum is None or (x >= f.minimum).all())):
+        return None
+    out = x.astype(int).tolist() if f.kind == "integer" else x.tolist()
+    if default is None and len(given) < len(col):
+        it = iter(out)
+        return [None if v is None else next(it) for v in col]
+    return out
+
+
+def _quick_shafts_ok(c: dict, n: int) -> bool:
+    """The reader's checks between a shaft's keys: it connects, the bore is within."""
+    zero = np.zeros(n)
+    moves = ((np.asarray(c["stiffness"]) > 0) | (np.asarray(c.get("damping", zero)) > 0)
+             | (np.asarray(c.get("friction_torque", zero)) > 0))
+    d, bore = c.get("diameter", ()), c.get("inner_diameter", zero)
+    return moves.all() and all(x is None or b < x for x, b in zip(d, bore, strict=False))
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
