@@ -142,6 +142,8 @@ def _value(kind: str, v):
         return [_value(kind, x) for x in v]
     if kind in _RATE_KINDS:
         return si_text(v, kind)
+    if kind == "hz":
+        return _hz_text(v)
     if kind == "integer":
         return int(v)
     if kind in ("string", "bool"):

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from ..errors import ModelError, did_you_mean
 
@@ -26,10 +27,11 @@ EVENT_KINDS = ("misfire", "short_circuit", "trip", "clutch", "load_step")
 SCENARIO_LAWS = ("constant", "quadratic", "table")
 
 
-def _bad(message: str, key: str | None = None) -> ModelError:
+def _bad(message: str, key: str | None = None, index=None) -> ModelError:
     err = ModelError(message)
     err.key = key
     err.bare = message
+    err.index = index
     return err
 
 
@@ -41,6 +43,21 @@ def _finite(x, what: str, key: str) -> float:
     if not math.isfinite(v):
         raise _bad(f"{what} must be finite, got {x!r}", key)
     return v
+
+
+class InitialState(NamedTuple):
+    """The state of one station at t = 0 (``[[scenario]] initial.STATION``).
+
+    Parameters
+    ----------
+    angle : float, optional
+        Twist from the rigid rotation, rad (default 0).
+    speed : float or None, optional
+        Absolute speed, rad/s (None: the rigid one).
+    """
+
+    angle: float = 0.0
+    speed: float | None = None
 
 
 @dataclass(frozen=True)
@@ -231,7 +248,7 @@ class Scenario:
             angle = _finite(angle, f"initial {st!r} angle", "initial")
             if speed is not None:
                 speed = _finite(speed, f"initial {st!r} speed", "initial")
-            init[st] = (angle, speed)
+            init[st] = InitialState(angle, speed)
         object.__setattr__(self, "initial", init)
         if self.drive is not None and not isinstance(self.drive, Drive):
             raise _bad(f"'drive' must be a Drive, got {type(self.drive).__name__}", "drive")
@@ -248,13 +265,13 @@ class Scenario:
                            "law")
         object.__setattr__(self, "loads", loads)
         events = tuple(self.events)
-        for ev in events:
+        for j, ev in enumerate(events):
             if not isinstance(ev, ScenarioEvent):
                 raise _bad(f"scenario events are ScenarioEvent objects, got "
                            f"{type(ev).__name__}", "event")
             if ev.time > dur:
                 raise _bad(f"event {ev.kind!r} at {ev.time:g} s is after the end of the "
-                           f"scenario ({dur:g} s)", "time")
+                           f"scenario ({dur:g} s)", "time", ("event", j))
         object.__setattr__(self, "events", events)
         if self.damping_frequency is not None:
             fd = _finite(self.damping_frequency, "damping_frequency", "damping_frequency")
@@ -301,8 +318,7 @@ def check_scenario(scenario: Scenario, model) -> None:
     known = set(names)
 
     def fail(msg, key, where=None):
-        err = _bad(msg, key)
-        err.index = where
+        err = _bad(msg, key, where)
         err.args = (f"scenario {scenario.name!r}, key {key!r}: {msg}",)
         raise err
 

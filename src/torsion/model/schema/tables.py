@@ -8,13 +8,29 @@ transient scenarios (``[[scenario]]`` with its sub-tables; read by
 
 from __future__ import annotations
 
-from .field import Field
+from .field import Field, SourceField
 
 
 def _stage(**kw):
     from ..dmf import Stage
 
     return Stage(**kw)
+
+
+def _drive(**kw):
+    from ..scenario import Drive
+
+    return Drive(**kw)
+
+
+_DRIVE = (
+    Field("at", "string", "the driven station", required=True),
+    SourceField("time", "time[]", "knot times, strictly increasing, the first >= 0",
+                required=True, type_doc="list of s"),
+    SourceField("speed", "speed[]", "the station's own speed at the knots (held before "
+                "the first and after the last)", required=True,
+                type_doc="list of rad/s (with units)"),
+)
 
 #: The fields of the scenario tables.
 SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
@@ -23,7 +39,7 @@ SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("name", "string", "the scenario's name (`torsion simulate MODEL --scenario "
               "NAME`), unique in the model"),
         Field("duration", "time", "simulated time", positive=True),
-        Field("sample_rate", "special", "output rate: results on the grid 0, "
+        SourceField("sample_rate", "hz", "output rate: results on the grid 0, "
               "1/rate ... duration", required=True,
               type_doc="a frequency with its unit (`\"10 kHz\"`), > 0"),
         Field("initial_speed", "speed", "speed of the reference station at t = 0; the "
@@ -32,14 +48,14 @@ SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("initial", "special", "`{ STATION = { angle = ..., speed = ... } }`: twist "
               "from the rigid rotation and absolute speed of single stations "
               "(`[scenario.initial]` below)", type_doc="table", default_doc="none"),
-        Field("drive", "special", "`{ at, time = [...], speed = [...] }`: the station "
+        Field("drive", "table", "`{ at, time = [...], speed = [...] }`: the station "
               "`at` follows the piecewise-linear speed profile (`[scenario.drive]` "
-              "below)", type_doc="table", default_doc="none"),
+              "below)", type_doc="table", default_doc="none", fields=_DRIVE, make=_drive),
         Field("load", "special", "`[[scenario.load]]`: resisting loads (below)",
               type_doc="array of tables", default_doc="none"),
         Field("event", "special", "`[[scenario.event]]`: events (below)",
               type_doc="array of tables", default_doc="none"),
-        Field("damping_frequency", "special", "reference frequency at which "
+        SourceField("damping_frequency", "hz", "reference frequency at which "
               "frequency-dependent element damping (dynamic magnifier, loss factor, psi "
               "without a fixed frequency; dynamic tables) becomes an equivalent viscous "
               "coefficient in the time domain (`docs/theory-transient.md`)",
@@ -47,19 +63,12 @@ SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
               default_doc="each element's own mode"),
     ),
     "scenario.initial": (
-        Field("angle", "special", "twist from the rigid rotation", type_doc="rad",
+        Field("angle", "angle", "twist from the rigid rotation", type_doc="rad",
               default_doc="`0`"),
-        Field("speed", "special", "absolute speed of the station (its own shaft)",
+        Field("speed", "speed", "absolute speed of the station (its own shaft)",
               type_doc="rad/s (with its unit)", default_doc="the rigid one"),
     ),
-    "scenario.drive": (
-        Field("at", "string", "the driven station"),
-        Field("time", "special", "knot times, strictly increasing, the first >= 0",
-              required=True, type_doc="list of s"),
-        Field("speed", "special", "the station's own speed at the knots (held before "
-              "the first and after the last)", required=True,
-              type_doc="list of rad/s (with units)"),
-    ),
+    "scenario.drive": _DRIVE,
     "scenario.load": (
         Field("name", "string", "a label"),
         Field("at", "string", "the loaded station"),
