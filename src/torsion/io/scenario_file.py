@@ -26,23 +26,6 @@ from .tables import SubTable, Table, array_tables, located
 SCENARIO_KEYS = {t: keys(t) for t in ("scenario", "scenario.load", "scenario.event")}
 
 
-class _Nested(Table):
-    """A ``[[scenario.load]]`` / ``[[scenario.event]]`` table, located through its
-    scenario (``file:line: [[scenario]] #1 'run-up', [[scenario.event]] #2, key 'at'``)."""
-
-    def __init__(self, data, parent: Table, section: str, index: int, line):
-        super().__init__(data, section, index, parent.file, line or parent.line,
-                         keys=SCENARIO_KEYS[section])
-        self._parent = parent
-
-    def where(self, key: str | None = None) -> str:
-        p, loc = self._parent, self.file + (f":{self.line}" if self.line else "")
-        return (f"{loc}: [[scenario]] #{p.index + 1}" + (f" {short(p.name)}" if p.name else "")
-                + f", [[{self.section}]] #{self.index + 1}"
-                + (f" {short(self.name)}" if self.name else "")
-                + (f", key {short(key)}" if key is not None else ""))
-
-
 def read_scenarios(data: dict, source: str, lines, model) -> tuple:
     """The ``[[scenario]]`` tables as a tuple of :class:`Scenario`.
 
@@ -108,8 +91,8 @@ def _nested_tables(t: Table, lines, nxt, kind: str) -> list:
     for j, d in enumerate(items):
         if not isinstance(d, dict):
             raise t.error(f"entry {j + 1}: expected a table, got {short(d)}", kind)
-    return [_Nested(d, t, section, j, sub[j] if j < len(sub) else None)
-            for j, d in enumerate(items)]
+    return [Table(d, section, j, t.file, sub[j] if j < len(sub) else t.line,
+                  keys=SCENARIO_KEYS[section], outer=t) for j, d in enumerate(items)]
 
 
 def _read_one(t: Table, subs: dict) -> Scenario:

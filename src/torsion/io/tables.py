@@ -1,16 +1,12 @@
 """Reading one TOML table with checks: the building block of the model-file loader.
 
-A :class:`Table` wraps the dict of one ``[section]`` or one entry of ``[[array]]``
-together with where it sits in the file.  Each accessor converts and checks one key
-and remembers it was read; :meth:`Table.finish` then refuses any key nobody read, with
-the closest valid key as a suggestion.  Every message names the file, the line of the
-table header, the table, the part's name and the key.
-
-A table made with ``keys`` (every key it may hold, over all its variants) names an
-unknown key *first*: whatever error reading it meets, a key outside ``keys`` is
-reported instead, with a did-you-mean, so that a misspelt ``stifness`` is not
-reported as a missing ``material``.  Values echoed in messages are cut short
-(:func:`torsion.units.short`).
+A :class:`Table` is the dict of one ``[section]`` or ``[[array]]`` entry with its place
+in the file.  Each accessor converts and checks one key and marks it read;
+:meth:`Table.finish` refuses any key nobody read, with a did-you-mean.  Every message
+names the file, the line of the table header, the table, the part's name and the key.
+A table made with ``keys`` (all it may hold) names an unknown key *first*, whatever
+other error it meets, so that a misspelt ``stifness`` is not reported as a missing
+``material``.  Values echoed in messages are cut short (:func:`torsion.units.short`).
 """
 
 from __future__ import annotations
@@ -26,8 +22,7 @@ REQUIRED = object()
 
 #: Largest plain number read (magnitude) unless a reader says otherwise.
 MAX_NUMBER = 1e6
-#: Largest whole number (a count: throws, elements, orders ...) unless a reader says
-#: otherwise.
+#: Largest whole number (a count: throws, elements, orders ...) unless a reader says so.
 MAX_COUNT = 1000
 
 #: Longest list of valid keys spelt out in an unknown-key message (characters).
@@ -43,10 +38,6 @@ def unknown_key_message(key, valid) -> str:
         The unknown key.
     valid : iterable of str
         The keys that are valid where it stands.
-
-    Returns
-    -------
-    str
     """
     valid = sorted(valid)
     more = did_you_mean(key, valid)
@@ -63,10 +54,6 @@ def header_lines(text: str) -> dict[str, list[int]]:
     ----------
     text : str
         The TOML text.
-
-    Returns
-    -------
-    dict of str to list of int
     """
     out: dict[str, list[int]] = {}
     pat = re.compile(r"^\s*\[\[?\s*([A-Za-z0-9_.\-\"' ]+?)\s*\]\]?\s*(#.*)?$")
@@ -95,10 +82,13 @@ class Table:
     keys : iterable of str, optional
         Every key the table may hold (all its variants).  Given, an unknown key is
         reported before any other error of the table.
+    outer : Table, optional
+        The table this one belongs to (``[[scenario]]`` of a ``[[scenario.load]]``),
+        named before it in messages.
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
-                 file: str = "<model>", line: int | None = None, keys=None):
+                 file: str = "<model>", line: int | None = None, keys=None, outer=None):
         if not isinstance(data, dict):
             loc = f"{file}: " + (f"[[{section}]] #{index + 1}" if index is not None
                                  else f"[{section}]")
@@ -110,6 +100,7 @@ class Table:
         self.line = line
         self._used: set[str] = set()
         self.keys = None if keys is None else frozenset(keys)
+        self.outer = outer
 
     # ------------------------------------------------------------- location
     @property
@@ -119,13 +110,7 @@ class Table:
         return n if isinstance(n, str) else None
 
     def unknown_key_error(self) -> ModelFileError | None:
-        """The error for the first key outside :attr:`keys`, or None.
-
-        Returns
-        -------
-        ModelFileError or None
-            None if the table was made without ``keys`` or holds no unknown key.
-        """
+        """The error for the first key outside :attr:`keys` (None: none, or no ``keys``)."""
         if self.keys is None:
             return None
         for key in self.data:
@@ -143,16 +128,13 @@ class Table:
             The key, if the location is one key.
         """
         loc = self.file + (f":{self.line}" if self.line else "")
-        if self.index is None:
-            tab = f"[{self.section}]"
-        else:
-            tab = f"[[{self.section}]] #{self.index + 1}"
-            if self.name:
-                tab += f" {short(self.name)}"
-        s = f"{loc}: {tab}"
-        if key is not None:
-            s += f", key {short(key)}"
-        return s
+        return f"{loc}: {self._label()}" + (f", key {short(key)}" if key is not None else "")
+
+    def _label(self) -> str:
+        tab = f"[{self.section}]" if self.index is None else (
+            f"[[{self.section}]] #{self.index + 1}" + (f" {short(self.name)}" if self.name
+                                                       else ""))
+        return tab if self.outer is None else f"{self.outer._label()}, {tab}"
 
     def error(self, message: str, key: str | None = None) -> ModelFileError:
         """Return a ModelFileError located at this table (and key).
@@ -167,8 +149,7 @@ class Table:
         Returns
         -------
         ModelFileError
-            The error located at the table; if the table holds an unknown key
-            (see :meth:`unknown_key_error`), that error instead.
+            Located at the table; if it holds an unknown key, that error instead.
         """
         first = self.unknown_key_error()
         if first is not None:
@@ -219,7 +200,7 @@ class Table:
             The allowed values (a wrong one gets a did-you-mean).
         """
         v = self.raw(key, default)
-        if v is default and default is not REQUIRED:
+        if v is default is not REQUIRED:
             return v
         if not isinstance(v, str) or not v.strip():
             raise self.error(f"expected a non-empty string, got {short(v)}", key)
@@ -251,7 +232,7 @@ class Table:
             no result overflows).
         """
         v = self.raw(key, default)
-        if v is default and default is not REQUIRED:
+        if v is default is not REQUIRED:
             return v
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise self.error(f"expected a number, got {short(v)}", key)
@@ -290,20 +271,9 @@ class Table:
         number other than 0 is refused with that hint.
         """
         v = self.raw(key, default)
-        if v is default and default is not REQUIRED:
+        if v is default is not REQUIRED:
             return v
-        if type(v) is float or type(v) is int:  # a bare SI number: the quick checks
-            x = float(v)
-            lo, hi = LIMITS[kind]
-            a = abs(x)
-            if (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
-                    kind not in _RATE_KINDS or x == 0):
-                self._check_sign(x, key, minimum, positive)
-                return x
-        try:
-            x = to_si(v, kind, self.where(key), bare=kind not in _RATE_KINDS)
-        except UnitError as exc:
-            raise self._located(exc) from None
+        x = self._si(v, kind, self.where(key))
         self._check_sign(x, key, minimum, positive)
         return x
 
@@ -323,32 +293,32 @@ class Table:
             Required number of values.
         """
         v = self.raw(key, default)
-        if v is default and default is not REQUIRED:
+        if v is default is not REQUIRED:
             return v
         if not isinstance(v, list):
             raise self.error(f"expected a list, got {short(v)}", key)
         if length is not None and len(v) != length:
             raise self.error(f"expected {length} values, got {len(v)}", key)
-        bare = kind not in _RATE_KINDS
-        if not bare and any(isinstance(x, int | float) and not isinstance(x, bool)
+        if kind in _RATE_KINDS and any(isinstance(x, int | float) and not isinstance(x, bool)
                             and x != 0 for x in v):
             unit = "rpm" if kind == "speed" else "Hz"
             shown = ", ".join(f"'{x:g} {unit}'" if isinstance(x, int | float) else short(x)
                               for x in v[:3]) + (", ..." if len(v) > 3 else "")
             raise self.error(f"{short(v)} has no unit: write e.g. [{shown}] (or rad/s)",
                              key)
-        out = []
-        for i, item in enumerate(v):
-            try:
-                out.append(to_si(item, kind, f"{self.where(key)}[{i}]", bare=bare))
-            except UnitError as exc:
-                raise self._located(exc) from None
-        return out
+        return [self._si(x, kind, f"{self.where(key)}[{i}]") for i, x in enumerate(v)]
 
-    def _located(self, exc: Exception) -> ModelFileError:
-        """A ModelFileError from a message that already names the place."""
-        first = self.unknown_key_error()
-        return first if first is not None else ModelFileError(str(exc))
+    def _si(self, v, kind: str, where: str) -> float:
+        if type(v) is float or type(v) is int:  # a bare SI number: the quick checks
+            x, (lo, hi) = float(v), LIMITS[kind]
+            a = abs(x)
+            if (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
+                    kind not in _RATE_KINDS or x == 0):
+                return x
+        try:
+            return to_si(v, kind, where, bare=kind not in _RATE_KINDS)
+        except UnitError as exc:
+            raise self.unknown_key_error() or ModelFileError(str(exc)) from None
 
     def _check_sign(self, x: float, key: str, minimum, positive) -> None:
         if positive and not x > 0:
@@ -400,16 +370,10 @@ class SubTable(Table):
         key : str, optional
             The key within this nested table.
         """
-        inner = self._key + (f".{key}" if key is not None else "")
-        return self._parent.where(inner)
+        return self._parent.where(self._key + (f".{key}" if key is not None else ""))
 
     def unknown_key_error(self) -> ModelFileError | None:
-        """The parent table's unknown-key error, if it has one (it is named first).
-
-        Returns
-        -------
-        ModelFileError or None
-        """
+        """The parent table's unknown-key error, if it has one (it is named first)."""
         return self._parent.unknown_key_error()
 
 
