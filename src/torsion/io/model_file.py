@@ -195,35 +195,31 @@ _TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
 
 
 class _LazyTables(dict):
-    """Table name -> its :class:`Table` list, made on first use (a large file read by
-    the quick path never needs them)."""
+    """Table name -> its :class:`Table` list, made on first use (the quick path needs none)."""
 
     def __init__(self, data, source, lines):
         super().__init__()
         self._args = (data, source, lines)
 
     def __missing__(self, key):
-        data, source, lines = self._args
-        value = self[key] = _tables(data, key, source, lines)
+        value = self[key] = _tables(self._args[0], key, *self._args[1:])
         return value
 
 
 def _build(data: dict, source: str, lines) -> Model:
-
     for key in data:
         if key not in TOP_LEVEL:
             raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
-                                 "; valid tables: "
-                                 + ", ".join(TOP_LEVEL))
+                                 "; valid tables: " + ", ".join(TOP_LEVEL))
     meta = plain_table(data, "model", source, lines, TABLE_KEYS["model"])
-    version = meta.number("format_version", FORMAT_VERSION, integer=True)
+    kw = read_fields(meta, SCHEMA["model"], None)
+    meta.finish()
+    version = kw.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "
                          f"{version}", "format_version")
-    name = meta.string("name", Path(source).stem if source != "<model>" else "model")
-    description = meta.string("description", "")
-    reference = meta.string("reference", None)
-    meta.finish()
+    name = kw.get("name", Path(source).stem if source != "<model>" else "model")
+    description, reference = kw.get("description", ""), kw.get("reference")
 
     tabs = _LazyTables(data, source, lines)
     inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
@@ -279,83 +275,72 @@ def _build(data: dict, source: str, lines) -> Model:
 
 
 # ------------------------------------------------------------- large plain files
-#: The tables the quick path may read: their class, and their special keys that are a
-#: plain quantity when given as a bare number.
+#: The tables the quick path reads, by class; their special ``damping`` is a plain
+#: quantity there when it is a bare number.
 _QUICK = {"inertia": Inertia, "shaft": Shaft}
-_QUICK_SPECIAL = {"damping": Field("damping", "damping", "", minimum=0.0)}
+_DAMPING = Field("damping", "damping", "", minimum=0.0)
 
 
 def _quick(data: dict, kind: str) -> list | None:
-    """All the ``[[kind]]`` tables as parts if every one holds only plain keys within
-    their declared bounds, each key checked over the whole list at once; else None (the
-    Table readers then read them and give the message)."""
+    """All the ``[[kind]]`` tables as parts if each holds only plain keys within their
+    declared bounds (a key checked over the whole list at once); else None: the Table
+    readers read them and give the message."""
     items, cls = data.get(kind), _QUICK[kind]
     if (not isinstance(items, list) or len(items) < 64
             or not all(type(d) is dict for d in items)):
         return None
-    fields = {f.key: f for f in SCHEMA[kind] if f.kind != "special"} | _QUICK_SPECIAL
+    fields = {f.key: f for f in SCHEMA[kind] if f.kind != "special"} | {"damping": _DAMPING}
     given = set().union(*items)
     if not given <= fields.keys():
         return None
     cols = {}
-    for key in given:
-        f = fields[key]
-        cols[f.name] = _quick_column(items, f, _default(cls, f.name))
-        if cols[f.name] is None:
+    for f in map(fields.get, given):
+        if (col := _column(items, f, _default(cls, f.name))) is None:
             return None
-    if kind == "shaft" and not _quick_shafts_ok(cols, len(items)):
-        return None
-    args = [cols[f.name] if f.name in cols else repeat(f.default)
-            for f in dataclasses.fields(cls)]
-    if any(a.__class__ is repeat and f.default is dataclasses.MISSING
-           for a, f in zip(args, dataclasses.fields(cls), strict=True)):
+        cols[f.name] = col
+    parts = dataclasses.fields(cls)
+    if any(p.default is dataclasses.MISSING and p.name not in cols for p in parts) or (
+            kind == "shaft" and not _shafts_ok(cols, len(items))):
         return None
     try:
-        return list(map(cls, *args))
+        return list(map(cls, *(cols.get(p.name) or repeat(p.default) for p in parts)))
     except ModelError:
         return None
 
 
-def _quick_column(items, f, default) -> list | None:
+def _column(items, f, default) -> list | None:
     """The values of ``f`` over ``items`` if its Table reader takes each one as it is."""
     col = [d.get(f.key, default) for d in items]
-    given = [v for v in col if v is not None] if default is None else col
-    types = set(map(type, given))
-    if f.kind == "string":
-        ok = types <= {str} and all(map(str.strip, given)) and (
-            not f.choices or set(given) <= set(f.choices))
+    vals = [v for v in col if v is not None] if default is None else col
+    types = set(map(type, vals))
+    if f.kind in ("string", "bool"):
+        ok = types <= {bool} if f.kind == "bool" else types <= {str} and all(
+            map(str.strip, vals)) and (not f.choices or set(vals) <= set(f.choices))
         return col if ok else None
-    if f.kind == "bool":
-        return col if types <= {bool} else None
     if not types <= {float, int} or f.kind in _RATE_KINDS:
         return None
-    x = np.array(given, dtype=float)
-    a = np.abs(x)
+    x, whole = np.array(vals, dtype=float), f.kind == "integer"
     if f.kind in ("number", "integer"):
-        top = f.maximum if f.maximum is not None else (
-            MAX_COUNT if f.kind == "integer" else MAX_NUMBER)
-        ok = ((x if f.maximum is not None or f.kind == "integer" else a) <= top).all() and (
-            f.kind == "number" or (x == np.round(x)).all())
+        top = f.maximum if f.maximum is not None else MAX_COUNT if whole else MAX_NUMBER
+        ok = ((x if f.maximum is not None or whole else np.abs(x)) <= top).all() and (
+            not whole or (x == np.round(x)).all())
     else:
-        lo, hi = LIMITS[f.kind]
-        ok = ((a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))).all()
-    if not (ok and (not f.positive or (x > 0).all())
-            and (f.minimum is None or (x >= f.minimum).all())):
+        (lo, hi), a = LIMITS[f.kind], np.abs(x)
+        ok = ((a == 0) | ((a >= (lo or 0)) & (a <= hi))).all()
+    if (not ok or (f.positive and not (x > 0).all())
+            or (f.minimum is not None and not (x >= f.minimum).all())):
         return None
-    out = x.astype(int).tolist() if f.kind == "integer" else x.tolist()
-    if default is None and len(given) < len(col):
-        it = iter(out)
-        return [None if v is None else next(it) for v in col]
-    return out
+    out = iter(x.astype(int).tolist() if whole else x.tolist())
+    return [None if v is None else next(out) for v in col] if default is None else list(out)
 
 
-def _quick_shafts_ok(c: dict, n: int) -> bool:
-    """The reader's checks between a shaft's keys: it connects, the bore is within."""
-    zero = np.zeros(n)
-    moves = ((np.asarray(c["stiffness"]) > 0) | (np.asarray(c.get("damping", zero)) > 0)
-             | (np.asarray(c.get("friction_torque", zero)) > 0))
-    d, bore = c.get("diameter", ()), c.get("inner_diameter", zero)
-    return moves.all() and all(x is None or b < x for x, b in zip(d, bore, strict=False))
+def _shafts_ok(c: dict, n: int) -> bool:
+    """The shaft reader's checks between keys: it connects something, bore < diameter."""
+    z = [0.0] * n
+    moves = ((np.array(c["stiffness"]) > 0) | (np.array(c.get("damping", z)) > 0)
+             | (np.array(c.get("friction_torque", z)) > 0))
+    return moves.all() and all(d is None or b < d for d, b in zip(
+        c.get("diameter", ()), c.get("inner_diameter", z), strict=False))
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
