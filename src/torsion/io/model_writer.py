@@ -49,33 +49,22 @@ def dumps(model: Model | Train) -> str:
         meta["description"] = train.description
     if train.reference is not None:
         meta["reference"] = train.reference
-    doc: dict = {"model": meta}
-    if not derived:
-        doc.update(_train_tables(train))
-    else:  # the rotor's own train: only the dampers on its disks are written
-        from .geometry_keys import write_component
-
-        for c in train.components:
-            table, data = write_component(c)
-            doc.setdefault(table, []).append(data)
+    # of a rotor's own train only the dampers on its disks are written
+    doc: dict = {"model": meta, **_train_tables(train, parts=not derived)}
     doc.update(rotor_tables)
     if isinstance(model, Model):
         from .excitation_file import write_sections
+        from .limits_file import limits_to_tables
+        from .measurement_file import write_measurements
+        from .scenario_file import write_scenarios
 
         doc.update(write_sections(model))
         doc.update(write_damping(model.damping))
-    if isinstance(model, Model) and model.limits:
-        from .limits_file import limits_to_tables
-
-        doc["limit"] = limits_to_tables(model.limits)
-    if isinstance(model, Model) and model.scenarios:
-        from .scenario_file import write_scenarios
-
-        doc["scenario"] = write_scenarios(model.scenarios)
-    if isinstance(model, Model) and model.measurements:
-        from .measurement_file import write_measurements
-
-        doc["measurement"] = write_measurements(model.measurements)
+        for key, items, write in (("limit", model.limits, limits_to_tables),
+                                  ("scenario", model.scenarios, write_scenarios),
+                                  ("measurement", model.measurements, write_measurements)):
+            if items:
+                doc[key] = write(items)
     return _toml_text(doc)
 
 
@@ -135,18 +124,18 @@ def _literal(v) -> str:
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
-def _train_tables(train: Train) -> dict:
-    """The train's tables: its parts as listed, geometric shafts and components as
-    their own tables (what the user means, not the parts derived from them)."""
+def _train_tables(train: Train, parts: bool = True) -> dict:
+    """The train's tables: its parts as listed (``parts``), geometric shafts and
+    components as their own tables (what the user means, not the parts derived)."""
     from .geometry_keys import write_component, write_shaft
 
     inertias, shafts = train.given if train.given is not None else (train.inertias,
                                                                     train.shafts)
-    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]}
-    if shafts:
+    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]} if parts else {}
+    if shafts and parts:
         doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
                         for s in shafts]
-    if train.gears:
+    if train.gears and parts:
         doc["gear"] = [write_fields(g, SCHEMA["gear"]) for g in train.gears]
     for c in train.components:
         table, data = write_component(c)
