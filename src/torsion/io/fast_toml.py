@@ -1,15 +1,12 @@
 """A fast reader for the plain subset of TOML that large model files are written in.
 
 A 100,000-station model file is 700,000 lines of ``[[inertia]]`` / ``[[shaft]]``
-headers and ``key = number`` or ``key = "string"`` pairs.  :func:`parse` reads exactly
-that subset line by line (one regular expression per line) and gives up -- returns
-``None`` -- at the first line outside it: arrays, inline tables, dotted or quoted
-keys, escapes, literal or multi-line strings, dates, ``inf``/``nan``, hex or
-underscored numbers, a redefined table or a duplicate key.  The caller then parses the
-whole text with :mod:`tomllib`, which also gives the standard message for any error.
-On the subset the result is the one :func:`tomllib.loads` gives (numbers go through
-``int`` / ``float`` as tomllib does); ``tests/unit/test_fast_toml.py`` checks this on
-every model file shipped and on generated ones.
+headers and ``key = number`` or ``key = "string"`` pairs.  :func:`parse` reads that
+subset line by line and returns ``None`` at the first line outside it (arrays, inline
+tables, dotted or quoted keys, escapes, other strings, dates, ``inf``/``nan``, hex or
+underscored numbers, a redefined table or key): :mod:`tomllib` then reads the text and
+gives the standard messages.  On the subset the result is :func:`tomllib.loads`'s
+(``tests/unit/test_fast_toml.py`` checks it on every model file shipped).
 """
 
 from __future__ import annotations
@@ -54,10 +51,8 @@ def parse(text: str) -> tuple[dict, dict[str, list[int]]] | None:
     current = doc
     arrays: set[str] = set()
     match, bare, number = _LINE.fullmatch, _BARE_KEY.fullmatch, _NUMBER.fullmatch
-    n = 0
     known: set[str] = set()     # keys seen bare already
-    for line in text.split("\n"):
-        n += 1
+    for n, line in enumerate(text.split("\n"), 1):
         if not line:
             continue
         key, eq, v = line.partition(" = ")  # the quick case: key = "text" or key = number

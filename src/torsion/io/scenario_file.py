@@ -20,7 +20,7 @@ from ..model.scenario import (
 )
 from ..units import short
 from .schema import SCHEMA, keys, read_fields, read_source, read_table, write_fields
-from .tables import SubTable, Table, array_tables, located
+from .tables import SubTable, Table, array_tables, call, located
 
 #: The keys of each scenario table (unknown keys are named first, with a did-you-mean).
 SCENARIO_KEYS = {t: keys(t) for t in ("scenario", "scenario.load", "scenario.event")}
@@ -124,10 +124,7 @@ def _read_load(t: Table):
     kw = read_fields(t, SCHEMA["scenario.load"], Load)
     torque, speed = load_law(t, kw["law"])
     t.finish()
-    try:
-        return Load(**kw, torque=torque, speed=speed, where=t.where())
-    except ModelError as exc:
-        raise located(t, exc, "torque") from None
+    return call(t, Load, **kw, torque=torque, speed=speed, where=t.where(), at_key="torque")
 
 
 def _read_event(t: Table) -> list:
@@ -141,14 +138,9 @@ def _read_event(t: Table) -> list:
             raise t.error(f"expected a cylinder number (a whole number >= 1), got "
                           f"{short(c)}", "cylinder")
     t.finish()
-    out = []
-    for c in cylinders:
-        try:
-            ev = ScenarioEvent(**kw, cylinder=c)
-        except ModelError as exc:
-            raise located(t, exc) from None
+    out = [call(t, ScenarioEvent, **kw, cylinder=c) for c in cylinders]
+    for ev in out:
         object.__setattr__(ev, "_table", t.index)  # not a field: not compared
-        out.append(ev)
     return out
 
 
