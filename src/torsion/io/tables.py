@@ -173,10 +173,8 @@ class Table:
 
         Parameters
         ----------
-        key : str
-            The key.
-        default : object, optional
-            Returned if the key is absent; without it the key is required.
+        key, default : str, object
+            The key; the value returned if it is absent (none given: it is required).
         """
         self._used.add(key)
         if key not in self.data:
@@ -192,10 +190,8 @@ class Table:
 
         Parameters
         ----------
-        key : str
-            The key.
-        default : object, optional
-            Returned if the key is absent; without it the key is required.
+        key, default : str, object
+            The key; the value returned if it is absent (none given: it is required).
         choices : sequence of str, optional
             The allowed values (a wrong one gets a did-you-mean).
         """
@@ -216,10 +212,8 @@ class Table:
 
         Parameters
         ----------
-        key : str
-            The key.
-        default : object, optional
-            Returned if the key is absent; without it the key is required.
+        key, default : str, object
+            The key; the value returned if it is absent (none given: it is required).
         minimum : float, optional
             Smallest allowed value.
         positive : bool, optional
@@ -254,12 +248,9 @@ class Table:
 
         Parameters
         ----------
-        key : str
-            The key.
-        kind : str
-            A key of :data:`torsion.units.KINDS` (fixes the dimension).
-        default : object, optional
-            Returned if the key is absent; without it the key is required.
+        key, kind, default : str, str, object
+            The key; a key of :data:`torsion.units.KINDS` (fixes the dimension); the
+            value returned if it is absent (none given: it is required).
         minimum : float, optional
             Smallest allowed value, in SI.
         positive : bool, optional
@@ -283,12 +274,8 @@ class Table:
 
         Parameters
         ----------
-        key : str
-            The key.
-        kind : str
-            A key of :data:`torsion.units.KINDS`.
-        default : object, optional
-            Returned if the key is absent; without it the key is required.
+        key, kind, default : str, str, object
+            As for :meth:`quantity`.
         length : int, optional
             Required number of values.
         """
@@ -299,8 +286,7 @@ class Table:
             raise self.error(f"expected a list, got {short(v)}", key)
         if length is not None and len(v) != length:
             raise self.error(f"expected {length} values, got {len(v)}", key)
-        if kind in _RATE_KINDS and any(isinstance(x, int | float) and not isinstance(x, bool)
-                            and x != 0 for x in v):
+        if kind in _RATE_KINDS and any(type(x) in (int, float) and x != 0 for x in v):
             unit = "rpm" if kind == "speed" else "Hz"
             shown = ", ".join(f"'{x:g} {unit}'" if isinstance(x, int | float) else short(x)
                               for x in v[:3]) + (", ..." if len(v) > 3 else "")
