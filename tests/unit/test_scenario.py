@@ -54,6 +54,8 @@ def test_drive_refuses(args, pattern):
     (dict(kind="misfir"), r"unknown event kind 'misfir' \(did you mean 'misfire'\?\)"),
     (dict(kind="misfire"), "needs 'cylinder'"),
     (dict(kind="misfire", cylinder=0), "whole number >= 1"),
+    (dict(kind="misfire", cylinder="2"), "whole number >= 1, got '2'"),
+    (dict(kind="misfire", cylinder=[1]), r"whole number >= 1, got \[1\]"),
     (dict(kind="clutch"), "needs 'element'"),
     (dict(kind="clutch", element="s", at="A"), "not 'at'"),
     (dict(kind="load_step", at="A"), "needs 'torque'"),

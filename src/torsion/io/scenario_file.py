@@ -133,10 +133,6 @@ def _read_event(t: Table) -> list:
     cylinders = cyl if isinstance(cyl, list) else [cyl]
     if not cylinders:
         raise t.error("expected cylinder numbers, got an empty list", "cylinder")
-    for c in cylinders:
-        if c is not None and (isinstance(c, bool) or not isinstance(c, int) or c < 1):
-            raise t.error(f"expected a cylinder number (a whole number >= 1), got "
-                          f"{short(c)}", "cylinder")
     t.finish()
     out = [call(t, ScenarioEvent, **kw, cylinder=c) for c in cylinders]
     for ev in out:

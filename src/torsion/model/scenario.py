@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from ..errors import ModelError, did_you_mean
+from ..units import short
 
 #: The kinds of :class:`ScenarioEvent`, as spelt in ``[[scenario.event]] kind``.
 EVENT_KINDS = ("misfire", "short_circuit", "trip", "clutch", "load_step")
@@ -168,8 +169,10 @@ class ScenarioEvent:
             if c is None:
                 raise _bad("a misfire needs 'cylinder' (the cylinder number, 1-based)",
                            "cylinder")
-            if isinstance(c, bool) or int(c) != c or c < 1:
-                raise _bad(f"'cylinder' must be a whole number >= 1, got {c!r}", "cylinder")
+            if (isinstance(c, bool) or not isinstance(c, int | float)
+                    or not math.isfinite(c) or int(c) != c or c < 1):
+                raise _bad(f"'cylinder' must be a whole number >= 1, got {short(c)}",
+                           "cylinder")
             object.__setattr__(self, "cylinder", int(c))
         elif k == "clutch" and not self.element:
             raise _bad("a clutch event needs 'element' (the clutch's shaft)", "element")
