@@ -176,15 +176,12 @@ def loads(text: str, source: str = "<model>") -> Model:
     from .fast_toml import parse
 
     fast = parse(text)  # the plain subset large files are written in, else None
-    if fast is not None:
-        data, lines = fast
-        return _build(data, source, lines)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelFileError(f"{source}: not valid TOML: {exc}") from None
-    lines = header_lines(text)
-    return _build(data, source, lines)
+    if fast is None:
+        try:
+            fast = tomllib.loads(text), header_lines(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ModelFileError(f"{source}: not valid TOML: {exc}") from None
+    return _build(fast[0], source, fast[1])
 
 
 def _tables(data: dict, key: str, source: str, lines) -> list[Table]:

@@ -14,6 +14,7 @@ speed.  Everything here is in SI (s, Hz for the sample rate, rad, rad/s, N*m).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -169,7 +170,7 @@ class ScenarioEvent:
             if c is None:
                 raise _bad("a misfire needs 'cylinder' (the cylinder number, 1-based)",
                            "cylinder")
-            if (isinstance(c, bool) or not isinstance(c, int | float)
+            if (isinstance(c, bool) or not isinstance(c, numbers.Real)
                     or not math.isfinite(c) or int(c) != c or c < 1):
                 raise _bad(f"'cylinder' must be a whole number >= 1, got {short(c)}",
                            "cylinder")
