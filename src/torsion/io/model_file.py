@@ -8,10 +8,12 @@ part and the key.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import replace
 from importlib import resources
+from itertools import repeat
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +23,7 @@ from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.train import Train
-from ..units import LIMITS
+from ..units import _RATE_KINDS, LIMITS
 from .damping_keys import (
     INERTIA_DAMPING_KEYS,
     SHAFT_DAMPING_KEYS,
@@ -39,8 +41,8 @@ from .geometry_keys import (
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, keys, read_fields
-from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
+from .schema import SCHEMA, Field, _default, keys, read_fields
+from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -174,15 +176,12 @@ def loads(text: str, source: str = "<model>") -> Model:
     from .fast_toml import parse
 
     fast = parse(text)  # the plain subset large files are written in, else None
-    if fast is not None:
-        data, lines = fast
-        return _build(data, source, lines)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelFileError(f"{source}: not valid TOML: {exc}") from None
-    lines = header_lines(text)
-    return _build(data, source, lines)
+    if fast is None:
+        try:
+            fast = tomllib.loads(text), header_lines(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ModelFileError(f"{source}: not valid TOML: {exc}") from None
+    return _build(fast[0], source, fast[1])
 
 
 def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
@@ -193,39 +192,35 @@ _TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
 
 
 class _LazyTables(dict):
-    """Table name -> its :class:`Table` list, made on first use (a large file read by
-    the quick path never needs them)."""
+    """Table name -> its :class:`Table` list, made on first use (the quick path needs none)."""
 
     def __init__(self, data, source, lines):
         super().__init__()
         self._args = (data, source, lines)
 
     def __missing__(self, key):
-        data, source, lines = self._args
-        value = self[key] = _tables(data, key, source, lines)
+        value = self[key] = _tables(self._args[0], key, *self._args[1:])
         return value
 
 
 def _build(data: dict, source: str, lines) -> Model:
-
     for key in data:
         if key not in TOP_LEVEL:
             raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
-                                 "; valid tables: "
-                                 + ", ".join(TOP_LEVEL))
+                                 "; valid tables: " + ", ".join(TOP_LEVEL))
     meta = plain_table(data, "model", source, lines, TABLE_KEYS["model"])
-    version = meta.number("format_version", FORMAT_VERSION, integer=True)
+    kw = read_fields(meta, SCHEMA["model"], None)
+    meta.finish()
+    version = kw.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "
                          f"{version}", "format_version")
-    name = meta.string("name", Path(source).stem if source != "<model>" else "model")
-    description = meta.string("description", "")
-    reference = meta.string("reference", None)
-    meta.finish()
+    name = kw.get("name", Path(source).stem if source != "<model>" else "model")
+    description, reference = kw.get("description", ""), kw.get("reference")
 
     tabs = _LazyTables(data, source, lines)
-    inertias = _quick(data, "inertia", _quick_inertia) or [_inertia(t) for t in tabs["inertia"]]
-    shafts = _quick(data, "shaft", _quick_shaft) or [_shaft(t) for t in tabs["shaft"]]
+    inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
+    shafts = _quick(data, "shaft") or [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
     from .geometry_keys import READERS
 
@@ -277,76 +272,72 @@ def _build(data: dict, source: str, lines) -> Model:
 
 
 # ------------------------------------------------------------- large plain files
-_QUICK_KEYS = {"inertia": frozenset(("name", "inertia", "damping", "source")),
-               "shaft": frozenset(("name", "from", "to", "stiffness", "damping", "diameter",
-                                   "inner_diameter", "scf", "source"))}
+#: The tables the quick path reads, by class; their special ``damping`` is a plain
+#: quantity there when it is a bare number.
+_QUICK = {"inertia": Inertia, "shaft": Shaft}
+_DAMPING = Field("damping", "damping", "", minimum=0.0)
 
 
-def _quick(data: dict, kind: str, make) -> list | None:
-    """All the ``[[kind]]`` tables as parts, if every one is plain and within bounds.
-
-    The quick path of large files: no Table per part, no messages; each key is checked
-    over the whole list at once.  It only accepts; any table it is not sure of (another
-    key, a string quantity, a value out of bounds, a bad name) sends the whole list back
-    to the table readers, which give the message.
-    """
-    items = data.get(kind)
+def _quick(data: dict, kind: str) -> list | None:
+    """All the ``[[kind]]`` tables as parts if each holds only plain keys within their
+    declared bounds (a key checked over the whole list at once); else None: the Table
+    readers read them and give the message."""
+    items, cls = data.get(kind), _QUICK[kind]
     if (not isinstance(items, list) or len(items) < 64
-            or not all(type(d) is dict for d in items)
-            or not all(map(_QUICK_KEYS[kind].issuperset, items))):
+            or not all(type(d) is dict for d in items)):
         return None
-    return make(items)
-
-
-def _column(items, key, default=None) -> list:
-    return [d.get(key, default) for d in items]
-
-
-def _nums(v: list, kind: str, positive: bool = False) -> np.ndarray | None:
-    """``v`` as floats if every one is a bare number :meth:`Table.quantity` accepts."""
-    if not {type(x) for x in v} <= {float, int}:
+    fields = {f.key: f for f in SCHEMA[kind] if f.kind != "special"} | {"damping": _DAMPING}
+    given = set().union(*items)
+    if not given <= fields.keys():
         return None
-    x = np.array(v, dtype=float)
-    a = np.abs(x)
-    lo, hi = LIMITS[kind]
-    ok = (a == 0) | (((a >= lo) if lo is not None else True) & (a <= hi))
-    return x if ok.all() and ((x > 0) if positive else (x >= 0)).all() else None
-
-
-def _texts(v: list) -> bool:
-    return {type(x) for x in v} <= {str} and all(map(str.strip, v))
-
-
-def _quick_inertia(items) -> list | None:
-    name, src = _column(items, "name"), _column(items, "source", "given")
-    j, c = _nums(_column(items, "inertia"), "inertia"), _nums(_column(items, "damping", 0.0),
-                                                             "damping")
-    if j is None or c is None or not (_texts(name) and _texts(src)):
-        return None
-    return list(map(Inertia, name, j.tolist(), c.tolist(), src))
-
-
-def _quick_shaft(items) -> list | None:
-    name, a, b = _column(items, "name"), _column(items, "from"), _column(items, "to")
-    src, scf, dia = _column(items, "source", "given"), _column(items, "scf", 1.0), \
-        _column(items, "diameter")
-    k = _nums(_column(items, "stiffness"), "stiffness")
-    c = _nums(_column(items, "damping", 0.0), "damping")
-    inner = _nums(_column(items, "inner_diameter", 0.0), "length")
-    if (k is None or c is None or inner is None or not ((k > 0) | (c > 0)).all()
-            or not {type(x) for x in scf} <= {float, int}
-            or not all(1.0 <= x <= MAX_NUMBER for x in scf)
-            or not (_texts(name) and _texts(a) and _texts(b) and _texts(src))):
-        return None
-    given = [x is not None for x in dia]
-    if any(given):
-        d = _nums([x for x in dia if x is not None], "length", positive=True)
-        if d is None or not (inner[given] < d).all():
+    cols = {}
+    for f in map(fields.get, given):
+        if (col := _column(items, f, _default(cls, f.name))) is None:
             return None
-    return [Shaft(n, f, to, kk, cc, diameter=None if dd is None else float(dd),
-                  inner_diameter=ii, scf=float(s), source=so)
-            for n, f, to, kk, cc, dd, ii, s, so in zip(
-                name, a, b, k.tolist(), c.tolist(), dia, inner.tolist(), scf, src, strict=True)]
+        cols[f.name] = col
+    parts = dataclasses.fields(cls)
+    if any(p.default is dataclasses.MISSING and p.name not in cols for p in parts) or (
+            kind == "shaft" and not _shafts_ok(cols, len(items))):
+        return None
+    try:
+        return list(map(cls, *(cols.get(p.name) or repeat(p.default) for p in parts)))
+    except ModelError:
+        return None
+
+
+def _column(items, f, default) -> list | None:
+    """The values of ``f`` over ``items`` if its Table reader takes each one as it is."""
+    col = [d.get(f.key, default) for d in items]
+    vals = [v for v in col if v is not None] if default is None else col
+    types = set(map(type, vals))
+    if f.kind in ("string", "bool"):
+        ok = types <= {bool} if f.kind == "bool" else types <= {str} and all(
+            map(str.strip, vals)) and (not f.choices or set(vals) <= set(f.choices))
+        return col if ok else None
+    if not types <= {float, int} or f.kind in _RATE_KINDS:
+        return None
+    x, whole = np.array(vals, dtype=float), f.kind == "integer"
+    if f.kind in ("number", "integer"):
+        top = f.maximum if f.maximum is not None else MAX_COUNT if whole else MAX_NUMBER
+        ok = ((x if f.maximum is not None or whole else np.abs(x)) <= top).all() and (
+            not whole or (x == np.round(x)).all())
+    else:
+        (lo, hi), a = LIMITS[f.kind], np.abs(x)
+        ok = ((a == 0) | ((a >= (lo or 0)) & (a <= hi))).all()
+    if (not ok or (f.positive and not (x > 0).all())
+            or (f.minimum is not None and not (x >= f.minimum).all())):
+        return None
+    out = iter(x.astype(int).tolist() if whole else x.tolist())
+    return [None if v is None else next(out) for v in col] if default is None else list(out)
+
+
+def _shafts_ok(c: dict, n: int) -> bool:
+    """The shaft reader's checks between keys: it connects something, bore < diameter."""
+    z = [0.0] * n
+    moves = ((np.array(c["stiffness"]) > 0) | (np.array(c.get("damping", z)) > 0)
+             | (np.array(c.get("friction_torque", z)) > 0))
+    return moves.all() and all(d is None or b < d for d, b in zip(
+        c.get("diameter", ()), c.get("inner_diameter", z), strict=False))
 
 
 def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:

@@ -144,6 +144,8 @@ def _value(kind: str, v):
         return [_value(k, x) for k, x in zip(kinds, v, strict=True)]
     if kind in _RATE_KINDS:
         return si_text(v, kind)
+    if kind == "hz":
+        return _hz_text(v)
     if kind == "integer":
         return int(v)
     if kind in ("string", "bool", "names"):
