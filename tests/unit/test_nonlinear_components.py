@@ -334,7 +334,7 @@ def test_bad_input_is_one_located_line(text, pattern, tmp_path, capsys):
 def test_python_api_checks_name_the_key():
     with pytest.raises(torsion.ModelError, match=r"dmf 'D', key 'stages'"):
         DualMassFlywheel("D", 1.0, 1.0, [])
-    with pytest.raises(torsion.ModelError, match=r"broadband_damper 'B', key 'rings'"):
+    with pytest.raises(torsion.ModelError, match=r"broadband_damper 'B', key 'rings\[0\]\.on'"):
         BroadbandDamper("B", 1.0, [DamperRing(1.0, on=1, stiffness=1.0)])
     with pytest.raises(torsion.ModelError, match=r"coupling 'C', key 'stiffness'"):
         Coupling("C", "A", "B")

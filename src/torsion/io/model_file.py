@@ -20,6 +20,7 @@ from ..criteria.schema import LIMIT_SCHEMA
 from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
+from ..model.schema import RULES
 from ..model.train import Train
 from ..units import LIMITS
 from .damping_keys import (
@@ -36,11 +37,12 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
+from .key_rules import check_rules
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
 from .schema import SCHEMA, keys, read_fields
-from .tables import MAX_NUMBER, Table, array_tables, header_lines, plain_table
+from .tables import MAX_NUMBER, Table, array_tables, call, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -367,18 +369,10 @@ def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
 
 
 def _inertia(t: Table) -> Inertia:
-    name = t.string("name")
     if t.has("geometry"):
-        from ..model.components import BodyInertia
         from .geometry_keys import read_inertia_geometry
 
-        if t.has("inertia"):
-            raise t.error("give 'inertia' or 'geometry', not both", "geometry")
-        bodies, mat = read_inertia_geometry(t)
-        part = BodyInertia(name, bodies, mat, damping=station_damping(t),
-                           damping_law=station_law(t), source=t.string("source", None))
-        t.finish()
-        return part
+        return read_inertia_geometry(t)
     part = Inertia(**read_fields(t, SCHEMA["inertia"], Inertia),
                    damping=station_damping(t), damping_law=station_law(t))
     t.finish()
@@ -390,58 +384,43 @@ def _shaft(t: Table) -> Shaft:
 
     if shaft_has_geometry(t):
         return read_shaft(t)
-    char = _characteristic(t) if t.has("characteristic") else None
-    kw = read_fields(t, SCHEMA["shaft"], Shaft,
-                     skip=("stiffness",) if char is not None else ())
+    char = _characteristic(t)
+    kw = read_fields(t, SCHEMA["shaft"], Shaft, skip=("stiffness",) if char else ())
     if char is not None:
-        k0 = char.slope_at_zero
-        k = t.quantity("stiffness", "stiffness", None, minimum=0.0)
+        k0, k = char.slope_at_zero, t.quantity("stiffness", "stiffness", None, minimum=0.0)
         if k is not None and not math.isclose(k, k0, rel_tol=1e-9, abs_tol=1e-300):
             raise t.error(f"is the characteristic's slope at zero twist ({k0:g} N*m/rad) "
                           "with a 'characteristic': leave it out", "stiffness")
-        kw["stiffness"] = k0
-        kw["characteristic"] = char
+        kw.update(stiffness=k0, characteristic=char)
     damping = shaft_damping(t, kw["stiffness"])
     t.finish()
     if (kw["stiffness"] == 0 and damping.is_zero and not kw.get("friction_torque")
             and char is None):
         raise t.error("stiffness and damping are both zero, so it connects nothing",
                       "stiffness")
-    if kw.get("diameter") is not None and kw.get("inner_diameter", 0.0) >= kw["diameter"]:
-        raise t.error("must be smaller than 'diameter'", "inner_diameter")
-    return Shaft(**kw, damping=damping.coefficient, damping_law=damping.law,
-                 dynamic_table=damping.table)
+    return call(t, Shaft, **kw, damping=damping.coefficient, damping_law=damping.law,
+                dynamic_table=damping.table)
 
 
 def _gear(t: Table) -> Gear:
-    kw = read_fields(t, SCHEMA["gear"], Gear)
+    check_rules(t, RULES["gear"])
     kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
     rb = t.quantity("base_radius", "length", None, positive=True)
+    kw = read_fields(t, SCHEMA["gear"], Gear)
     t.finish()
-    if kl is not None:
-        if "mesh_stiffness" in kw:
-            raise t.error("give 'mesh_stiffness' or 'mesh_stiffness_linear', not both",
-                          "mesh_stiffness_linear")
-        if rb is None:
-            raise t.error("needs 'base_radius' (of the 'from' gear) to refer it to the "
-                          "shaft", "mesh_stiffness_linear")
-        kw["mesh_stiffness"] = kl * rb**2
-        kw["source"] = (f"{kw.get('source', 'given')}; mesh {kl:g} N/m x base radius "
-                        f"{rb:g} m squared")
-    elif rb is not None:
-        raise t.error("is only used with 'mesh_stiffness_linear'", "base_radius")
-    if kw.get("backlash") and kw.get("mesh_stiffness") is None:
-        raise t.error("needs 'mesh_stiffness' (a rigid mesh has no play): give the mesh "
-                      "stiffness referred to the 'from' shaft", "backlash")
-    return Gear(**kw)
+    if kl is not None:   # the mesh stiffness on the line of action, referred to the shaft
+        kw.update(mesh_stiffness=kl * rb**2, source=f"{kw.get('source', 'given')}; mesh "
+                  f"{kl:g} N/m x base radius {rb:g} m squared")
+    return call(t, Gear, **kw)
 
 
 def _characteristic(t: Table):
-    """``characteristic = { twist = [...], torque = [...] }`` of a shaft."""
+    """``characteristic = { twist = [...], torque = [...] }`` of a shaft, or None."""
+    if not t.has("characteristic"):
+        return None
     from ..model.nonlinear import Characteristic
     from ..model.schema import CHARACTERISTIC_FIELDS
     from .schema import read_inline
-    from .tables import call
 
     kw = read_inline(t, "characteristic", CHARACTERISTIC_FIELDS)
     return call(t, Characteristic, kw["twist"], kw["torque"], at_key="characteristic.twist")

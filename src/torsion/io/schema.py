@@ -76,6 +76,8 @@ def read_fields(t, fields, cls, skip=()) -> dict:
         if not required and f.key not in t.data:
             t.has(f.key)
             continue
+        if required and f.key not in t.data and getattr(f, "missing", ""):
+            raise t.error(f"is missing ({f.missing})", f.key)
         if f.kind in _NESTED:
             out[f.name] = _read_nested(t, f)
         elif f.kind == "string":
@@ -85,6 +87,8 @@ def read_fields(t, fields, cls, skip=()) -> dict:
             if not isinstance(v, bool):
                 raise t.error(f"expected true or false, got {v!r}", f.key)
             out[f.name] = v
+        elif f.choices and t.data.get(f.key) in f.choices:   # a quantity or a word
+            out[f.name] = t.raw(f.key)
         elif f.kind in ("integer", "number"):
             out[f.name] = t.number(f.key, integer=f.kind == "integer", minimum=f.minimum,
                                    positive=f.positive, maximum=f.maximum)
@@ -124,17 +128,20 @@ def _read_nested(t, f):
     keys = ", ".join(f"{g.key} = ..." for g in f.fields[:2])
     if (not isinstance(raw, list) or len(raw) < f.least
             or (f.most is not None and len(raw) > f.most)):
-        many = ("a non-empty list" if f.most is None and f.least == 1 else
+        many = ("a non-empty list of" if f.most is None and f.least == 1 else
                 f"a list of {f.least} to {f.most}" if f.most is not None else
                 f"a list of at least {f.least}")
-        raise t.error(f"expected {many} of tables {{{keys}}}", f.key)
+        raise t.error(f"expected {'a table or ' if f.single else ''}{many} tables "
+                      f"{{{keys}}}", f.key)
     return tuple(_read_one_table(t, f, item, i) for i, item in enumerate(raw))
 
 
-def _write_nested(f, v):
+def _write_nested(f, v, write):
+    """A nested table written as its parent is (:func:`write_fields` or
+    :func:`write_source`)."""
     if f.kind == "table":
-        return write_source(v, f.fields) if f.make is not None else dict(v)
-    return [write_source(x, f.fields) for x in v]
+        return write(v, f.fields) if f.make is not None else dict(v)
+    return [write(x, f.fields) for x in v]
 
 
 def _value(kind: str, v):
@@ -144,7 +151,7 @@ def _value(kind: str, v):
         return si_text(v, kind)
     if kind == "integer":
         return int(v)
-    if kind in ("string", "bool"):
+    if kind in ("string", "bool") or isinstance(v, str):
         return v
     return float(v)
 
@@ -168,11 +175,13 @@ def write_fields(obj, fields) -> dict:
     for f in fields:
         if f.kind == "special":
             continue
-        v = getattr(obj, f.name)
+        v = getattr(obj, f.name, None)   # None: an input the object does not keep
         d = _default(type(obj), f.name)
-        if v is None or (d is not dataclasses.MISSING and _same(v, d)):
+        if v is None or (d is not dataclasses.MISSING and _same(v, d)) or (
+                f.same_as and _same(v, getattr(obj, f.same_as))):
             continue
-        out[f.key] = _write_nested(f, v) if f.kind in _NESTED else _value(f.kind, v)
+        out[f.key] = (_write_nested(f, v, write_fields) if f.kind in _NESTED
+                      else _value(f.kind, v))
     return out
 
 
@@ -300,7 +309,7 @@ def write_source(obj, fields, skip=()) -> dict:
         if v is None or (d is not dataclasses.MISSING and _same(v, d)):
             continue
         if f.kind in _NESTED:
-            out[f.key] = _write_nested(f, v)
+            out[f.key] = _write_nested(f, v, write_source)
         elif f.kind == "hz":
             out[f.key] = _hz_text(v)
         elif f.kind == "torques":

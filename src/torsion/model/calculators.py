@@ -265,6 +265,20 @@ def parallel_axis(inertia_centroid: float, mass: float, offset: float) -> float:
     return inertia_centroid + mass * offset**2
 
 
+#: The dimensions each body shape needs.
+BODY_SHAPES: dict[str, tuple[str, ...]] = {
+    "disc": ("diameter", "length"), "cylinder": ("diameter", "length"),
+    "ring": ("diameter", "inner_diameter", "length"),
+    "block": ("width", "height", "thickness"), "web": ("width", "height", "thickness"),
+    "point": ()}
+
+
+def _key_error(message: str, key: str) -> ModelError:
+    exc = ModelError(message)
+    exc.key = key
+    return exc
+
+
 @dataclass(frozen=True)
 class Body:
     """A homogeneous rigid body for inertia sums.
@@ -300,6 +314,25 @@ class Body:
     offset: float = 0.0
     count: int = 1
 
+    def __post_init__(self):
+        need = BODY_SHAPES.get(self.shape)
+        if need is None:
+            raise _key_error(f"expected one of {', '.join(map(repr, BODY_SHAPES))}, got "
+                             f"{self.shape!r}", "shape")
+        for key in ("diameter", "inner_diameter", "length", "width", "height", "thickness"):
+            v = getattr(self, key)
+            if key not in need and v:
+                raise _key_error(f"is not used by shape {self.shape!r} (it needs "
+                                 f"{', '.join(need) or 'mass and offset'})", key)
+            if key in need and not v > 0 and not (
+                    self.mass is not None and key in ("length", "thickness") and v == 0):
+                raise _key_error(f"must be given, > 0, for a {self.shape!r} (it needs "
+                                 f"{', '.join(need)})", key)
+        if self.shape == "point" and self.mass is None:
+            raise _key_error("a point mass needs 'mass'", "mass")
+        if self.shape == "ring" and self.inner_diameter >= self.diameter:
+            raise _key_error("must be smaller than 'diameter'", "inner_diameter")
+
     def volume(self) -> float:
         """m^3."""
         if self.shape in ("disc", "cylinder"):
@@ -325,19 +358,14 @@ class Body:
             ig = disc_inertia(m, self.diameter)
             geo = f"D={self.diameter:g} m"
         elif self.shape == "ring":
-            if self.inner_diameter >= self.diameter:
-                raise ModelError("ring: inner_diameter must be smaller than diameter")
             ig = ring_inertia(m, self.diameter, self.inner_diameter)
             geo = f"D={self.diameter:g} m, d={self.inner_diameter:g} m"
         elif self.shape in ("block", "web"):
             ig = block_inertia(m, self.width, self.height)
             geo = f"{self.width:g} x {self.height:g} m"
-        elif self.shape == "point":
+        else:  # a point
             ig = 0.0
             geo = "point mass"
-        else:
-            raise ModelError(f"unknown shape {self.shape!r}; use disc, cylinder, ring, "
-                             "block, web or point")
         i = self.count * parallel_axis(ig, m, self.offset)
         txt = f"{self.count} x " if self.count != 1 else ""
         txt += f"{self.shape} {geo}, m={m:.6g} kg"

@@ -207,11 +207,11 @@ class BroadbandDamper:
                     raise _bad(f"ring {i + 1}: '{key}' must be a number >= 0, got {v!r}",
                                "rings")
             if isinstance(r.on, bool) or not isinstance(r.on, int) or not 0 <= r.on <= i:
-                raise _bad(f"ring {i + 1}: 'on' must be 0 (the hub) or an earlier ring "
-                           f"(1..{i}), got {r.on!r}", "rings")
+                raise _bad(f"must be 0 (the hub) or an earlier ring: at most {i}, got "
+                           f"{r.on!r}", f"rings[{i}].on")
             if not (r.stiffness > 0 or r.damping > 0):
-                raise _bad(f"ring {i + 1}: needs a linear 'stiffness' or 'damping' "
-                           "(the linearised damper must join the ring)", "rings")
+                raise _bad("needs a linear 'stiffness' or 'damping' (the linearised damper "
+                           "must join the ring)", f"rings[{i}]")
             out.append(r)
         object.__setattr__(self, "rings", tuple(out))
         if self.attach is not None and (not isinstance(self.attach, str)

@@ -55,6 +55,7 @@ from .component_checks import (  # noqa: F401  (re-exported)
 from .crank import (  # noqa: F401  (re-exported)
     Crank,
     Stub,
+    _dense_bodies,
     bodies_inertia,
 )
 from .dmf import DualMassFlywheel
@@ -93,7 +94,7 @@ class BodyInertia:
         The bodies, summed (each with its density or mass).
     material : torsion.model.geometry.Material, optional
         The material named on the station (shown in the source text; its density is
-        the bodies' default).
+        given to the bodies without one).
     damping : float, optional
         Absolute damping, N*m*s/rad.
     damping_law : torsion.model.damping.PropellerDamping, optional
@@ -120,9 +121,10 @@ class BodyInertia:
     @located("inertia")
     def __post_init__(self):
         _name(self.name, "inertia")
-        object.__setattr__(self, "bodies", tuple(self.bodies))
         if not self.bodies:
             raise _bad("expected a table or a non-empty list of tables", "geometry")
+        object.__setattr__(self, "bodies", _dense_bodies(self.bodies, self.material,
+                                                        "geometry", "inertia"))
         _number(self.damping, "damping")
 
     def parts(self):

@@ -8,7 +8,7 @@ The literature cited ([KW] Ker Wilson, [BICERA], [DH] Den Hartog, [S002] seed 00
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..errors import located
 from .calculators import (
@@ -82,6 +82,19 @@ def bodies_inertia(bodies) -> tuple[float, list[str]]:
     return total, texts
 
 
+def _dense_bodies(bodies, mat, key: str, table: str) -> tuple:
+    """``bodies`` with the density of ``mat`` where they give none (each needs a mass or
+    a density; an error at ``key[i]``)."""
+    rho = getattr(mat, "density", None)
+    out = tuple(b if b.density is not None or rho is None else replace(b, density=rho)
+                for b in bodies)
+    for i, b in enumerate(out):
+        if b.mass is None and b.density is None:
+            raise _bad("needs 'mass' or a density: 'material' or 'density' on the body or "
+                       f"on the [[{table}]] ('shear_modulus' is not needed)", f"{key}[{i}]")
+    return out
+
+
 @dataclass(frozen=True)
 class Crank:
     """A crankshaft from its dimensions: ``throws`` stations joined by throw springs.
@@ -110,7 +123,8 @@ class Crank:
     formula : str, optional
         ``"mean"`` (default), ``"carter"`` or ``"ker_wilson"``.
     throw_geometry : tuple of Body, optional
-        Instead of ``throw_inertia``: the throw's bodies (summed).
+        Instead of ``throw_inertia``: the throw's bodies (summed; without a density
+        they take the material's).
     rod_mass, reciprocating_mass : float or tuple of float, optional
         Connecting rod; reciprocating mass besides the rod's small end, kg.
     rod_rotating_fraction : float, optional
@@ -165,7 +179,8 @@ class Crank:
             raise _bad(f"expected one of 'mean', 'carter', 'ker_wilson', got "
                        f"{self.formula!r}", "formula")
         self.throw()  # checks the dimensions (and Ker Wilson's web arm)
-        object.__setattr__(self, "throw_geometry", tuple(self.throw_geometry))
+        object.__setattr__(self, "throw_geometry", _dense_bodies(
+            self.throw_geometry, self.material, "throw_geometry", "crank"))
         if self.throw_geometry and self.throw_inertia is not None:
             raise _bad("give 'throw_inertia' or 'throw_geometry', not both",
                        "throw_geometry")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..errors import located
 from .component_checks import (
@@ -25,6 +26,20 @@ from .drive_formulas import (
     rotor_masses,
     tolerance_band,
 )
+
+
+class StiffnessTable(NamedTuple):
+    """A coupling's dynamic stiffness (N*m/rad) against transmitted torque (N*m)."""
+
+    torque: tuple
+    stiffness: tuple
+
+
+class TemperatureFactor(NamedTuple):
+    """A coupling's stiffness factor against rubber temperature (deg C)."""
+
+    temperature: tuple
+    factor: tuple
 
 
 @dataclass(frozen=True)
@@ -131,7 +146,7 @@ class Coupling:
                            "stiffness_table")
             if any(not x > 0 for x in k):
                 raise _bad("every 'stiffness' must be positive", "stiffness_table")
-            object.__setattr__(self, "stiffness_table", (tq, k))
+            object.__setattr__(self, "stiffness_table", StiffnessTable(tq, k))
         if self.temperature_factor is not None:
             tt, f = _pairs(self.temperature_factor, "temperature_factor",
                            ("temperature", "factor"))
@@ -140,7 +155,7 @@ class Coupling:
                            "temperature_factor")
             if any(not x > 0 for x in f):
                 raise _bad("every 'factor' must be positive", "temperature_factor")
-            object.__setattr__(self, "temperature_factor", (tt, f))
+            object.__setattr__(self, "temperature_factor", TemperatureFactor(tt, f))
         if self.temperature is not None:
             t = self.temperature
             if isinstance(t, bool) or not isinstance(t, int | float) or not -273.15 < t < 1e4:
@@ -261,10 +276,12 @@ def _pairs(value, key: str, names: tuple[str, str]) -> tuple[tuple, tuple]:
     if not isinstance(value, list | tuple) or len(value) != 2:
         raise _bad(f"expected ({names[0]}, {names[1]}) lists", key)
     a, b = value
-    if not isinstance(a, list | tuple) or not isinstance(b, list | tuple) or not a or \
-            len(a) != len(b):
-        raise _bad(f"'{names[0]}' and '{names[1]}' must be non-empty lists of the same "
-                   "length", key)
+    for name, v in zip(names, value, strict=True):
+        if not isinstance(v, list | tuple) or not v:
+            raise _bad("expected a non-empty list", f"{key}.{name}")
+    if len(a) != len(b):
+        raise _bad(f"'{names[0]}' and '{names[1]}' must have the same length ({len(a)} "
+                   f"and {len(b)})", key)
     for v in (*a, *b):
         if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
             raise _bad(f"expected finite numbers, got {v!r}", key)

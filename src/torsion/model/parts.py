@@ -124,6 +124,11 @@ class Shaft:
     speed_stiffness: float = 0.0
 
     def __post_init__(self):
+        if self.diameter is not None and not self.inner_diameter < self.diameter:
+            msg = "must be smaller than 'diameter'"
+            exc = ModelError(f"shaft {self.name!r}: inner_diameter: {msg}")
+            exc.key, exc.bare = "inner_diameter", msg
+            raise exc
         if (self.friction_torque or self.cubic_stiffness or self.cubic_damping
                 or self.characteristic is not None):
             from .nonlinear import check_shaft_laws

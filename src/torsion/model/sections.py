@@ -199,18 +199,23 @@ class Piece:
     length : float
         m.
     diameter, end_diameter : float
-        Outer diameter at the start and at the end of the piece, m.
+        Outer diameter at the start and at the end of the piece, m (the end defaults
+        to the start: a uniform piece).
     inner_diameter, end_inner_diameter : float
-        Bore at the start and at the end, m.
+        Bore at the start and at the end, m (the same).
     """
 
     length: float
     diameter: float
-    end_diameter: float
+    end_diameter: float | None = None
     inner_diameter: float = 0.0
-    end_inner_diameter: float = 0.0
+    end_inner_diameter: float | None = None
 
     def __post_init__(self):
+        for end, start in (("end_diameter", "diameter"),
+                           ("end_inner_diameter", "inner_diameter")):
+            if getattr(self, end) is None:
+                object.__setattr__(self, end, getattr(self, start))
         for key in ("length", "diameter", "end_diameter"):
             v = getattr(self, key)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):

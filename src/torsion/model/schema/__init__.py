@@ -7,11 +7,19 @@
 reads, writes and documents a table from these declarations.
 """
 
-from .body import BODY_DIMENSIONS, BODY_FIELDS, BODY_SHAPES, PIECE_FIELDS, STUB_FIELDS
+from .body import (
+    BODY_DIMENSIONS,
+    BODY_FIELDS,
+    BODY_KEYS,
+    BODY_SHAPES,
+    GEOMETRY,
+    PIECE_FIELDS,
+    STUB_FIELDS,
+)
 from .damping import DAMPING_SCHEMA
 from .field import Field, Rule, SourceField
-from .train import CHARACTERISTIC_FIELDS, SCHEMA
+from .train import CHARACTERISTIC_FIELDS, GEOMETRY_KEYS, RULES, SCHEMA, SECTIONS
 
-__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_SHAPES", "CHARACTERISTIC_FIELDS",
-           "DAMPING_SCHEMA", "PIECE_FIELDS",
-           "SCHEMA", "STUB_FIELDS", "Field", "Rule", "SourceField"]
+__all__ = ["BODY_DIMENSIONS", "BODY_FIELDS", "BODY_KEYS", "BODY_SHAPES",
+           "CHARACTERISTIC_FIELDS", "DAMPING_SCHEMA", "GEOMETRY", "GEOMETRY_KEYS", "PIECE_FIELDS",
+           "RULES", "SCHEMA", "SECTIONS", "STUB_FIELDS", "Field", "Rule", "SourceField"]

@@ -29,7 +29,7 @@ class Field:
     maximum : float, optional
         Largest value of a plain number (default :data:`~.tables.MAX_NUMBER`).
     choices : tuple of str, optional
-        Allowed strings.
+        Allowed strings (of a quantity key: words it may hold instead of a value).
     per_throw : bool, optional
         A value or a list of one value per throw.
     required : bool, optional
@@ -50,6 +50,8 @@ class Field:
         Fewest and most tables of a ``"table[]"`` (default: at least one).
     single : bool, optional
         A ``"table[]"`` may also be one table.
+    same_as : str, optional
+        The attribute an absent key takes (not written when equal to it).
     """
 
     key: str
@@ -70,6 +72,7 @@ class Field:
     least: int = 1
     most: int | None = None
     single: bool = False
+    same_as: str | None = None
 
     @property
     def name(self) -> str:
@@ -84,7 +87,7 @@ class SourceField(Field):
     Parameters
     ----------
     key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
-    type_doc, default_doc, fields, make, rules, least, most, single
+    type_doc, default_doc, fields, make, rules, least, most, single, same_as
         As for :class:`Field` (``kind`` may also be one of the list
         kinds of this module).
     length : int, optional

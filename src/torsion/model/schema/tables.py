@@ -16,6 +16,12 @@ def _stage(**kw):
 
     return Stage(**kw)
 
+
+def _ring(**kw):
+    from ..clutch import DamperRing
+
+    return DamperRing(**kw)
+
 #: The fields of the scenario tables.
 SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
     # the transient scenarios (docs/model-format-scenario.md, io/scenario_file.py)
@@ -137,12 +143,19 @@ COMPONENT_SCHEMA: dict[str, tuple[Field, ...]] = {
               "`NAME[ring1]` ..."),
         Field("hub_inertia", "inertia", "hub inertia (> 0 without `attach`)",
               minimum=0.0),
-        Field("rings", "special", "one to three rings `{inertia, on, stiffness, "
+        Field("rings", "table[]", "one to three rings `{inertia, on, stiffness, "
               "cubic_stiffness, damping, cubic_damping, mass, transverse_inertia}`: `on` "
               "= 0 (the hub, default) or an earlier ring's number; `M = k dphi + k3 dphi^3 "
               "+ d dphi' + d3 dphi'^3`; `mass`, `transverse_inertia` (default 0) move with "
               "the hub in coupled transients (docs/rotor.md)",
-              required=True, type_doc="list of tables"),
+              type_doc="list of tables", make=_ring, most=3, fields=(
+                  Field("inertia", "inertia", "the ring's inertia", positive=True,
+                        required=True),
+                  Field("on", "integer", "0 (the hub) or an earlier ring", minimum=0),
+                  *(Field(k, kind, k, minimum=0.0) for k, kind in (
+                      ("stiffness", "stiffness"), ("cubic_stiffness", "number"),
+                      ("damping", "damping"), ("cubic_damping", "number"),
+                      ("mass", "mass"), ("transverse_inertia", "inertia"))))),
         Field("attach", "string", "a station the hub is fixed to (its inertia is added "
               "there)"),
         Field("source", "string", "your note"),

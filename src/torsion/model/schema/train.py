@@ -6,14 +6,18 @@ bounds, its choices and its doc string.  The default is the model class's own (t
 dataclass field's default), so it is written nowhere else.  :mod:`torsion.io.schema`
 reads and writes a table from these declarations and :mod:`torsion.io.docs_tables`
 makes the key tables of ``docs/model-format.md`` from them.  Keys whose reading is not
-one value (``material`` / ``shear_modulus`` / ``density``, ``radius`` or ``stroke``,
-nested stubs and bodies, ``damping = "optimum"``) have ``kind = "special"``: the table's
-reader in :mod:`torsion.io.geometry_keys` handles them.
+one value (``material`` / ``shear_modulus`` / ``density``, ``stroke``, a coupling's
+``tolerance``) have ``kind = "special"``: the table's reader in
+:mod:`torsion.io.geometry_keys` handles them; nested tables are ``kind = "table"`` /
+``"table[]"`` and :data:`RULES` are the rules between a table's keys.
 """
 
 from __future__ import annotations
 
-from .field import Field, SourceField
+from ..drive_components import StiffnessTable, TemperatureFactor
+from ..sections import Piece
+from .body import BODY_KEYS, GEOMETRY, PIECE_FIELDS, STUB_FIELDS, _stub
+from .field import Field, Rule, SourceField
 from .tables import COMPONENT_SCHEMA, SCENARIO_SCHEMA
 
 _MATERIAL_NAMES = ("`steel`, `stainless_steel`, `cast_iron`, `nodular_iron`, `malleable_iron`, "
@@ -126,9 +130,10 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "`ker_wilson`", choices=("mean", "carter", "ker_wilson")),
         Field("throw_inertia", "inertia", "rotating inertia of one crank throw (value or "
               "one per throw)", minimum=0.0, per_throw=True),
-        Field("throw_geometry", "special", "instead of `throw_inertia`: bodies as in "
+        Field("throw_geometry", "table[]", "instead of `throw_inertia`: bodies as in "
               "`[[inertia]] geometry` (the crank's `material` gives the density)",
-              type_doc="table or list of tables"),
+              type_doc="table or list of tables", fields=BODY_KEYS, make=GEOMETRY.make,
+              single=True, rules=GEOMETRY.rules),
         Field("rod_mass", "mass", "connecting-rod mass (value or one per throw)",
               minimum=0.0, per_throw=True),
         Field("reciprocating_mass", "mass", "reciprocating mass besides the rod's small "
@@ -139,11 +144,12 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "mass (value or one per throw)", minimum=0.0, per_throw=True),
         Field("front", "string", "station joined to the first throw"),
         Field("rear", "string", "station joined to the last throw"),
-        Field("front_stub", "special", "`{length, diameter, inner_diameter, end_diameter, "
+        Field("front_stub", "table", "`{length, diameter, inner_diameter, end_diameter, "
               "end_inner_diameter, hub_length}`: a stub in series with twice the throw "
               "stiffness; without it the joint is half a throw (`2 k`)",
-              type_doc="table"),
-        Field("rear_stub", "special", "as `front_stub`, at the rear", type_doc="table"),
+              type_doc="table", fields=STUB_FIELDS, make=_stub),
+        Field("rear_stub", "table", "as `front_stub`, at the rear", type_doc="table",
+              fields=STUB_FIELDS, make=_stub),
         Field("throw_damping", "damping", "relative damping of each throw spring",
               minimum=0.0),
         Field("source", "string", "your note, put before the derived sources"),
@@ -154,16 +160,22 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("to", "string", "a station, or `\"ground\"`"),
         Field("stiffness", "stiffness", "catalogue (nominal) dynamic stiffness; this or "
               "`stiffness_table` is required", positive=True),
-        Field("stiffness_table", "special", "`{torque = [...], stiffness = [...]}`: dynamic "
+        Field("stiffness_table", "table", "`{torque = [...], stiffness = [...]}`: dynamic "
               "stiffness against transmitted torque at 20 deg C (maker's curve, linear "
               "between points, constant beyond); makes the spring's characteristic "
               "`twist(T) = integral dT/k(T)`; modal analyses use `k(0)`",
-              type_doc="table of two lists (N\\*m, N\\*m/rad)", default_doc="none"),
+              type_doc="table of two lists (N\\*m, N\\*m/rad)", default_doc="none",
+              make=StiffnessTable, fields=(
+                  SourceField("torque", "torque[]", "transmitted torques"),
+                  SourceField("stiffness", "stiffness[]", "the stiffness at each"))),
         Field("temperature", "number", "rubber temperature, deg C (with "
               "`temperature_factor`)"),
-        Field("temperature_factor", "special", "`{temperature = [...], factor = [...]}`: "
+        Field("temperature_factor", "table", "`{temperature = [...], factor = [...]}`: "
               "the maker's stiffness factor against temperature (deg C): `k = k_20 * "
-              "factor(temperature)`", type_doc="table of two lists", default_doc="none"),
+              "factor(temperature)`", type_doc="table of two lists", default_doc="none",
+              make=TemperatureFactor, fields=(
+                  SourceField("temperature", "numbers", "deg C", maximum=1e6),
+                  SourceField("factor", "numbers", "the factor at each", maximum=1e6))),
         Field("tolerance", "special", "tolerance band, symmetric (`15`) or `[minus, plus]`",
               type_doc="percent 0..100, or a list of two", default_doc="`0`"),
         Field("use", "string", "which end of the tolerance band the model uses",
@@ -182,9 +194,10 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "`NAME[fluid]`"),
         Field("housing_inertia", "inertia", "I_h", minimum=0.0),
         Field("ring_inertia", "inertia", "I_d (the seismic ring)", positive=True),
-        Field("damping", "special", "fluid damping c, or `\"optimum\"` (Den "
-              "Hartog, `c = I_d w`, needs `frequency`)", required=True,
-              type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`"),
+        SourceField("damping", "damping", "fluid damping c, or `\"optimum\"` (Den "
+              "Hartog, `c = I_d w`, needs `frequency`)", positive=True, choices=("optimum",),
+              type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`",
+              missing='a value or "optimum"'),
         Field("frequency", "frequency", "w for the optimum and for the lumped model",
               positive=True),
         Field("stiffness", "stiffness", "fluid stiffness (two-mass model only)",
@@ -242,6 +255,52 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("source", "string", "your note, put before the geometry's description"),
     ),
     **COMPONENT_SCHEMA,
+}
+
+#: ``[[shaft]] sections = [...]`` as read (declared ``"special"`` above, for the docs:
+#: ``length`` may stand instead).
+SECTIONS = Field("sections", "table[]", "the pieces", fields=PIECE_FIELDS, make=Piece)
+
+#: ``material`` or ``shear_modulus`` (+ ``density``) of a shaft, crank or rotor.
+MATERIAL_RULES: tuple[Rule, ...] = (
+    Rule("excludes", ("material", "shear_modulus")),
+    Rule("excludes", ("material", "density"), "'material' sets the density: give "
+         "'shear_modulus' and 'density' instead of 'material' to use your own", "density"),
+    Rule("requires", ("density", "shear_modulus"), "needs 'shear_modulus' too (or use "
+         "'material')"),
+    Rule("exactly_one", ("material", "shear_modulus"), "needs 'material' or "
+         "'shear_modulus'", "material"),
+)
+_LENGTHS = ("length", "end_diameter", "end_inner_diameter")
+_NEEDS = "a shaft from geometry needs 'diameter' and 'length' (or 'sections')"
+#: The keys only a ``[[shaft]]`` given by geometry holds (any one makes it one).
+GEOMETRY_KEYS = tuple(f.key for f in SCHEMA["shaft_geometry"]
+                      if f.key not in {g.key for g in SCHEMA["shaft"]})
+
+#: The rules between the keys of a table (checked before its keys are read).
+RULES: dict[str, tuple[Rule, ...]] = {
+    "crank": (*MATERIAL_RULES, Rule("exactly_one", ("radius", "stroke"), "give the throw "
+                                    "'radius' or the 'stroke', exactly one", "radius")),
+    "rotor": MATERIAL_RULES,
+    "shaft_geometry": (
+        Rule("excludes", ("stiffness", *GEOMETRY_KEYS), "give 'stiffness' or the shaft's "
+             "geometry (length, diameter, sections, material ...), not both", "stiffness"),
+        Rule("excludes", ("sections", *_LENGTHS), "with 'sections' give the lengths and "
+             "diameters inside each section (here 'diameter'/'inner_diameter' only name "
+             "the stress section)"),
+        Rule("requires", ("length", "diameter"), _NEEDS, "diameter"),
+        Rule("exactly_one", ("sections", "length"), _NEEDS, "length"),
+        *MATERIAL_RULES),
+    "gear": (
+        Rule("excludes", ("mesh_stiffness_linear", "mesh_stiffness"), "give "
+             "'mesh_stiffness' or 'mesh_stiffness_linear', not both",
+             "mesh_stiffness_linear"),
+        Rule("requires", ("mesh_stiffness_linear", "base_radius"), "needs 'base_radius' "
+             "(of the 'from' gear) to refer it to the shaft"),
+        Rule("requires", ("base_radius", "mesh_stiffness_linear"), "is only used with "
+             "'mesh_stiffness_linear'")),
+    "inertia_geometry": (Rule("excludes", ("material", "density")),
+                         Rule("excludes", ("inertia", "geometry"), at="geometry")),
 }
 
 #: ``[[shaft]] characteristic = {twist = [...], torque = [...]}``.
