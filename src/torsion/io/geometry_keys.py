@@ -47,7 +47,8 @@ INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
 COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
 #: An ``[[inertia]]`` given by ``geometry``: its keys besides the material and damping.
-_BODY_INERTIA = (SCHEMA["inertia"][0], GEOMETRY, SCHEMA["inertia"][-1])
+_BODY_INERTIA = (*(f for f in SCHEMA["inertia"] if f.key == "name"), GEOMETRY,
+                 *(f for f in SCHEMA["inertia"] if f.key == "source"))
 
 
 def shaft_has_geometry(t: Table) -> bool:

@@ -384,14 +384,15 @@ def _shaft(t: Table) -> Shaft:
 
     if shaft_has_geometry(t):
         return read_shaft(t)
-    char = _characteristic(t)
-    kw = read_fields(t, SCHEMA["shaft"], Shaft, skip=("stiffness",) if char else ())
+    kw = read_fields(t, SCHEMA["shaft"], Shaft,
+                     skip=("stiffness",) if "characteristic" in t.data else ())
+    char = kw.get("characteristic")
     if char is not None:
         k0, k = char.slope_at_zero, t.quantity("stiffness", "stiffness", None, minimum=0.0)
         if k is not None and not math.isclose(k, k0, rel_tol=1e-9, abs_tol=1e-300):
             raise t.error(f"is the characteristic's slope at zero twist ({k0:g} N*m/rad) "
                           "with a 'characteristic': leave it out", "stiffness")
-        kw.update(stiffness=k0, characteristic=char)
+        kw["stiffness"] = k0
     damping = shaft_damping(t, kw["stiffness"])
     t.finish()
     if (kw["stiffness"] == 0 and damping.is_zero and not kw.get("friction_torque")
@@ -412,15 +413,3 @@ def _gear(t: Table) -> Gear:
         kw.update(mesh_stiffness=kl * rb**2, source=f"{kw.get('source', 'given')}; mesh "
                   f"{kl:g} N/m x base radius {rb:g} m squared")
     return call(t, Gear, **kw)
-
-
-def _characteristic(t: Table):
-    """``characteristic = { twist = [...], torque = [...] }`` of a shaft, or None."""
-    if not t.has("characteristic"):
-        return None
-    from ..model.nonlinear import Characteristic
-    from ..model.schema import CHARACTERISTIC_FIELDS
-    from .schema import read_inline
-
-    kw = read_inline(t, "characteristic", CHARACTERISTIC_FIELDS)
-    return call(t, Characteristic, kw["twist"], kw["torque"], at_key="characteristic.twist")

@@ -48,14 +48,16 @@ class Characteristic:
         t = tuple(float(v) for v in self.torque)
         object.__setattr__(self, "twist", x)
         object.__setattr__(self, "torque", t)
-        if len(x) < 2:
-            raise ModelError("characteristic: give at least two twist points")
-        if len(x) != len(t):
-            raise ModelError(f"characteristic: {len(x)} twist points but {len(t)} torques")
-        if not all(np.isfinite(x)) or not all(np.isfinite(t)):
-            raise ModelError("characteristic: twist and torque must be finite numbers")
-        if any(b <= a for a, b in zip(x, x[1:], strict=False)):
-            raise ModelError("characteristic: the twist points must be strictly increasing")
+        msg = ("give at least two twist points" if len(x) < 2 else
+               f"{len(x)} twist points but {len(t)} torques" if len(x) != len(t) else
+               "twist and torque must be finite numbers"
+               if not (all(np.isfinite(x)) and all(np.isfinite(t))) else
+               "the twist points must be strictly increasing"
+               if any(b <= a for a, b in zip(x, x[1:], strict=False)) else None)
+        if msg is not None:
+            exc = ModelError("characteristic: " + msg)
+            exc.key = "twist"   # the key of the file's `characteristic = {twist, torque}`
+            raise exc
 
     @property
     def slopes(self) -> np.ndarray:

@@ -15,6 +15,7 @@ one value (``material`` / ``shear_modulus`` / ``density``, ``stroke``, a couplin
 from __future__ import annotations
 
 from ..drive_components import StiffnessTable, TemperatureFactor
+from ..nonlinear import Characteristic
 from ..sections import Piece
 from .body import BODY_KEYS, GEOMETRY, PIECE_FIELDS, STUB_FIELDS, _stub
 from .field import Field, Rule, SourceField
@@ -33,6 +34,14 @@ def _mat(required: bool = True) -> tuple[Field, ...]:
                   attr="material", type_doc="Pa, > 0"),
             Field("density", "special", "with `shear_modulus` (not with `material`: it sets "
                   "the density)", attr="material", type_doc="kg/m^3, > 0"))
+
+
+#: ``[[shaft]] characteristic = {twist = [...], torque = [...]}``.
+CHARACTERISTIC_FIELDS: tuple[SourceField, ...] = (
+    SourceField("twist", "angle[]", "twist points, strictly increasing", required=True),
+    SourceField("torque", "torque[]", "the torque at each twist point", required=True,
+                length_of="twist"),
+)
 
 
 #: The fields of each train table: the core tables, the component tables and a
@@ -79,11 +88,12 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "linearised at zero twist: left out)", type_doc="N\\*m/rad^3"),
         Field("cubic_damping", "number", "`c3` of `T += c3 v^3` (time domain only)",
               minimum=0.0, type_doc="N\\*m\\*s^3/rad^3, >= 0"),
-        Field("characteristic", "special", "piecewise-linear torque-twist curve `{ twist = "
+        Field("characteristic", "table", "piecewise-linear torque-twist curve `{ twist = "
               "[...], torque = [...] }` (rad, N\\*m; twist strictly increasing, at least two "
               "points) replacing `stiffness * twist` in the time domain; the end segments "
               "extend outwards (a steep end segment is a stop); `stiffness` is its slope at "
-              "zero twist (leave it out)", type_doc="table", default_doc="none"),
+              "zero twist (leave it out)", type_doc="table", default_doc="none",
+              fields=CHARACTERISTIC_FIELDS, make=Characteristic),
         Field("speed_stiffness", "number", "centrifugal stiffness: `k = stiffness + "
               "speed_stiffness * Omega^2`, `Omega` the `from` station's speed in rad/s (a "
               "`[[pendulum_absorber]]` makes it)", minimum=0.0, type_doc="N\\*m\\*s^2/rad"),
@@ -195,9 +205,9 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("housing_inertia", "inertia", "I_h", minimum=0.0),
         Field("ring_inertia", "inertia", "I_d (the seismic ring)", positive=True),
         SourceField("damping", "damping", "fluid damping c, or `\"optimum\"` (Den "
-              "Hartog, `c = I_d w`, needs `frequency`)", positive=True, choices=("optimum",),
-              type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`",
-              missing='a value or "optimum"'),
+                    "Hartog, `c = I_d w`, needs `frequency`)", positive=True,
+                    choices=("optimum",), type_doc="N\\*m\\*s/rad, > 0, or `\"optimum\"`",
+                    missing='a value or "optimum"'),
         Field("frequency", "frequency", "w for the optimum and for the lumped model",
               positive=True),
         Field("stiffness", "stiffness", "fluid stiffness (two-mass model only)",
@@ -302,10 +312,3 @@ RULES: dict[str, tuple[Rule, ...]] = {
     "inertia_geometry": (Rule("excludes", ("material", "density")),
                          Rule("excludes", ("inertia", "geometry"), at="geometry")),
 }
-
-#: ``[[shaft]] characteristic = {twist = [...], torque = [...]}``.
-CHARACTERISTIC_FIELDS: tuple[SourceField, ...] = (
-    SourceField("twist", "angle[]", "twist points, strictly increasing", required=True),
-    SourceField("torque", "torque[]", "the torque at each twist point", required=True,
-                length_of="twist"),
-)
