@@ -227,6 +227,38 @@ def test_components_validate_in_python(make, pattern):
         make()
 
 
+@pytest.mark.parametrize("make, key, pattern", [
+    (lambda: Body("disc", 7800.0, diameter=0.5), "length", "must be given, > 0"),
+    (lambda: Body("disc", 7800.0, diameter=0.5, length=0.1, width=0.2), "width",
+     "is not used by shape 'disc'"),
+    (lambda: Body("point", 7800.0), "mass", "a point mass needs 'mass'"),
+    (lambda: Body("ring", 7800.0, diameter=0.5, inner_diameter=0.5, length=0.1),
+     "inner_diameter", "smaller than 'diameter'"),
+    (lambda: BodyInertia("F", (Body("disc", diameter=0.5, length=0.1),)), "geometry[0]",
+     "needs 'mass' or a density"),
+    (lambda: torsion.Shaft("S", "A", "B", 1e6, diameter=0.1, inner_diameter=0.1),
+     "inner_diameter", "smaller than 'diameter'"),
+    (lambda: Coupling("C", "A", "B", stiffness_table=((0.0, 10.0), ())),
+     "stiffness_table.stiffness", "non-empty list"),
+])
+def test_model_checks_name_their_key(make, key, pattern):
+    """The checks the file reader relies on are the model's own: a Python caller gets
+    them too, with the model-file key (placed by the reader at file:line)."""
+    with pytest.raises(torsion.ModelError, match=pattern) as exc:
+        make()
+    assert exc.value.key == key
+
+
+def test_bodies_take_their_table_density_and_pieces_their_start_section():
+    steel = material("steel")
+    b = BodyInertia("F", (Body("disc", diameter=0.5, length=0.1),), steel)
+    assert b.bodies[0].density == steel.density
+    assert Piece(1.0, 0.2) == Piece(1.0, 0.2, 0.2, 0.0, 0.0)
+    c = Coupling("C", "A", "B", stiffness_table=([0, 100], [1e4, 2e4]))
+    assert c.stiffness_table.torque == (0.0, 100.0) and c.stiffness_table == (
+        (0.0, 100.0), (1e4, 2e4))
+
+
 def test_component_naming_a_missing_station_in_python():
     with pytest.raises(torsion.ModelError, match=r"no inertia is called 'BB' \(did you "
                                                   r"mean 'B'\?\)"):
