@@ -17,8 +17,11 @@ Besides the one-value kinds, a :class:`SourceField` may be ``"names"`` (a list o
 names; one string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
 plain numbers), ``"KIND[]"`` (a list of quantities, of a fixed ``length`` or as long as
 another key's list, ``length_of``), ``"hz"`` (a frequency written with its unit, kept in
-Hz) or ``"torques"`` (torques, or plain fractions of the table's ``rated_torque``).  Keys
-of ``kind = "special"`` are read by the table's own reader.  The docs' key tables are
+Hz) or ``"torques"`` (torques, or plain fractions of the table's ``rated_torque``).  A
+quantity key with ``choices`` may also hold one of those words (``damping =
+"optimum"``); a key with ``same_as`` is not written when it equals that attribute (a
+section's ``end_diameter``); nested tables are written as their table is.  Keys of
+``kind = "special"`` are read by the table's own reader.  The docs' key tables are
 made by :mod:`torsion.io.docs_tables`.
 """
 
@@ -147,12 +150,12 @@ def _write_nested(f, v, write):
 def _value(kind: str, v):
     if isinstance(v, tuple):
         return [_value(kind, x) for x in v]
+    if kind in ("string", "bool") or isinstance(v, str):   # a quantity key's word too
+        return v
     if kind in _RATE_KINDS:
         return si_text(v, kind)
     if kind == "integer":
         return int(v)
-    if kind in ("string", "bool") or isinstance(v, str):
-        return v
     return float(v)
 
 
