@@ -53,6 +53,14 @@ import numpy as np
 
 from ..errors import AnalysisError, ModelError
 
+
+def _bad(message: str, key: str) -> ModelError:
+    """A ModelError about the model-file key ``key``."""
+    exc = ModelError(message)
+    exc.key = key
+    return exc
+
+
 #: Names of the relative-damping laws (model-file keys of ``[[shaft]]``).
 LAW_KINDS = ("damping", "relative_damping", "dynamic_magnifier", "loss_factor")
 
@@ -184,6 +192,8 @@ class DynamicTable:
             raise ModelError(f"unknown table damping kind {self.damping_kind!r}")
         if self.damping_kind == "dynamic_magnifier" and np.any(np.asarray(self.damping) <= 0):
             raise ModelError("table dynamic magnifiers must be positive")
+        if self.stiffness is None and self.damping is None:
+            raise ModelError("a table needs 'table_stiffness' and/or one table damping key")
 
     def _interp(self, w: np.ndarray, values, name: str) -> np.ndarray:
         f = np.asarray(self.frequency)
@@ -356,22 +366,48 @@ class RayleighDamping:
 
     Parameters
     ----------
-    alpha : float
+    alpha : float, optional
         Mass-proportional factor, 1/s.
-    beta : float
+    beta : float, optional
         Stiffness-proportional factor, s.
     ratios : tuple of float, optional
-        If the user gave two damping ratios ...
+        Instead of ``alpha``, ``beta``: two damping ratios ...
     frequencies : tuple of float, optional
-        ... at two frequencies (rad/s), kept for saving the model back.
+        ... at two frequencies (rad/s): the factors that give them (kept for saving).
     """
 
-    alpha: float
-    beta: float
+    alpha: float = 0.0
+    beta: float = 0.0
     ratios: tuple[float, ...] = ()
     frequencies: tuple[float, ...] = ()
 
     type = "rayleigh"
+
+    def __post_init__(self):
+        if not (self.ratios or self.frequencies):
+            if not (self.alpha or self.beta):
+                raise _bad("type='rayleigh' needs 'alpha' and/or 'beta', or 'ratios' with "
+                           "'frequencies'", "type")
+            return
+        if len(self.ratios) != 2 or len(self.frequencies) != 2:
+            raise _bad("Rayleigh damping needs two 'ratios' with two 'frequencies'",
+                       "ratios")
+        (z1, z2), (w1, w2) = self.ratios, self.frequencies
+        if not (w1 > 0 and w2 > 0) or w1 == w2:
+            raise _bad("Rayleigh damping needs two distinct positive frequencies",
+                       "frequencies")
+        a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
+        alpha, beta = (float(x) for x in np.linalg.solve(a, [z1, z2]))
+        if alpha < 0 or beta < 0:
+            raise _bad(
+                f"the ratios {z1:g} and {z2:g} at {w1 / 2 / math.pi:g} and "
+                f"{w2 / 2 / math.pi:g} Hz give a negative Rayleigh factor (alpha={alpha:g}, "
+                f"beta={beta:g}), which would add energy; choose other ratios", "ratios")
+        if (self.alpha or self.beta) and (self.alpha, self.beta) != (alpha, beta):
+            raise _bad("give 'alpha'/'beta' or 'ratios'/'frequencies', not both", "ratios")
+        for k, v in (("alpha", alpha), ("beta", beta), ("ratios", (float(z1), float(z2))),
+                     ("frequencies", (float(w1), float(w2)))):
+            object.__setattr__(self, k, v)
 
     @classmethod
     def from_ratios(cls, ratios, frequencies) -> RayleighDamping:
@@ -390,17 +426,7 @@ class RayleighDamping:
         -------
         RayleighDamping
         """
-        (z1, z2), (w1, w2) = ratios, frequencies
-        if not (w1 > 0 and w2 > 0) or w1 == w2:
-            raise ModelError("Rayleigh damping needs two distinct positive frequencies")
-        a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
-        alpha, beta = np.linalg.solve(a, [z1, z2])
-        if alpha < 0 or beta < 0:
-            raise ModelError(
-                f"the ratios {z1:g} and {z2:g} at {w1 / 2 / math.pi:g} and "
-                f"{w2 / 2 / math.pi:g} Hz give a negative Rayleigh factor (alpha={alpha:g}, "
-                f"beta={beta:g}), which would add energy; choose other ratios")
-        return cls(float(alpha), float(beta), (float(z1), float(z2)), (float(w1), float(w2)))
+        return cls(ratios=tuple(ratios), frequencies=tuple(frequencies))
 
     def ratio(self, omega):
         """Damping ratio ``alpha/(2 w) + beta w / 2`` of a mode.
@@ -438,7 +464,8 @@ class ModalDamping:
 
     def __post_init__(self):
         if self.ratio is None and not self.ratios:
-            raise ModelError("modal damping needs 'ratio' or 'ratios'")
+            raise _bad("type='modal' needs 'ratio' (every mode) and/or 'ratios' (the "
+                       "lowest modes in rising frequency)", "ratio")
         for z in ((self.ratio,) if self.ratio is not None else ()) + tuple(self.ratios):
             if not (0 <= z < 1):
                 raise ModelError(f"modal damping ratios must be in [0, 1), got {z}")
@@ -468,3 +495,87 @@ class ModalDamping:
 
 
 SystemDamping = RayleighDamping | ModalDamping
+
+
+#: The frequency-table damping keys of a ``[[shaft]]`` and the law each gives.
+TABLE_LAWS = {f"table_{k}": k for k in LAW_KINDS}
+
+
+@dataclass(frozen=True)
+class ShaftDamping:
+    """What the damping keys of one shaft (or coupling) say.
+
+    Attributes
+    ----------
+    coefficient : float
+        Constant viscous coefficient for the assembled damping matrix, N*m*s/rad (a
+        ratio law with a fixed reference frequency is resolved into it).
+    law : DampingLaw or None
+        The ratio law as given (kept for saving and for frequency-dependent use).
+    table : DynamicTable, MaxwellElement or None
+        Frequency-dependent stiffness/damping.
+    """
+
+    coefficient: float = 0.0
+    law: DampingLaw | None = None
+    table: DynamicTable | MaxwellElement | None = None
+
+    @property
+    def is_zero(self) -> bool:
+        """True if the element has no damping of any kind."""
+        law_zero = self.law is None or self.law.eta == 0
+        tab_zero = self.table is None or getattr(self.table, "damping_kind", 1) is None
+        return self.coefficient == 0 and law_zero and tab_zero
+
+    @classmethod
+    def from_keys(cls, stiffness: float, name: str = "shaft", **keys) -> ShaftDamping:
+        """The damping of a shaft from its model-file keys (SI values).
+
+        Parameters
+        ----------
+        stiffness : float
+            Its nominal stiffness, N*m/rad (for a law at a fixed frequency).
+        name : str, optional
+            The shaft's name, for messages.
+        **keys
+            ``damping`` (N*m*s/rad) or one ratio law (``relative_damping``,
+            ``dynamic_magnifier``, ``loss_factor``) with ``damping_frequency`` (rad/s;
+            absent: the excitation frequency); a table ``table_frequency`` with
+            ``table_stiffness`` and/or one ``table_*`` damping (:data:`TABLE_LAWS`); or
+            a Maxwell element ``maxwell_stiffness`` with ``maxwell_damping``.
+
+        Returns
+        -------
+        ShaftDamping
+        """
+        law = next((k for k in LAW_KINDS if keys.get(k) is not None), None)
+        table = None
+        if keys.get("table_frequency") is not None:
+            tab = next((k for k in TABLE_LAWS if keys.get(k) is not None), None)
+            try:
+                table = DynamicTable(keys["table_frequency"], keys.get("table_stiffness"),
+                                     TABLE_LAWS.get(tab), keys.get(tab))
+            except ModelError as exc:
+                raise _bad(str(exc), "table_frequency") from None
+        elif keys.get("maxwell_stiffness") is not None:
+            table = MaxwellElement(keys["maxwell_stiffness"], keys["maxwell_damping"])
+        freq = keys.get("damping_frequency")
+        if freq is not None and law in (None, "damping"):
+            raise _bad("is only used with 'relative_damping', 'dynamic_magnifier' or "
+                       "'loss_factor' (a damping coefficient needs no frequency)",
+                       "damping_frequency")
+        if law in (None, "damping"):
+            return cls(keys.get(law, 0.0) if law else 0.0, None, table)
+        try:
+            ratio = DampingLaw(law, keys[law], freq)
+        except ModelError as exc:
+            raise _bad(str(exc), law) from None
+        if freq is None:
+            return cls(0.0, ratio, table)
+        k_ref = stiffness
+        if isinstance(table, DynamicTable) and table.stiffness is not None:
+            try:
+                k_ref = float(table.dynamic([freq], stiffness, name)[0][0])
+            except AnalysisError as exc:
+                raise _bad(str(exc), "damping_frequency") from None
+        return cls(ratio.coefficient(k_ref), ratio, table)

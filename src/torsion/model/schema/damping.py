@@ -2,14 +2,15 @@
 one table per ``type``), and its key tables in ``docs/model-format-damping.md``
 (made by :mod:`torsion.io.docs_tables`).
 
-:mod:`torsion.io.damping_keys` reads the table against these keys (a key of the other
-type is an error) and writes a modal table through
-:func:`~torsion.io.schema.write_source`.
+:mod:`torsion.io.damping_keys` reads and writes the tables from these keys (a key of
+the other ``[damping]`` type is an error), with the damping keys of ``[[shaft]]`` and
+``[[inertia]]``.
 """
 
 from __future__ import annotations
 
-from .field import SourceField
+from ..damping import PropellerDamping, cylinder_damping
+from .field import Rule, SourceField
 
 F = SourceField
 _TYPE = F("type", "special", "`\"rayleigh\"` or `\"modal\"`", type_doc="string",
@@ -51,11 +52,26 @@ SHAFT_DAMPING: tuple[SourceField, ...] = (
     F("table_damping", "damping[]", "coefficient", length_of="table_frequency"),
     *(F(f"table_{k}", "dimensionless[]", k, length_of="table_frequency")
       for k in ("relative_damping", "dynamic_magnifier", "loss_factor")),
-    F("maxwell_stiffness", "stiffness", "Maxwell spring", attr="stiffness", positive=True),
-    F("maxwell_damping", "damping", "Maxwell dashpot", attr="damping", positive=True),
+    F("maxwell_stiffness", "stiffness", "Maxwell spring", positive=True),
+    F("maxwell_damping", "damping", "Maxwell dashpot", positive=True),
 )
 
-#: ``cylinder_damping = {...}`` of an ``[[inertia]]`` (every key required).
+_TABLE_LAWS = tuple(f.key for f in SHAFT_DAMPING[7:11])
+#: The rules between the damping keys of a ``[[shaft]]``.
+SHAFT_DAMPING_RULES: tuple[Rule, ...] = (
+    Rule("one_of", ("damping", "relative_damping", "dynamic_magnifier", "loss_factor",
+                    *_TABLE_LAWS)),
+    *(Rule("requires", (k, "table_frequency"), "is needed with the other table_* keys "
+           "(the frequencies of the table)", at="table_frequency")
+      for k in ("table_stiffness", *_TABLE_LAWS)),
+    Rule("together", ("maxwell_stiffness", "maxwell_damping"),
+         " (a spring in series with a dashpot)"),
+    Rule("excludes", ("maxwell_stiffness", "table_frequency"),
+         "give a frequency table or a Maxwell element, not both", at="maxwell_stiffness"),
+)
+
+#: ``cylinder_damping = {...}`` of an ``[[inertia]]`` (every key required;
+#: :func:`torsion.model.damping.cylinder_damping`).
 CYLINDER_DAMPING: tuple[SourceField, ...] = (
     F("coefficient", "damping_per_volume", "empirical `a`", minimum=0.0, required=True),
     F("bore", "length", "bore", positive=True, required=True),
@@ -68,4 +84,13 @@ PROPELLER_DAMPING: tuple[SourceField, ...] = (
     F("torque", "torque", "rated load torque", positive=True),
     F("speed", "speed", "rated station speed", positive=True),
     F("exponent", "number", "exponent"),
+)
+
+#: The damping keys of an ``[[inertia]]`` (at most one of them).
+INERTIA_DAMPING: tuple[SourceField, ...] = (
+    F("damping", "damping", "absolute damping", minimum=0.0),
+    F("cylinder_damping", "table", "`coefficient * bore * stroke^2` (seed 001 Eq. 4)",
+      fields=CYLINDER_DAMPING, make=cylinder_damping),
+    F("propeller_damping", "table", "speed-dependent damping of a propeller law",
+      attr="damping_law", fields=PROPELLER_DAMPING, make=PropellerDamping),
 )
