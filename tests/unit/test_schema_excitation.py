@@ -51,7 +51,7 @@ def test_the_schema_covers_the_class_fields(table):
     attrs = {f.name for f in SOURCE_SCHEMA[table]}
     assert names - attrs == NOT_KEYS.get(table, set()), names - attrs
     plain = {f.name for f in SOURCE_SCHEMA[table] if f.kind != "special"}
-    assert plain <= names
+    assert plain <= names | NOT_FIELDS   # a plain key of no field: a constructor's input
     assert {f.name for f in SOURCE_SCHEMA[table] if f.kind == "special"} <= names | NOT_FIELDS
     keys = [f.key for f in SOURCE_SCHEMA[table]]
     assert len(keys) == len(set(keys))
@@ -99,7 +99,7 @@ def test_a_source_built_in_python_saves_every_field_and_reloads_equal(src):
     text = torsion.dumps(_model([src]))
     table = tomllib.loads(text)["excitation"][0]
     declared = {f.key for f in SOURCE_SCHEMA[f"excitation.{src.type}"]
-                if f.kind != "special"}
+                if f.kind != "special" and hasattr(src, f.name)}   # else an input
     assert set(table) == declared | {"type"}          # every field differs from its default
     again = torsion.loads(text, source="m.toml")
     assert again.excitations == (src,)

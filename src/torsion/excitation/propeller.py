@@ -241,8 +241,11 @@ class RippleSource:
         return cls(at, tuple(orders), _common.of_rated(fractions, rated_torque), **kw)
 
     def __post_init__(self):
-        if not self.orders or len(self.orders) != len(self.amplitudes):
+        if not self.orders:
             raise ModelError("give one amplitude per order")
+        if len(self.orders) != len(self.amplitudes):
+            raise _common.invalid("amplitudes", f"expected {len(self.orders)} values (one "
+                                  f"per order), got {len(self.amplitudes)}")
         if any(o <= 0 for o in self.orders) or any(a < 0 for a in self.amplitudes):
             raise ModelError("orders must be positive and amplitudes >= 0")
         if self.phases and len(self.phases) != len(self.orders):

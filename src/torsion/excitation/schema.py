@@ -6,7 +6,7 @@ writes them and :mod:`torsion.io.docs_tables` makes the key tables of
 
 from __future__ import annotations
 
-from ..model.schema.field import SourceField
+from ..model.schema.field import Rule, SourceField
 from .load import LAWS
 
 F = SourceField
@@ -50,8 +50,8 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
           "torque"),
         F("rated_torque", "torque", "mean torque at `rated_speed`", positive=True,
           type_doc="N\\*m, > 0; this or `rated_power`", alternative="rated_power"),
-        F("rated_power", "special", "instead of `rated_torque`: the power at "
-          "`rated_speed`", type_doc="W, > 0", default_doc="none"),
+        F("rated_power", "power", "instead of `rated_torque`: the power at "
+          "`rated_speed`", positive=True, type_doc="W, > 0", default_doc="none"),
         F("rated_speed", "speed", "speed of the rating", positive=True),
         F("exponent", "number", "propeller law `Q ~ n^exponent`"),
         F("phases", "angle[]", "phase of each order", length_of="fractions",
@@ -112,9 +112,10 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
         F("base_torque", "torque", "base torque", positive=True,
           type_doc="N\\*m, > 0; this or `rated_apparent_power` with `pole_pairs`",
           alternative="rated_apparent_power"),
-        F("rated_apparent_power", "special", "instead of `base_torque`: S (base torque = "
-          "S / synchronous speed)", type_doc="VA (W), > 0", default_doc="none"),
-        F("pole_pairs", "special", "with `rated_apparent_power`",
+        F("rated_apparent_power", "power", "instead of `base_torque`: S (base torque = "
+          "S / synchronous speed)", positive=True, type_doc="VA (W), > 0",
+          default_doc="none"),
+        F("pole_pairs", "integer", "with `rated_apparent_power`", minimum=1,
           type_doc="integer, >= 1", default_doc="none"),
         F("voltage", "number", "terminal voltage before the fault, pu", positive=True),
         F("start", "time", "time of the fault", minimum=0.0),
@@ -122,6 +123,25 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
         F("armature_time_constant", "time", "armature time constant T_a", positive=True),
         _NAME,
     ),
+}
+
+
+#: The rules between the keys of a table (checked before its keys are read).
+SOURCE_RULES: dict[str, tuple[Rule, ...]] = {
+    "excitation.propeller": (
+        Rule("exactly_one", ("rated_torque", "rated_power"), "give 'rated_torque' or "
+             "'rated_power' (with 'rated_speed')", at="rated_torque"),),
+    "excitation.short_circuit": (
+        Rule("together", ("rated_apparent_power", "pole_pairs"),
+             " (base torque = S / synchronous speed)"),
+        Rule("exactly_one", ("base_torque", "rated_apparent_power"), "give 'base_torque', "
+             "or 'rated_apparent_power' and 'pole_pairs' (base torque = S / synchronous "
+             "speed)", at="base_torque")),
+}
+#: The constructor a table calls when it holds a key that derives a field (a rating).
+SOURCE_MAKERS: dict[str, dict[str, str]] = {
+    "excitation.propeller": {"rated_power": "from_power"},
+    "excitation.short_circuit": {"rated_apparent_power": "from_rating"},
 }
 
 

@@ -14,8 +14,8 @@ from ..model.damping import (
     ModalDamping,
     PropellerDamping,
     RayleighDamping,
-    ShaftDamping,
 )
+from ..model.damping_shaft import ShaftDamping
 from ..model.schema.damping import (
     DAMPING_SCHEMA,
     INERTIA_DAMPING,

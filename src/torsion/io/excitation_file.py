@@ -19,24 +19,21 @@ from pathlib import Path
 from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
-from ..excitation.schema import SOURCE_SCHEMA
+from ..excitation.schema import SOURCE_MAKERS, SOURCE_RULES, SOURCE_SCHEMA
 from ..units import si_text
-from . import excitation_engine_readers, excitation_source_readers
+from . import excitation_engine_readers
 from .excitation_tables import read_csv_card  # noqa: F401  (public)
-from .schema import keys, read_source, write_source
+from .key_rules import check_rules
+from .schema import keys, read_source, read_table, write_source
 from .tables import Table, array_tables, call, plain_table
 
-#: Most speeds of a sweep (``points``), orders listed, and the highest order.
+#: Most speeds of a sweep (``points``).
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
-_ORDERS = next(f for f in SOURCE_SCHEMA["operating"] if f.key == "orders")
-MAX_ORDERS, MAX_ORDER = _ORDERS.length, _ORDERS.maximum
-
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
 #: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
-#: these is named before any other error of the table): the schema's keys of every type
-#: (:data:`torsion.excitation.schema.SOURCE_SCHEMA`), and some keys of a compressor
-#: throw, which at the table level are refused when the table is finished.
+#: these is named before any other error): the declared keys of every type and some
+#: keys of a compressor throw (refused at the table level when it is finished).
 EXCITATION_KEYS = frozenset({"type", "pressure", "action", "clearance_crank",
                              "clearance_head", "crank_angle", "piston_rod", "unloaded"}
                             .union(*(keys(v) for k, v in SOURCE_SCHEMA.items()
@@ -45,7 +42,6 @@ EXCITATION_KEYS = frozenset({"type", "pressure", "action", "clearance_crank",
                                                    "excitation.throw"))))
 
 
-# ---------------------------------------------------------------------- operating
 def read_operating(data: dict, source: str, lines) -> Operating | None:
     """The ``[operating]`` table as an :class:`~torsion.excitation.Operating`, or None.
 
@@ -57,17 +53,11 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
         File name for messages.
     lines : dict
         Header line numbers (from :func:`torsion.io.tables.header_lines`).
-
-    Returns
-    -------
-    Operating or None
     """
     if "operating" not in data:
         return None
     t = plain_table(data, "operating", source, lines, OPERATING_KEYS)
-    kw = read_source(t, SOURCE_SCHEMA["operating"], Operating)
-    t.finish()
-    return call(t, Operating, **kw)
+    return read_table(t, SOURCE_SCHEMA["operating"], Operating)
 
 
 # --------------------------------------------------------------------- excitation
@@ -140,9 +130,8 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
         kw = read_source(t, SOURCE_SCHEMA["load"], Load)
         law = kw["law"]
         torque, speed = load_law(t, law)
-        if law == "balance":
-            torque = t.quantity("torque", "torque", None)
-            speed = t.quantity("speed", "speed", None)
+        if law == "balance":        # torque and speed are refused by Load, at their key
+            torque, speed = (t.quantity(k, k, None) for k in ("torque", "speed"))
             if balance is not None:
                 raise t.error(f"a second 'balance' load (the first is [[load]] "
                               f"#{balance + 1}): the split of the drivers' torque between "
@@ -229,7 +218,7 @@ def write_sections(model) -> dict:
     doc: dict = {}
     op = getattr(model, "operating", None)
     if op is not None:
-        doc["operating"] = write_operating(op)
+        doc["operating"] = _write_operating(op)
     ex = []
     for src in getattr(model, "excitations", ()) or ():
         write = source_entry(src.type).write
@@ -239,61 +228,55 @@ def write_sections(model) -> dict:
         ex.append({"type": src.type, **write(src)})
     if ex:
         doc["excitation"] = ex
-    lds = [write_load(ld) for ld in getattr(model, "loads", ()) or ()]
+    lds = [_write_load(ld) for ld in getattr(model, "loads", ()) or ()]
     if lds:
         doc["load"] = lds
     return doc
 
 
-def write_operating(op: Operating) -> dict:
-    """The ``[operating]`` table of an :class:`~torsion.excitation.Operating`.
-
-    Parameters
-    ----------
-    op : Operating
-        The operating conditions.
-
-    Returns
-    -------
-    dict
-    """
-    d = write_source(op, SOURCE_SCHEMA["operating"])
-    d["margin"] = float(op.margin)          # written even at its default: it is a verdict
-    if op.orders is not None:
-        d["orders"] = [float(x) for x in op.orders]
-    return d
+def _write_operating(op: Operating) -> dict:
+    # the margin is written even at its default: it is a verdict
+    return write_source(op, SOURCE_SCHEMA["operating"]) | {"margin": float(op.margin)}
 
 
-def write_load(ld) -> dict:
-    """The ``[[load]]`` table of a :class:`~torsion.excitation.load.Load`.
+def _write_load(ld) -> dict:
+    def text(v, kind):      # Load keeps a table's lists as tuples, an unused key None
+        return [si_text(x, kind) for x in v] if isinstance(v, tuple) else si_text(v, kind)
 
-    Parameters
-    ----------
-    ld : Load
-        The load.
+    d = {"at": ld.at, "law": ld.law, "torque": ld.torque, "speed": ld.speed}
+    return ({k: v if k in ("at", "law") else text(v, k) for k, v in d.items()
+             if v is not None} | write_source(ld, SOURCE_SCHEMA["load"][-1:]))
 
-    Returns
-    -------
-    dict
-    """
-    d: dict = {"at": ld.at, "law": ld.law}
-    if ld.law == "table":
-        d["torque"] = [si_text(x, "torque") for x in ld.torque]
-        d["speed"] = [si_text(x, "speed") for x in ld.speed]
-    elif ld.law != "balance":
-        d["torque"] = si_text(ld.torque, "torque")
-        if ld.law == "quadratic":
-            d["speed"] = si_text(ld.speed, "speed")
-    return d | write_source(ld, SOURCE_SCHEMA["load"][-1:])
+
+def _reader(kind: str):
+    """The reader of a type whose keys are all declared: its rules, its keys (torque lists
+    as fractions of a ``rated_torque`` if it has that key) and its class, or the class's
+    constructor of a rating (:data:`~torsion.excitation.schema.SOURCE_MAKERS`)."""
+    name = f"excitation.{kind}"
+    fields, rules = SOURCE_SCHEMA[name], SOURCE_RULES.get(name, ())
+    makers = SOURCE_MAKERS.get(name, {})
+    rated = any(f.key == "rated_torque" and f.kind == "special" for f in fields)
+
+    def read(t: Table, base: Path):
+        cls = source_entry(kind).cls
+        check_rules(t, rules)
+        given = next((k for k in makers if k in t.data), None)
+        torque = t.quantity("rated_torque", "torque", None, positive=True) if rated else None
+        kw = read_source(t, fields, cls, rated=torque, skip=[
+            f.key for f in fields if given and f.alternative == given])
+        return (getattr(cls, makers[given]) if given else cls)(**kw)
+    return read
+
+
+def _write(src) -> dict:
+    return write_source(src, SOURCE_SCHEMA[f"excitation.{src.type}"])
 
 
 source_types()  # the built-in classes are registered
 for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
               "motor_startup", "short_circuit"):
-    _mod = (excitation_engine_readers if _type in ("engine", "compressor")
-            else excitation_source_readers)
-    register_file_format(_type, getattr(_mod, f"_read_{_type}", None)
-                         or excitation_source_readers.reader(_type),
-                         getattr(_mod, f"_write_{_type}", None)
-                         or excitation_source_readers.writer(_type))
-del _type, _mod
+    register_file_format(_type, getattr(excitation_engine_readers, f"_read_{_type}", None)
+                         or _reader(_type),
+                         getattr(excitation_engine_readers, f"_write_{_type}", None)
+                         or _write)
+del _type

@@ -34,8 +34,16 @@ from .key_rules import check_rules, one_of, together  # noqa: F401  (re-exported
 
 def _required(f, cls) -> bool:
     """A key the file must hold: a class field without default (``f.required`` if no
-    class is given)."""
-    return f.required if cls is None else _default(cls, f.name) is dataclasses.MISSING
+    class is given or the key is no field of it: an input of a constructor)."""
+    if cls is None or f.name not in _names(cls):
+        return f.required
+    return _default(cls, f.name) is dataclasses.MISSING
+
+
+def _names(cls) -> tuple:
+    if not dataclasses.is_dataclass(cls):       # a NamedTuple
+        return getattr(cls, "_fields", ())
+    return tuple(f.name for f in dataclasses.fields(cls))
 
 
 def _default(cls, attr: str):
@@ -293,8 +301,8 @@ def write_source(obj, fields, skip=()) -> dict:
     """
     out: dict = {}
     for f in fields:
-        if f.kind == "special" or f.key in skip:
-            continue
+        if f.kind == "special" or f.key in skip or not hasattr(obj, f.name):
+            continue        # no attribute: an input of a constructor (a rating)
         v = getattr(obj, f.name)
         d = _default(type(obj), f.name)
         if v is None or (d is not dataclasses.MISSING and _same(v, d)):
