@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CLASSES = _classes()
 #: Keys read by the type's own code that are no field of the class (alternatives,
 #: derived inputs, defaults of the throws).
-NOT_FIELDS = {"rated_power", "rated_apparent_power", "pole_pairs", "rated_speed",
+NOT_FIELDS = {"rated_power", "rated_apparent_power", "pole_pairs", "rated_speed", "firing_order",
               "mechanical_efficiency", "crank_angles", "bank", "bank_angle",
               "suction_pressure", "discharge_pressure", "exponent", "rated_torque"}
 #: Class fields that are no key: the synthetic cycle takes the engine's crank, bore and

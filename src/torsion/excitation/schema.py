@@ -137,9 +137,29 @@ SOURCE_RULES: dict[str, tuple[Rule, ...]] = {
         Rule("exactly_one", ("base_torque", "rated_apparent_power"), "give 'base_torque', "
              "or 'rated_apparent_power' and 'pole_pairs' (base torque = S / synchronous "
              "speed)", at="base_torque")),
+    "excitation.engine": (
+        Rule("exactly_one", ("firing_order", "firing_angles"), "give 'firing_order' "
+             "(cylinder numbers) or 'firing_angles', one of them", at="firing_order"),
+        Rule("excludes", ("firing_angles", "crank_angles", "bank"), "'crank_angles'/'bank' "
+             "go with 'firing_order'; 'firing_angles' already fixes every cylinder",
+             at="firing_angles"),
+        Rule("together", ("bank", "bank_angle"), " (a V engine)"),
+        Rule("exactly_one", ("card", "card_angle", "synthetic", "tangential_effort"),
+             "give exactly one pressure input: 'card' (CSV), 'card_angle' + "
+             "'card_pressure', [excitation.synthetic] or [excitation.tangential_effort]",
+             at="card")),
+    "excitation.synthetic": (
+        Rule("together", ("rated_power", "rated_speed"), " (the engine's rating, to "
+             "derive the IMEP)"),
+        Rule("requires", ("mechanical_efficiency", "rated_power"), "goes with the rating "
+             "('rated_power' and 'rated_speed')", at="mechanical_efficiency"),
+        Rule("exactly_one", ("peak_pressure", "imep", "rated_power"), "give exactly one of "
+             "'peak_pressure', 'imep' and the rating ('rated_power' with 'rated_speed')")),
 }
 #: The constructor a table calls when it holds a key that derives a field (a rating).
 SOURCE_MAKERS: dict[str, dict[str, str]] = {
+    "excitation.engine": {"firing_order": "from_firing_order"},
+    "excitation.synthetic": {"rated_power": "from_rating"},
     "excitation.propeller": {"rated_power": "from_power"},
     "excitation.short_circuit": {"rated_apparent_power": "from_rating"},
 }
@@ -187,17 +207,18 @@ SOURCE_SCHEMA.update({
         F("timing_offset", "angle[]", "per-cylinder shift of the combustion start (later "
           "= positive; ignition mismatch); synthetic model only", length_of="at",
           type_doc="list of rad, one per cylinder", default_doc="none"),
-        F("firing_order", "special", "cylinder numbers in firing sequence, e.g. "
-          "`[1, 5, 3, 6, 2, 4]`", attr="firing", type_doc="list of integers; this or "
-          "`firing_angles`"),
-        F("firing_angles", "special", "firing TDC angle of each cylinder, e.g. "
-          "`[\"0 deg\", \"480 deg\", ...]`", attr="firing",
+        F("firing_order", "integers", "cylinder numbers in firing sequence, e.g. "
+          "`[1, 5, 3, 6, 2, 4]`", type_doc="list of integers; this or `firing_angles`"),
+        F("firing_angles", "angle[]", "firing TDC angle of each cylinder, e.g. "
+          "`[\"0 deg\", \"480 deg\", ...]`", attr="firing", length_of="at",
+          alternative="firing_order",
           type_doc="list of rad, one per cylinder; this or `firing_order`"),
-        F("crank_angles", "special", "with `firing_order`: TDC lag of each throw behind "
-          "throw 1", type_doc="list of rad, one per cylinder", default_doc="even firing"),
-        F("bank", "special", "V engine: `\"A\"`/`\"B\"` per cylinder (needs "
+        F("crank_angles", "angle[]", "with `firing_order`: TDC lag of each throw behind "
+          "throw 1", length_of="at", type_doc="list of rad, one per cylinder",
+          default_doc="even firing"),
+        F("bank", "names", "V engine: `\"A\"`/`\"B\"` per cylinder (needs "
           "`crank_angles`)", type_doc="list of strings", default_doc="inline"),
-        F("bank_angle", "special", "V engine: the V angle", type_doc="rad",
+        F("bank_angle", "angle", "V engine: the V angle", type_doc="rad",
           default_doc="none"),
         *_card_keys("card", "the pressure as " + _CARD_DOC),
         F("synthetic", "special", "the pressure from the synthetic cycle "
@@ -213,12 +234,12 @@ SOURCE_SCHEMA.update({
           "`peak_pressure` and the rating)", positive=True, default_doc="none"),
         F("peak_pressure", "pressure", "peak cylinder pressure", positive=True,
           default_doc="none"),
-        F("rated_power", "special", "with `rated_speed`: the IMEP that delivers this "
-          "brake power", type_doc="W, > 0", default_doc="none"),
-        F("rated_speed", "special", "the engine speed of `rated_power`",
+        F("rated_power", "power", "with `rated_speed`: the IMEP that delivers this "
+          "brake power", positive=True, type_doc="W, > 0", default_doc="none"),
+        F("rated_speed", "speed", "the engine speed of `rated_power`", positive=True,
           type_doc="rad/s, > 0", default_doc="none"),
-        F("mechanical_efficiency", "special", "with the rating: IMEP = BMEP / "
-          "efficiency", type_doc="number, > 0", default_doc="`0.9`"),
+        F("mechanical_efficiency", "number", "with the rating: IMEP = BMEP / "
+          "efficiency", positive=True, type_doc="number, > 0", default_doc="`0.9`"),
         F("inlet_pressure", "pressure", "inlet (charge) pressure", positive=True,
           default_doc="1 atm"),
         F("exhaust_pressure", "pressure", "exhaust back pressure", positive=True,

@@ -19,7 +19,7 @@ from ..criteria.schema import LIMIT_SCHEMA
 from ..excitation.schema import SOURCE_SCHEMA
 from ..model.schema import DAMPING_SCHEMA, SCHEMA, Field
 from ..units import KINDS
-from .schema import _default, _is_list_kind
+from .schema import _default, _is_list_kind, _required
 
 #: The pages holding generated tables.
 PAGES = ("docs/model-format.md", "docs/model-format-excitation.md",
@@ -110,7 +110,8 @@ def _type(f: Field, cls) -> str:
             text += f", {f.length} values"
         elif f.length_of is not None:
             text += f", one per `{f.length_of}`"
-    required = _default(cls, f.name) is dataclasses.MISSING
+    # a constructor's input (no class field) or a key with an alternative: not required
+    required = (cls is None or _required(f, cls)) and not f.alternative
     return text + (", required" if required else "")
 
 
