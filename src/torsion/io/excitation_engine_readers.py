@@ -39,9 +39,9 @@ def _tangential(s: Table, cycle: int):
         raise s.error(f"expected one entry per order ({len(kw['orders'])}), got "
                       f"{short(raw)}", "coefficients")
     where = s.where("coefficients")
-    coeffs = [[_coef(x, rel, f"{where}[{k}]", s) for x in c]
+    coeffs = [[_coef(x, rel, f"{where}[{k}]") for x in c]
               if isinstance(c, list) and "imep_points" in kw
-              else _coef(c, rel, f"{where}[{k}]", s) for k, c in enumerate(raw)]
+              else _coef(c, rel, f"{where}[{k}]") for k, c in enumerate(raw)]
     s.finish()
     return call(s, TangentialEffort.from_table, coefficients=coeffs, cycle=cycle, **kw)
 

@@ -1,5 +1,5 @@
-"""Shared readers and writers of ``[[excitation]]`` table fields (numbers, angles, Hz,
-sub-tables, pressure cards) for :mod:`torsion.io.excitation_file`, which re-exports them."""
+"""Readers of the list kinds of :mod:`torsion.io.schema` (names, numbers, torques, Hz) and
+of the pressure cards and coefficients of the engine and compressor tables."""
 
 from __future__ import annotations
 
@@ -12,25 +12,17 @@ from ..units import short, si_text, to_si
 from .key_rules import one_of
 from .tables import Table
 
-REQUIRED_LIST = object()
+_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
+_PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
 
 
 def _hz_text(f: float) -> str:
     return f"{float(f)!r} Hz"
 
 
-# ------------------------------------------------------------------------ readers
-_PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
-_PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
-
-
 def _hz(t: Table, key: str) -> float:
-    """A frequency in Hz (supply, sample rate); a bare number is refused (it would be
-    rad/s).
-
-    A value written in ``Hz`` (``kHz``, ``MHz``) is taken as that number exactly (not
-    through rad/s and back), so that a saved frequency reads back equal.
-    """
+    """A frequency in Hz, with its unit (a bare number would be rad/s); a value written
+    in Hz (kHz, MHz) is taken as that number exactly, so that it reads back equal."""
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
         raise t.error(f"write the unit, e.g. \"{v:g} Hz\" or \"{v / 1e3:g} kHz\": a bare "
@@ -40,42 +32,31 @@ def _hz(t: Table, key: str) -> float:
     return float(m.group(1)) * _PREFIX[m.group(2)] if m else f
 
 
-# ------------------------------------------------------------- shared helpers
-def _strings(t: Table, key: str, default=REQUIRED_LIST) -> list[str] | None:
-    v = t.raw(key, None)
-    if v is None:
-        if default is REQUIRED_LIST:
-            raise t.error("is missing", key)
-        return default
-    if isinstance(v, str):
-        v = [v]
+def _strings(t: Table, key: str) -> list[str]:
+    v = t.raw(key)
+    v = [v] if isinstance(v, str) else v
     if not isinstance(v, list) or not v or not all(isinstance(x, str) and x.strip()
                                                    for x in v):
         raise t.error(f"expected a list of names, got {short(v)}", key)
     return v
 
 
-def _numbers(t: Table, key: str, default=None, *, integer=False, positive=False,
-             maximum=None, most=None) -> list | None:
-    v = t.raw(key, default)
-    if v is default:
-        return default
+def _numbers(t: Table, key: str, *, integer=False, positive=False, maximum=None,
+             most=None) -> list:
+    v = t.raw(key)
     if not isinstance(v, list) or not v:
         raise t.error(f"expected a non-empty list of numbers, got {short(v)}", key)
     if most is not None and len(v) > most:
         raise t.error(f"{len(v)} values: at most {most}", key)
-    out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
             raise t.error(f"expected numbers, got {short(x)}", key)
-        if integer and not float(x).is_integer():
-            raise t.error(f"expected whole numbers, got {short(x)}", key)
-        if positive and not x > 0:
-            raise t.error(f"expected positive numbers, got {short(x)}", key)
-        if maximum is not None and x > maximum:
-            raise t.error(f"expected numbers at most {maximum:g}, got {short(x)}", key)
-        out.append(int(x) if integer else float(x))
-    return out
+        bad = ("whole numbers" if integer and not float(x).is_integer() else
+               "positive numbers" if positive and not x > 0 else
+               f"numbers at most {maximum:g}" if maximum is not None and x > maximum else "")
+        if bad:
+            raise t.error(f"expected {bad}, got {short(x)}", key)
+    return [int(x) if integer else float(x) for x in v]
 
 
 def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tuple:
@@ -106,20 +87,18 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
     ang, pre = [], []
     fa = to_si(f"1 {units[0]}", "angle", where)
     fp = to_si(f"1 {units[1]}", "pressure", where)
-    seen_data = False
     for n, row in enumerate(csv.reader(text.splitlines()), start=1):
         if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
             continue
         try:
             vals = [float(x) for x in row if x.strip()]
         except ValueError:
-            if not seen_data:
+            if not ang:
                 continue  # header
             raise ModelFileError(f"{path}:{n}: expected two numbers, got {short(row)}") from None
         if len(vals) != 2 or not all(math.isfinite(x) for x in vals):
             raise ModelFileError(f"{path}:{n}: expected two finite numbers (angle, "
                                  f"pressure), got {short(row)}")
-        seen_data = True
         ang.append(vals[0] * fa)
         pre.append(vals[1] * fp)
     if len(ang) < 4:
@@ -131,18 +110,16 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
 def _card(t: Table, base: Path, period: float, prefix: str = "card"):
     """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``."""
     from ..excitation.pressure import PressureCard
+
     one_of(t, (prefix, f"{prefix}_angle"))
-    f = t.string(prefix, None)
-    a = t.raw(f"{prefix}_angle", None)
-    units = t.raw(f"{prefix}_units", None)
+    f, units = t.string(prefix, None), t.raw(f"{prefix}_units", None)
     if f is not None:
         if units is not None and (not isinstance(units, list) or len(units) != 2
                                   or not all(isinstance(u, str) for u in units)):
             raise t.error("expected two unit names, e.g. [\"deg\", \"bar\"]",
                           f"{prefix}_units")
-        path = (base / f) if not Path(f).is_absolute() else Path(f)
-        ang, pre = read_csv_card(path, tuple(units or ("deg", "bar")), t.where(prefix))
-    elif a is not None:
+        ang, pre = read_csv_card(base / f, tuple(units or ("deg", "bar")), t.where(prefix))
+    elif t.has(f"{prefix}_angle"):
         if units is not None:
             raise t.error("only for a CSV card; give units in the values",
                           f"{prefix}_units")
@@ -156,41 +133,35 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
         raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
 
 
-def _coef(x, rel: bool, where: str, s: Table) -> float:
-    if rel:
-        if isinstance(x, bool) or not isinstance(x, int | float):
-            raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
-                                 f"got {short(x)}")
-        return float(x)
+def _torque(x, where: str, what: str = "pressure") -> float:
     try:
-        return to_si(x, "pressure", where)
+        return to_si(x, what, where)
     except ModelError as exc:
         raise ModelFileError(str(exc)) from None
 
 
+def _coef(x, rel: bool, where: str) -> float:
+    if rel and (isinstance(x, bool) or not isinstance(x, int | float)):
+        raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
+                             f"got {short(x)}")
+    return float(x) if rel else _torque(x, where)
+
+
 def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
     """A list of torques (with units) or, with ``rated_torque``, plain fractions."""
-    from ..excitation._common import of_rated
-
     v = t.raw(key)
     if not isinstance(v, list) or not v:
         raise t.error(f"expected a non-empty list, got {short(v)}", key)
     out = []
     for k, x in enumerate(v):
-        where = f"{t.where(key)}[{k}]"
         if isinstance(x, bool):
             raise t.error(f"expected a torque or a fraction, got {short(x)}", key)
-        if isinstance(x, int | float):
-            if rated is None:
-                raise t.error("plain numbers are fractions of 'rated_torque', which is "
-                              "not given; write torques with units (\"120 N*m\") or add "
-                              "'rated_torque'", key)
-            out.append(of_rated([x], rated)[0])
-        else:
-            try:
-                out.append(to_si(x, "torque", where))
-            except ModelError as exc:
-                raise ModelFileError(str(exc)) from None
+        if isinstance(x, int | float) and rated is None:
+            raise t.error("plain numbers are fractions of 'rated_torque', which is "
+                          "not given; write torques with units (\"120 N*m\") or add "
+                          "'rated_torque'", key)
+        out.append(float(x) * rated if isinstance(x, int | float)
+                   else _torque(x, f"{t.where(key)}[{k}]", "torque"))
         if not math.isfinite(out[-1]) or out[-1] < 0:
             raise t.error(f"entry {k + 1} must be >= 0", key)
     return out

@@ -267,10 +267,8 @@ def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         if f.kind == "names":
             v = _strings(t, f.key)
         elif f.kind in ("numbers", "integers"):
-            v = _numbers(t, f.key, None, integer=f.kind == "integers", positive=f.positive,
+            v = _numbers(t, f.key, integer=f.kind == "integers", positive=f.positive,
                          maximum=f.maximum, most=f.length)
-            if v is None:
-                raise t.error("is missing", f.key)
         elif f.kind == "torques":
             v = _amplitudes(t, f.key, rated)
         else:
