@@ -1,15 +1,9 @@
-"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file.
-
-Called from :func:`torsion.io.model_file._build` and :func:`torsion.io.model_file.dumps`.
-This module only translates: each excitation ``type`` has a reader that turns one
-table into a constructor call of its class in :mod:`torsion.excitation` (the derived
-inputs -- IMEP from a rating, firing angles from a firing order, amplitudes relative
-to a rated torque -- are the classes' ``from_*`` constructors) and a writer that turns
-a source's fields back into a table, in SI.  Both are entries of the one registry of
-source types (:mod:`torsion.excitation.registry`).  Unknown types and keys are errors
-with a did-you-mean.  Cylinder-pressure cards given as CSV files are read relative to
-the model file's directory (numbers only; nothing is executed) and saved inline.  The
-keys are documented in ``docs/model-format-excitation.md``.
+"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file
+(``docs/model-format-excitation.md``), read and written from their declarations
+(:mod:`torsion.excitation.schema`): each excitation ``type`` has a reader and a writer in
+the one registry of source types (:mod:`torsion.excitation.registry`), the derived inputs
+(a rating, a firing order) being the classes' ``from_*`` constructors.  CSV pressure
+cards are read relative to the model file's directory (numbers only) and saved inline.
 """
 
 from __future__ import annotations
@@ -60,7 +54,6 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
     return read_table(t, SOURCE_SCHEMA["operating"], Operating)
 
 
-# --------------------------------------------------------------------- excitation
 def read_excitations(data: dict, source: str, lines) -> tuple:
     """The ``[[excitation]]`` tables as a tuple of source objects.
 
@@ -82,15 +75,11 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     out = []
     for t in array_tables(data, "excitation", source, lines, EXCITATION_KEYS, hint=False):
         kind = t.string("type")
-        try:
-            read = source_entry(kind).read
-        except ModelError as exc:
-            raise t.error(str(exc), "type") from None
+        read = call(t, source_entry, kind, at_key="type").read
         if read is None:
             raise t.error(f"excitation type {kind!r} has no model-file reader", "type")
-        src = call(t, read, t, base)
+        out.append(call(t, read, t, base))
         t.finish()
-        out.append(src)
     return tuple(out)
 
 
@@ -119,14 +108,11 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
     """
     from ..excitation.load import Load
 
-    names = set(train.station_names)
-    out = []
-    balance = None
+    names, out, balance = sorted(train.station_names), [], None
     for i, t in enumerate(array_tables(data, "load", source, lines, LOAD_KEYS)):
         st = t.string("at")
         if st not in names:
-            more = did_you_mean(st, sorted(names))
-            raise t.error(f"no inertia is called {st!r}{more}", "at")
+            raise t.error(f"no inertia is called {st!r}{did_you_mean(st, names)}", "at")
         kw = read_source(t, SOURCE_SCHEMA["load"], Load)
         law = kw["law"]
         torque, speed = load_law(t, law)
@@ -182,16 +168,13 @@ def check_stations(excitations, train, source: str, lines) -> None:
     lines : dict
         Header line numbers.
     """
-    names = set(train.station_names)
-    at = lines.get("excitation", [])
+    names, at = sorted(train.station_names), lines.get("excitation", [])
     for i, src in enumerate(excitations):
-        for st in src.station_names():
-            if st not in names:
-                more = did_you_mean(st, sorted(names))
-                loc = source + (f":{at[i]}" if i < len(at) else "")
-                label = getattr(src, "name", "") or src.type
-                raise ModelFileError(f"{loc}: [[excitation]] #{i + 1} {label!r}, key "
-                                     f"'at': no inertia is called {st!r}{more}")
+        for st in (st for st in src.station_names() if st not in names):
+            loc = source + (f":{at[i]}" if i < len(at) else "")
+            raise ModelFileError(f"{loc}: [[excitation]] #{i + 1} "
+                                 f"{getattr(src, 'name', '') or src.type!r}, key 'at': "
+                                 f"no inertia is called {st!r}{did_you_mean(st, names)}")
 
 
 def write_sections(model) -> dict:
@@ -205,10 +188,8 @@ def write_sections(model) -> dict:
     Returns
     -------
     dict
-        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (only the entries
-        present): each table made from the object's fields, values as quantity strings
-        in SI that read back to the same floats, so that a model read from a file, or
-        built or edited in Python, saves and reloads equal.
+        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (the entries
+        present), values in SI that read back to the same floats.
 
     Raises
     ------
