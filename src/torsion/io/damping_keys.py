@@ -17,6 +17,7 @@ from ..model.damping import (
 )
 from ..model.damping_shaft import ShaftDamping
 from ..model.schema.damping import (
+    DAMPING_RULES,
     DAMPING_SCHEMA,
     INERTIA_DAMPING,
     SHAFT_DAMPING,
@@ -61,9 +62,7 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
 
 def _station(t: Table) -> dict:
     check_rules(t, _INERTIA_RULE)
-    if not hasattr(t, "_damping"):      # read once, for both accessors
-        t._damping = read_source(t, INERTIA_DAMPING, None)
-    return t._damping
+    return read_source(t, INERTIA_DAMPING, None)
 
 
 def station_damping(t: Table) -> float:
@@ -77,9 +76,8 @@ def station_damping(t: Table) -> float:
     Returns
     -------
     float
-        N*m*s/rad.  ``cylinder_damping = {coefficient = "3.9e-8 N*m*s/rad/mm^3",
-        bore = "86 mm", stroke = "86 mm"}`` gives ``coefficient * bore * stroke^2``
-        (seed 001 Eq. 4; the coefficient is empirical and must carry its units).
+        N*m*s/rad (``cylinder_damping = {coefficient, bore, stroke}``: ``coefficient *
+        bore * stroke^2``, seed 001 Eq. 4, the coefficient with its units).
     """
     kw = _station(t)
     return kw.get("damping", kw.get("cylinder_damping", 0.0))
@@ -96,8 +94,7 @@ def station_law(t: Table) -> PropellerDamping | None:
     Returns
     -------
     PropellerDamping or None
-        From ``propeller_damping = {torque = "120 kN*m", speed = "110 rpm",
-        exponent = 2}`` (rated load torque and station speed; exponent default 2).
+        From ``propeller_damping = {torque, speed, exponent}``.
     """
     return _station(t).get("damping_law")
 
@@ -120,10 +117,9 @@ def write_station_damping(inertia) -> dict:
     return write_source(inertia, INERTIA_DAMPING[2:])
 
 
-_DAMPING_KEYS = {k: keys(v) for k, v in DAMPING_SCHEMA.items()}
 #: Every key the ``[damping]`` table may hold (declared in
 #: :data:`torsion.model.schema.DAMPING_SCHEMA`).
-DAMPING_TABLE_KEYS = frozenset().union(*_DAMPING_KEYS.values())
+DAMPING_TABLE_KEYS = frozenset().union(*map(keys, DAMPING_SCHEMA.values()))
 
 
 def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDamping | None:
@@ -148,19 +144,11 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
         raise ModelFileError(f"{source}: 'damping' must be a single table: write "
                              "[damping], not [[damping]]")
     t = plain_table(data, "damping", source, lines, DAMPING_TABLE_KEYS)
-    kind = t.string("type", choices=("rayleigh", "modal"))
-    mine = _DAMPING_KEYS[f"damping.{kind}"]
-    for key in t.data:
-        if key not in mine and key in DAMPING_TABLE_KEYS:
-            raise t.error(f"belongs to a [damping] of another type, not type={kind!r} "
-                          f"(keys here: {', '.join(sorted(mine))})", key)
-    if kind == "modal":                 # 'ratios = []' is accepted, with 'ratio'
-        skip = ("ratios",) if t.raw("ratios", None) == [] else ()
-        return read_table(t, DAMPING_SCHEMA["damping.modal"], ModalDamping, skip=skip)
-    return read_table(t, DAMPING_SCHEMA["damping.rayleigh"], RayleighDamping, (
-        *(Rule("excludes", (k, "alpha", "beta"), "give 'alpha'/'beta' or 'ratios'/"
-               "'frequencies', not both", at=k) for k in ("ratios", "frequencies")),
-        Rule("together", ("ratios", "frequencies"))))
+    kind = "damping." + t.string("type", choices=("rayleigh", "modal"))
+    cls = RayleighDamping if kind == "damping.rayleigh" else ModalDamping
+    empty = cls is ModalDamping and t.raw("ratios", None) == []   # accepted, with 'ratio'
+    skip = ("ratios",) if empty else ()
+    return read_table(t, DAMPING_SCHEMA[kind], cls, DAMPING_RULES[kind], skip=skip)
 
 
 def write_shaft_damping(shaft) -> dict:

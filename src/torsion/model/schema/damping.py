@@ -39,6 +39,22 @@ DAMPING_SCHEMA: dict[str, tuple[SourceField, ...]] = {
     ),
 }
 
+def _other(kind: str, keys: tuple) -> Rule:
+    mine = ", ".join(sorted(f.key for f in DAMPING_SCHEMA[f"damping.{kind}"]))
+    return Rule("excludes", ("type", *keys), f"belongs to a [damping] of another type, not "
+                f"type={kind!r} (keys here: {mine})")
+
+
+#: The rules of ``[damping]`` by type (a key of the other type is refused).
+DAMPING_RULES: dict[str, tuple[Rule, ...]] = {
+    "damping.rayleigh": (
+        _other("rayleigh", ("ratio",)),
+        *(Rule("excludes", (k, "alpha", "beta"), "give 'alpha'/'beta' or 'ratios'/"
+               "'frequencies', not both", at=k) for k in ("ratios", "frequencies")),
+        Rule("together", ("ratios", "frequencies"))),
+    "damping.modal": (_other("modal", ("alpha", "beta", "frequencies")),),
+}
+
 #: The relative damping keys of a ``[[shaft]]`` (all optional; at most one law; the
 #: ``table_*`` lists as long as ``table_frequency``).
 SHAFT_DAMPING: tuple[SourceField, ...] = (
