@@ -100,17 +100,13 @@ def station_law(t: Table) -> PropellerDamping | None:
 
 
 def write_station_damping(inertia) -> dict:
-    """The speed-dependent damping keys of an Inertia.
+    """The speed-dependent damping keys of an Inertia: ``{"propeller_damping": {...}}``
+    or ``{}``.
 
     Parameters
     ----------
     inertia : Inertia
         The part.
-
-    Returns
-    -------
-    dict
-        ``{"propeller_damping": {...}}`` or ``{}``.
     """
     if getattr(inertia, "damping_law", None) is None:
         return {}
@@ -123,7 +119,7 @@ DAMPING_TABLE_KEYS = frozenset().union(*map(keys, DAMPING_SCHEMA.values()))
 
 
 def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDamping | None:
-    """Read the ``[damping]`` table (system-level damping), if present.
+    """The ``[damping]`` table (system-level damping), or None.
 
     Parameters
     ----------
@@ -133,10 +129,6 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
         File name for messages.
     lines : dict
         Header line numbers (from :func:`torsion.io.tables.header_lines`).
-
-    Returns
-    -------
-    RayleighDamping, ModalDamping or None
     """
     if "damping" not in data:
         return None
@@ -152,17 +144,13 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
 
 
 def write_shaft_damping(shaft) -> dict:
-    """The damping keys of a Shaft as model-file values (SI numbers).
+    """The damping keys of a Shaft, to merge into its ``[[shaft]]`` table (SI numbers;
+    empty for no damping).
 
     Parameters
     ----------
     shaft : Shaft
         The part.
-
-    Returns
-    -------
-    dict
-        Keys to merge into its ``[[shaft]]`` table (empty for no damping).
     """
     out: dict = {}
     law, tab = getattr(shaft, "damping_law", None), getattr(shaft, "dynamic_table", None)
@@ -184,17 +172,13 @@ def write_shaft_damping(shaft) -> dict:
 
 
 def write_damping(damping) -> dict:
-    """The ``[damping]`` table of a system-level damping model.
+    """The ``[damping]`` table of a system-level damping model: ``{"damping": {...}}``
+    or ``{}``.
 
     Parameters
     ----------
     damping : RayleighDamping, ModalDamping or None
         The model's ``damping``.
-
-    Returns
-    -------
-    dict
-        ``{"damping": {...}}`` or ``{}``.
     """
     if damping is None:
         return {}

@@ -55,7 +55,7 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
 
 
 def read_excitations(data: dict, source: str, lines) -> tuple:
-    """The ``[[excitation]]`` tables as a tuple of source objects.
+    """The ``[[excitation]]`` tables as a tuple of source objects, in file order.
 
     Parameters
     ----------
@@ -65,11 +65,6 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
         File name (CSV cards are read relative to its directory).
     lines : dict
         Header line numbers.
-
-    Returns
-    -------
-    tuple
-        Source objects, in file order.
     """
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
@@ -88,7 +83,8 @@ LOAD_KEYS = keys(SOURCE_SCHEMA["load"])
 
 
 def read_loads(data: dict, source: str, lines, train) -> tuple:
-    """The ``[[load]]`` tables as a tuple of :class:`~torsion.excitation.load.Load`.
+    """The ``[[load]]`` tables as a tuple of :class:`~torsion.excitation.load.Load`, in
+    file order.
 
     Parameters
     ----------
@@ -100,11 +96,6 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
         Header line numbers.
     train : Train
         The model's train (``at`` must name one of its inertias).
-
-    Returns
-    -------
-    tuple of Load
-        In file order.
     """
     from ..excitation.load import Load
 
@@ -196,10 +187,6 @@ def write_sections(model) -> dict:
     ModelError
         For a source whose type has no model-file writer.
     """
-    doc: dict = {}
-    op = getattr(model, "operating", None)
-    if op is not None:
-        doc["operating"] = _write_operating(op)
     ex = []
     for src in getattr(model, "excitations", ()) or ():
         write = source_entry(src.type).write
@@ -207,12 +194,10 @@ def write_sections(model) -> dict:
             raise ModelError(f"cannot save the {src.type!r} source: its type has no "
                              "model-file writer")
         ex.append({"type": src.type, **write(src)})
-    if ex:
-        doc["excitation"] = ex
-    lds = [_write_load(ld) for ld in getattr(model, "loads", ()) or ()]
-    if lds:
-        doc["load"] = lds
-    return doc
+    op = getattr(model, "operating", None)
+    doc = {"operating": None if op is None else _write_operating(op), "excitation": ex,
+           "load": [_write_load(ld) for ld in getattr(model, "loads", ()) or ()]}
+    return {k: v for k, v in doc.items() if v}
 
 
 def _write_operating(op: Operating) -> dict:
