@@ -35,7 +35,7 @@ from .key_rules import check_rules, one_of, together  # noqa: F401  (re-exported
 def _required(f, cls) -> bool:
     """A key the file must hold: a class field without default (``f.required`` if no
     class is given or the key is no field of it: an input of a constructor)."""
-    if cls is None or f.name not in _names(cls):
+    if cls is None or (isinstance(cls, type) and f.name not in _names(cls)):
         return f.required
     return _default(cls, f.name) is dataclasses.MISSING
 

@@ -386,7 +386,7 @@ class RayleighDamping:
     def __post_init__(self):
         if not (self.ratios or self.frequencies):
             if not (self.alpha or self.beta):
-                raise _bad("type='rayleigh' needs 'alpha' and/or 'beta', or 'ratios' with "
+                raise _bad("Rayleigh damping needs 'alpha' and/or 'beta', or 'ratios' with "
                            "'frequencies'", "type")
             return
         if len(self.ratios) != 2 or len(self.frequencies) != 2:
@@ -464,7 +464,7 @@ class ModalDamping:
 
     def __post_init__(self):
         if self.ratio is None and not self.ratios:
-            raise _bad("type='modal' needs 'ratio' (every mode) and/or 'ratios' (the "
+            raise _bad("modal damping needs 'ratio' (every mode) and/or 'ratios' (the "
                        "lowest modes in rising frequency)", "ratio")
         for z in ((self.ratio,) if self.ratio is not None else ()) + tuple(self.ratios):
             if not (0 <= z < 1):

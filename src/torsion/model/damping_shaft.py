@@ -77,7 +77,7 @@ class ShaftDamping:
                        "'loss_factor' (a damping coefficient needs no frequency)",
                        "damping_frequency")
         if law in (None, "damping"):
-            return cls(keys.get(law, 0.0) if law else 0.0, None, table)
+            return cls(keys.get("damping") or 0.0, None, table)
         try:
             ratio = DampingLaw(law, keys[law], freq)
         except ModelError as exc:
