@@ -8,6 +8,7 @@ the same object).
 """
 
 import dataclasses
+import inspect
 import math
 from pathlib import Path
 
@@ -20,8 +21,8 @@ from torsion.io.excitation_file import EXCITATION_KEYS
 
 ROOT = Path(__file__).resolve().parents[2]
 CLASSES = _classes()
-#: Keys read by the type's own code that are no field of the class (alternatives,
-#: derived inputs, defaults of the throws).
+#: Keys that are no field of the class (alternatives and derived inputs, which are
+#: parameters of its ``from_*`` constructors; defaults of the throws).
 NOT_FIELDS = {"rated_power", "rated_apparent_power", "pole_pairs", "rated_speed", "firing_order",
               "mechanical_efficiency", "crank_angles", "bank", "bank_angle",
               "suction_pressure", "discharge_pressure", "exponent", "rated_torque"}
@@ -51,7 +52,10 @@ def test_the_schema_covers_the_class_fields(table):
     attrs = {f.name for f in SOURCE_SCHEMA[table]}
     assert names - attrs == NOT_KEYS.get(table, set()), names - attrs
     plain = {f.name for f in SOURCE_SCHEMA[table] if f.kind != "special"}
-    assert plain <= names | NOT_FIELDS   # a plain key of no field: a constructor's input
+    assert plain <= names | NOT_FIELDS
+    for name in plain - names:   # a plain key of no field: an input of a from_* of the class
+        assert any(name in inspect.signature(getattr(cls, m)).parameters
+                   for m in dir(cls) if m.startswith("from_")), name
     assert {f.name for f in SOURCE_SCHEMA[table] if f.kind == "special"} <= names | NOT_FIELDS
     keys = [f.key for f in SOURCE_SCHEMA[table]]
     assert len(keys) == len(set(keys))
