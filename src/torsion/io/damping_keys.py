@@ -26,7 +26,7 @@ from ..model.schema.damping import (
 from ..model.schema.field import Rule
 from ..units import si_text
 from .key_rules import check_rules
-from .schema import keys, read_source, read_table, write_source
+from .schema import keys, read_inline, read_source, read_table, write_source
 from .tables import Table, call, plain_table
 
 #: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
@@ -61,8 +61,10 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
 
 
 def _station(t: Table) -> dict:
-    check_rules(t, _INERTIA_RULE)
-    return read_source(t, INERTIA_DAMPING, None)
+    check_rules(t, _INERTIA_RULE)       # the nested tables name their unknown keys first:
+    return {**read_source(t, INERTIA_DAMPING[:1], None), **{
+        f.name: read_inline(t, f.key, f.fields, f.make) for f in INERTIA_DAMPING[1:]
+        if t.has(f.key)}}
 
 
 def station_damping(t: Table) -> float:
