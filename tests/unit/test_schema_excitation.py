@@ -8,6 +8,7 @@ the same object).
 """
 
 import dataclasses
+import inspect
 import math
 from pathlib import Path
 
@@ -20,9 +21,9 @@ from torsion.io.excitation_file import EXCITATION_KEYS
 
 ROOT = Path(__file__).resolve().parents[2]
 CLASSES = _classes()
-#: Keys read by the type's own code that are no field of the class (alternatives,
-#: derived inputs, defaults of the throws).
-NOT_FIELDS = {"rated_power", "rated_apparent_power", "pole_pairs", "rated_speed",
+#: Keys that are no field of the class (alternatives and derived inputs, which are
+#: parameters of its ``from_*`` constructors; defaults of the throws).
+NOT_FIELDS = {"rated_power", "rated_apparent_power", "pole_pairs", "rated_speed", "firing_order",
               "mechanical_efficiency", "crank_angles", "bank", "bank_angle",
               "suction_pressure", "discharge_pressure", "exponent", "rated_torque"}
 #: Class fields that are no key: the synthetic cycle takes the engine's crank, bore and
@@ -51,7 +52,10 @@ def test_the_schema_covers_the_class_fields(table):
     attrs = {f.name for f in SOURCE_SCHEMA[table]}
     assert names - attrs == NOT_KEYS.get(table, set()), names - attrs
     plain = {f.name for f in SOURCE_SCHEMA[table] if f.kind != "special"}
-    assert plain <= names
+    assert plain <= names | NOT_FIELDS
+    for name in plain - names:   # a plain key of no field: an input of a from_* of the class
+        assert any(name in inspect.signature(getattr(cls, m)).parameters
+                   for m in dir(cls) if m.startswith("from_")), name
     assert {f.name for f in SOURCE_SCHEMA[table] if f.kind == "special"} <= names | NOT_FIELDS
     keys = [f.key for f in SOURCE_SCHEMA[table]]
     assert len(keys) == len(set(keys))
@@ -99,7 +103,7 @@ def test_a_source_built_in_python_saves_every_field_and_reloads_equal(src):
     text = torsion.dumps(_model([src]))
     table = tomllib.loads(text)["excitation"][0]
     declared = {f.key for f in SOURCE_SCHEMA[f"excitation.{src.type}"]
-                if f.kind != "special"}
+                if f.kind != "special" and hasattr(src, f.name)}   # else an input
     assert set(table) == declared | {"type"}          # every field differs from its default
     again = torsion.loads(text, source="m.toml")
     assert again.excitations == (src,)

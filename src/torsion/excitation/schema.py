@@ -6,7 +6,7 @@ writes them and :mod:`torsion.io.docs_tables` makes the key tables of
 
 from __future__ import annotations
 
-from ..model.schema.field import SourceField
+from ..model.schema.field import Rule, SourceField
 from .load import LAWS
 
 F = SourceField
@@ -50,8 +50,8 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
           "torque"),
         F("rated_torque", "torque", "mean torque at `rated_speed`", positive=True,
           type_doc="N\\*m, > 0; this or `rated_power`", alternative="rated_power"),
-        F("rated_power", "special", "instead of `rated_torque`: the power at "
-          "`rated_speed`", type_doc="W, > 0", default_doc="none"),
+        F("rated_power", "power", "instead of `rated_torque`: the power at "
+          "`rated_speed`", positive=True, type_doc="W, > 0", default_doc="none"),
         F("rated_speed", "speed", "speed of the rating", positive=True),
         F("exponent", "number", "propeller law `Q ~ n^exponent`"),
         F("phases", "angle[]", "phase of each order", length_of="fractions",
@@ -112,9 +112,10 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
         F("base_torque", "torque", "base torque", positive=True,
           type_doc="N\\*m, > 0; this or `rated_apparent_power` with `pole_pairs`",
           alternative="rated_apparent_power"),
-        F("rated_apparent_power", "special", "instead of `base_torque`: S (base torque = "
-          "S / synchronous speed)", type_doc="VA (W), > 0", default_doc="none"),
-        F("pole_pairs", "special", "with `rated_apparent_power`",
+        F("rated_apparent_power", "power", "instead of `base_torque`: S (base torque = "
+          "S / synchronous speed)", positive=True, type_doc="VA (W), > 0",
+          default_doc="none"),
+        F("pole_pairs", "integer", "with `rated_apparent_power`", minimum=1,
           type_doc="integer, >= 1", default_doc="none"),
         F("voltage", "number", "terminal voltage before the fault, pu", positive=True),
         F("start", "time", "time of the fault", minimum=0.0),
@@ -122,6 +123,45 @@ SOURCE_SCHEMA: dict[str, tuple[SourceField, ...]] = {
         F("armature_time_constant", "time", "armature time constant T_a", positive=True),
         _NAME,
     ),
+}
+
+
+#: The rules between the keys of a table (checked before its keys are read).
+SOURCE_RULES: dict[str, tuple[Rule, ...]] = {
+    "excitation.propeller": (
+        Rule("exactly_one", ("rated_torque", "rated_power"), "give 'rated_torque' or "
+             "'rated_power' (with 'rated_speed')", at="rated_torque"),),
+    "excitation.short_circuit": (
+        Rule("together", ("rated_apparent_power", "pole_pairs"),
+             " (base torque = S / synchronous speed)"),
+        Rule("exactly_one", ("base_torque", "rated_apparent_power"), "give 'base_torque', "
+             "or 'rated_apparent_power' and 'pole_pairs' (base torque = S / synchronous "
+             "speed)", at="base_torque")),
+    "excitation.engine": (
+        Rule("exactly_one", ("firing_order", "firing_angles"), "give 'firing_order' "
+             "(cylinder numbers) or 'firing_angles', one of them", at="firing_order"),
+        Rule("excludes", ("firing_angles", "crank_angles", "bank"), "'crank_angles'/'bank' "
+             "go with 'firing_order'; 'firing_angles' already fixes every cylinder",
+             at="firing_angles"),
+        Rule("together", ("bank", "bank_angle"), " (a V engine)"),
+        Rule("exactly_one", ("card", "card_angle", "synthetic", "tangential_effort"),
+             "give exactly one pressure input: 'card' (CSV), 'card_angle' + "
+             "'card_pressure', [excitation.synthetic] or [excitation.tangential_effort]",
+             at="card")),
+    "excitation.synthetic": (
+        Rule("together", ("rated_power", "rated_speed"), " (the engine's rating, to "
+             "derive the IMEP)"),
+        Rule("requires", ("mechanical_efficiency", "rated_power"), "goes with the rating "
+             "('rated_power' and 'rated_speed')", at="mechanical_efficiency"),
+        Rule("exactly_one", ("peak_pressure", "imep", "rated_power"), "give exactly one of "
+             "'peak_pressure', 'imep' and the rating ('rated_power' with 'rated_speed')")),
+}
+#: The constructor a table calls when it holds a key that derives a field (a rating).
+SOURCE_MAKERS: dict[str, dict[str, str]] = {
+    "excitation.engine": {"firing_order": "from_firing_order"},
+    "excitation.synthetic": {"rated_power": "from_rating"},
+    "excitation.propeller": {"rated_power": "from_power"},
+    "excitation.short_circuit": {"rated_apparent_power": "from_rating"},
 }
 
 
@@ -167,17 +207,18 @@ SOURCE_SCHEMA.update({
         F("timing_offset", "angle[]", "per-cylinder shift of the combustion start (later "
           "= positive; ignition mismatch); synthetic model only", length_of="at",
           type_doc="list of rad, one per cylinder", default_doc="none"),
-        F("firing_order", "special", "cylinder numbers in firing sequence, e.g. "
-          "`[1, 5, 3, 6, 2, 4]`", attr="firing", type_doc="list of integers; this or "
-          "`firing_angles`"),
-        F("firing_angles", "special", "firing TDC angle of each cylinder, e.g. "
-          "`[\"0 deg\", \"480 deg\", ...]`", attr="firing",
+        F("firing_order", "integers", "cylinder numbers in firing sequence, e.g. "
+          "`[1, 5, 3, 6, 2, 4]`", type_doc="list of integers; this or `firing_angles`"),
+        F("firing_angles", "angle[]", "firing TDC angle of each cylinder, e.g. "
+          "`[\"0 deg\", \"480 deg\", ...]`", attr="firing", length_of="at",
+          alternative="firing_order",
           type_doc="list of rad, one per cylinder; this or `firing_order`"),
-        F("crank_angles", "special", "with `firing_order`: TDC lag of each throw behind "
-          "throw 1", type_doc="list of rad, one per cylinder", default_doc="even firing"),
-        F("bank", "special", "V engine: `\"A\"`/`\"B\"` per cylinder (needs "
+        F("crank_angles", "angle[]", "with `firing_order`: TDC lag of each throw behind "
+          "throw 1", length_of="at", type_doc="list of rad, one per cylinder",
+          default_doc="even firing"),
+        F("bank", "names", "V engine: `\"A\"`/`\"B\"` per cylinder (needs "
           "`crank_angles`)", type_doc="list of strings", default_doc="inline"),
-        F("bank_angle", "special", "V engine: the V angle", type_doc="rad",
+        F("bank_angle", "angle", "V engine: the V angle", type_doc="rad",
           default_doc="none"),
         *_card_keys("card", "the pressure as " + _CARD_DOC),
         F("synthetic", "special", "the pressure from the synthetic cycle "
@@ -193,12 +234,12 @@ SOURCE_SCHEMA.update({
           "`peak_pressure` and the rating)", positive=True, default_doc="none"),
         F("peak_pressure", "pressure", "peak cylinder pressure", positive=True,
           default_doc="none"),
-        F("rated_power", "special", "with `rated_speed`: the IMEP that delivers this "
-          "brake power", type_doc="W, > 0", default_doc="none"),
-        F("rated_speed", "special", "the engine speed of `rated_power`",
+        F("rated_power", "power", "with `rated_speed`: the IMEP that delivers this "
+          "brake power", positive=True, type_doc="W, > 0", default_doc="none"),
+        F("rated_speed", "speed", "the engine speed of `rated_power`", positive=True,
           type_doc="rad/s, > 0", default_doc="none"),
-        F("mechanical_efficiency", "special", "with the rating: IMEP = BMEP / "
-          "efficiency", type_doc="number, > 0", default_doc="`0.9`"),
+        F("mechanical_efficiency", "number", "with the rating: IMEP = BMEP / "
+          "efficiency", positive=True, type_doc="number, > 0", default_doc="`0.9`"),
         F("inlet_pressure", "pressure", "inlet (charge) pressure", positive=True,
           default_doc="1 atm"),
         F("exhaust_pressure", "pressure", "exhaust back pressure", positive=True,

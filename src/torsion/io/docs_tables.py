@@ -23,7 +23,7 @@ from ..model.measurement import MEASUREMENT_FIELDS
 from ..model.schema import DAMPING_SCHEMA, SCHEMA, Field
 from ..rotor.schema import ROTOR_SCHEMA
 from ..units import KINDS
-from .schema import _default, _is_list_kind
+from .schema import _default, _is_list_kind, _required
 
 #: The pages holding generated tables.
 PAGES = ("docs/model-format.md", "docs/model-format-excitation.md",
@@ -118,7 +118,8 @@ def _type(f: Field, cls) -> str:
             text += f", {f.length} values"
         elif f.length_of is not None:
             text += f", one per `{f.length_of}`"
-    required = f.required if cls is None else _default(cls, f.name) is dataclasses.MISSING
+    # a constructor's input (no class field) or a key with an alternative: not required
+    required = _required(f, cls) and not f.alternative
     return text + (", required" if required else "")
 
 

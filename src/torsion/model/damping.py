@@ -53,6 +53,14 @@ import numpy as np
 
 from ..errors import AnalysisError, ModelError
 
+
+def _bad(message: str, key: str) -> ModelError:
+    """A ModelError about the model-file key ``key``."""
+    exc = ModelError(message)
+    exc.key = key
+    return exc
+
+
 #: Names of the relative-damping laws (model-file keys of ``[[shaft]]``).
 LAW_KINDS = ("damping", "relative_damping", "dynamic_magnifier", "loss_factor")
 
@@ -184,6 +192,8 @@ class DynamicTable:
             raise ModelError(f"unknown table damping kind {self.damping_kind!r}")
         if self.damping_kind == "dynamic_magnifier" and np.any(np.asarray(self.damping) <= 0):
             raise ModelError("table dynamic magnifiers must be positive")
+        if self.stiffness is None and self.damping is None:
+            raise ModelError("a table needs 'table_stiffness' and/or one table damping key")
 
     def _interp(self, w: np.ndarray, values, name: str) -> np.ndarray:
         f = np.asarray(self.frequency)
@@ -356,22 +366,48 @@ class RayleighDamping:
 
     Parameters
     ----------
-    alpha : float
+    alpha : float, optional
         Mass-proportional factor, 1/s.
-    beta : float
+    beta : float, optional
         Stiffness-proportional factor, s.
     ratios : tuple of float, optional
-        If the user gave two damping ratios ...
+        Instead of ``alpha``, ``beta``: two damping ratios ...
     frequencies : tuple of float, optional
-        ... at two frequencies (rad/s), kept for saving the model back.
+        ... at two frequencies (rad/s): the factors that give them (kept for saving).
     """
 
-    alpha: float
-    beta: float
+    alpha: float = 0.0
+    beta: float = 0.0
     ratios: tuple[float, ...] = ()
     frequencies: tuple[float, ...] = ()
 
     type = "rayleigh"
+
+    def __post_init__(self):
+        if not (self.ratios or self.frequencies):
+            if not (self.alpha or self.beta):
+                raise _bad("Rayleigh damping needs 'alpha' and/or 'beta', or 'ratios' with "
+                           "'frequencies'", "type")
+            return
+        if len(self.ratios) != 2 or len(self.frequencies) != 2:
+            raise _bad("Rayleigh damping needs two 'ratios' with two 'frequencies'",
+                       "ratios")
+        (z1, z2), (w1, w2) = self.ratios, self.frequencies
+        if not (w1 > 0 and w2 > 0) or w1 == w2:
+            raise _bad("Rayleigh damping needs two distinct positive frequencies",
+                       "frequencies")
+        a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
+        alpha, beta = (float(x) for x in np.linalg.solve(a, [z1, z2]))
+        if alpha < 0 or beta < 0:
+            raise _bad(
+                f"the ratios {z1:g} and {z2:g} at {w1 / 2 / math.pi:g} and "
+                f"{w2 / 2 / math.pi:g} Hz give a negative Rayleigh factor (alpha={alpha:g}, "
+                f"beta={beta:g}), which would add energy; choose other ratios", "ratios")
+        if (self.alpha or self.beta) and (self.alpha, self.beta) != (alpha, beta):
+            raise _bad("give 'alpha'/'beta' or 'ratios'/'frequencies', not both", "ratios")
+        for k, v in (("alpha", alpha), ("beta", beta), ("ratios", (float(z1), float(z2))),
+                     ("frequencies", (float(w1), float(w2)))):
+            object.__setattr__(self, k, v)
 
     @classmethod
     def from_ratios(cls, ratios, frequencies) -> RayleighDamping:
@@ -390,17 +426,7 @@ class RayleighDamping:
         -------
         RayleighDamping
         """
-        (z1, z2), (w1, w2) = ratios, frequencies
-        if not (w1 > 0 and w2 > 0) or w1 == w2:
-            raise ModelError("Rayleigh damping needs two distinct positive frequencies")
-        a = np.array([[1 / (2 * w1), w1 / 2], [1 / (2 * w2), w2 / 2]])
-        alpha, beta = np.linalg.solve(a, [z1, z2])
-        if alpha < 0 or beta < 0:
-            raise ModelError(
-                f"the ratios {z1:g} and {z2:g} at {w1 / 2 / math.pi:g} and "
-                f"{w2 / 2 / math.pi:g} Hz give a negative Rayleigh factor (alpha={alpha:g}, "
-                f"beta={beta:g}), which would add energy; choose other ratios")
-        return cls(float(alpha), float(beta), (float(z1), float(z2)), (float(w1), float(w2)))
+        return cls(ratios=tuple(ratios), frequencies=tuple(frequencies))
 
     def ratio(self, omega):
         """Damping ratio ``alpha/(2 w) + beta w / 2`` of a mode.
@@ -438,7 +464,8 @@ class ModalDamping:
 
     def __post_init__(self):
         if self.ratio is None and not self.ratios:
-            raise ModelError("modal damping needs 'ratio' or 'ratios'")
+            raise _bad("modal damping needs 'ratio' (every mode) and/or 'ratios' (the "
+                       "lowest modes in rising frequency)", "ratio")
         for z in ((self.ratio,) if self.ratio is not None else ()) + tuple(self.ratios):
             if not (0 <= z < 1):
                 raise ModelError(f"modal damping ratios must be in [0, 1), got {z}")
@@ -468,3 +495,4 @@ class ModalDamping:
 
 
 SystemDamping = RayleighDamping | ModalDamping
+
