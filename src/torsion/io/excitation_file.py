@@ -196,7 +196,7 @@ def write_sections(model) -> dict:
         ex.append({"type": src.type, **write(src)})
     op = getattr(model, "operating", None)
     doc = {"operating": None if op is None else _write_operating(op), "excitation": ex,
-           "load": [_write_load(ld) for ld in getattr(model, "loads", ()) or ()]}
+           "load": [write_load(ld) for ld in getattr(model, "loads", ()) or ()]}
     return {k: v for k, v in doc.items() if v}
 
 
@@ -205,7 +205,14 @@ def _write_operating(op: Operating) -> dict:
     return write_source(op, SOURCE_SCHEMA["operating"]) | {"margin": float(op.margin)}
 
 
-def _write_load(ld) -> dict:
+def write_load(ld) -> dict:
+    """The ``[[load]]`` (or ``[[scenario.load]]``) table of a load, in SI text.
+
+    Parameters
+    ----------
+    ld : torsion.excitation.load.Load
+        The load.
+    """
     def text(v, kind):      # Load keeps a table's lists as tuples, an unused key None
         return [si_text(x, kind) for x in v] if isinstance(v, tuple) else si_text(v, kind)
 
