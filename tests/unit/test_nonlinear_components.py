@@ -294,8 +294,8 @@ BAD = [
      r"m\.toml:\d+: \[\[dmf\]\] #1 'DMF', key 'stop_angle': must not be smaller"),
     (DMF_TOML.replace('{stiffness = "400 N*m/rad", angle = "20 deg"}',
                       '{stiffnes = "400 N*m/rad", angle = "20 deg"}'),
-     r"m\.toml:\d+: \[\[dmf\]\] #1 'DMF', key 'stages\[0\]\.stiffness': is missing \(is "
-     r"'stiffnes' a misspelling of it\?\)"),
+     r"m\.toml:\d+: \[\[dmf\]\] #1 'DMF', key 'stages\[0\]\.stiffnes': unknown key \(did "
+     r"you mean 'stiffness'\?\); valid keys here: angle, stiffness"),
     (DMF_TOML.replace('at = "CRANK"', 'at = "CRANKK"'),
      r"m\.toml:\d+: \[\[dmf\]\] #1 'DMF', key 'at': no inertia is called 'CRANKK' \(did you mean "
      r"'CRANK'\?\)"),

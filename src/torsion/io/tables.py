@@ -338,11 +338,14 @@ class SubTable(Table):
         Its key in the parent.
     index : int, optional
         Position in a list of tables.
+    keys : iterable of str, optional
+        Every key it may hold (an unknown one is named first, after the parent's).
     """
 
-    def __init__(self, data, parent: Table, key: str, index: int | None = None):
+    def __init__(self, data, parent: Table, key: str, index: int | None = None,
+                 keys=None):
         super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
-                         parent.index, parent.file, parent.line)
+                         parent.index, parent.file, parent.line, keys)
         if not isinstance(data, dict):
             raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
         self._parent = parent
@@ -359,8 +362,8 @@ class SubTable(Table):
         return self._parent.where(self._key + (f".{key}" if key is not None else ""))
 
     def unknown_key_error(self) -> ModelFileError | None:
-        """The parent table's unknown-key error, if it has one (it is named first)."""
-        return self._parent.unknown_key_error()
+        """The parent table's unknown-key error (named first), else this table's."""
+        return self._parent.unknown_key_error() or super().unknown_key_error()
 
 
 def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
