@@ -4,15 +4,15 @@ together (used by the schema reader and the readers of special keys)."""
 from __future__ import annotations
 
 
-def one_of(t, keys) -> list:
+def one_of(t, keys, message: str = "", at: str | None = None) -> list:
     """The keys of ``keys`` that ``t`` holds: at most one, else an error at the second.
 
     Parameters
     ----------
-    t : torsion.io.tables.Table
-        The table.
-    keys : sequence of str
-        Keys that exclude each other.
+    t, keys : torsion.io.tables.Table, sequence of str
+        The table; keys that exclude each other.
+    message, at : str, optional
+        The error instead of the standard one; the key it is placed at.
 
     Returns
     -------
@@ -21,8 +21,8 @@ def one_of(t, keys) -> list:
     """
     given = [k for k in keys if t.has(k)]
     if len(given) > 1:
-        raise t.error(f"give one of {', '.join(map(repr, keys))}, not {given[0]!r} and "
-                      f"{given[1]!r}", given[1])
+        raise t.error(message or f"give one of {', '.join(map(repr, keys))}, not "
+                      f"{given[0]!r} and {given[1]!r}", at or given[1])
     return given
 
 
@@ -31,10 +31,8 @@ def together(t, keys, why: str = "") -> bool:
 
     Parameters
     ----------
-    t : torsion.io.tables.Table
-        The table.
-    keys : sequence of str
-        Keys that go together.
+    t, keys : torsion.io.tables.Table, sequence of str
+        The table; keys that go together.
     why : str, optional
         Added to the message (`` (a spring in series with a dashpot)``).
     """
@@ -50,35 +48,24 @@ def check_rules(t, rules) -> None:
 
     Parameters
     ----------
-    t : torsion.io.tables.Table
-        The table.
-    rules : sequence of Rule
-        Its rules, in order (the first broken one is reported).
+    t, rules : torsion.io.tables.Table, sequence of Rule
+        The table; its rules, in order (the first broken one is reported).
     """
     for r in rules:
-        given = [k for k in r.keys if t.has(k)]
         if r.kind == "one_of":
-            if len(given) > 1:
-                raise t.error(r.message or f"give one of {', '.join(map(repr, r.keys))}, "
-                              f"not {given[0]!r} and {given[1]!r}", r.at or given[1])
+            one_of(t, r.keys, r.message, r.at)
         elif r.kind == "exactly_one":
-            if len(given) > 1:
-                raise t.error(f"give one of {', '.join(map(repr, r.keys))}, not "
-                              f"{given[0]!r} and {given[1]!r}", given[1])
-            if not given:
+            if not one_of(t, r.keys):
                 raise t.error(r.message or "give one of " + ", ".join(map(repr, r.keys)),
                               r.at or r.keys[0])
         elif r.kind == "together":
             together(t, r.keys, r.message)
-        elif r.kind == "requires":
-            if r.keys[0] in given:
-                missing = [k for k in r.keys[1:] if k not in given]
-                if missing:
-                    raise t.error(r.message or f"needs {missing[0]!r}", r.at or r.keys[0])
-        elif r.kind == "excludes":
-            if r.keys[0] in given and len(given) > 1:
-                other = next(k for k in given if k != r.keys[0])
-                raise t.error(r.message or f"give {r.keys[0]!r} or {other!r}, not both",
-                              r.at or other)
-        else:  # pragma: no cover - a declaration error
+        elif r.kind not in ("requires", "excludes"):  # pragma: no cover - a declaration error
             raise ValueError(f"unknown rule kind {r.kind!r}")
+        elif r.keys[0] in (given := [k for k in r.keys if t.has(k)]):
+            other = [k for k in r.keys[1:] if (k in given) == (r.kind == "excludes")]
+            if other and r.kind == "requires":
+                raise t.error(r.message or f"needs {other[0]!r}", r.at or r.keys[0])
+            if other:
+                raise t.error(r.message or f"give {r.keys[0]!r} or {other[0]!r}, not both",
+                              r.at or other[0])

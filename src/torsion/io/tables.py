@@ -34,17 +34,14 @@ def unknown_key_message(key, valid) -> str:
 
     Parameters
     ----------
-    key : str
-        The unknown key.
-    valid : iterable of str
-        The keys that are valid where it stands.
+    key, valid : str, iterable of str
+        The unknown key; the keys that are valid where it stands.
     """
     valid = sorted(valid)
-    more = did_you_mean(key, valid)
     listed = ", ".join(valid)
     if len(listed) > _LIST_LIMIT:
         listed = listed[:_LIST_LIMIT].rsplit(", ", 1)[0] + ", ..."
-    return f"unknown key{more}; valid keys here: {listed}"
+    return f"unknown key{did_you_mean(key, valid)}; valid keys here: {listed}"
 
 
 def header_lines(text: str) -> dict[str, list[int]]:
@@ -69,22 +66,23 @@ class Table:
 
     Parameters
     ----------
-    data : dict
-        The parsed table.
-    section : str
-        Its name in the file (``"shaft"``).
+    data, section : dict, str
+        The parsed table; its name in the file (``"shaft"``).
     index : int or None
         Position in an array of tables (0-based), or ``None`` for a plain table.
-    file : str
-        File name for messages.
-    line : int or None
-        Line of the table header.
+    file, line : str, int or None
+        File name for messages; line of the table header.
     keys : iterable of str, optional
         Every key the table may hold (all its variants).  Given, an unknown key is
         reported before any other error of the table.
     outer : Table, optional
         The table this one belongs to (``[[scenario]]`` of a ``[[scenario.load]]``),
         named before it in messages.
+
+    Notes
+    -----
+    Every accessor takes ``key`` and ``default``: the value returned if the key is
+    absent (none given: the key is required, its absence an error).
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
@@ -93,14 +91,10 @@ class Table:
             loc = f"{file}: " + (f"[[{section}]] #{index + 1}" if index is not None
                                  else f"[{section}]")
             raise ModelFileError(f"{loc}: expected a table, got {type(data).__name__}")
-        self.data = data
-        self.section = section
-        self.index = index
-        self.file = file
-        self.line = line
+        self.data, self.section, self.index = data, section, index
+        self.file, self.line, self.outer = file, line, outer
         self._used: set[str] = set()
         self.keys = None if keys is None else frozenset(keys)
-        self.outer = outer
 
     # ------------------------------------------------------------- location
     @property
@@ -111,9 +105,7 @@ class Table:
 
     def unknown_key_error(self) -> ModelFileError | None:
         """The error for the first key outside :attr:`keys` (None: none, or no ``keys``)."""
-        if self.keys is None:
-            return None
-        for key in self.data:
+        for key in self.data if self.keys is not None else ():
             if key not in self.keys and key not in self._used:
                 return ModelFileError(f"{self.where(key)}: "
                                       + unknown_key_message(key, self.keys))
@@ -131,30 +123,21 @@ class Table:
         return f"{loc}: {self._label()}" + (f", key {short(key)}" if key is not None else "")
 
     def _label(self) -> str:
+        """``[[shaft]] #2 'S1'``, after the outer table's label."""
         tab = f"[{self.section}]" if self.index is None else (
             f"[[{self.section}]] #{self.index + 1}" + (f" {short(self.name)}" if self.name
                                                        else ""))
         return tab if self.outer is None else f"{self.outer._label()}, {tab}"
 
     def error(self, message: str, key: str | None = None) -> ModelFileError:
-        """Return a ModelFileError located at this table (and key).
+        """A ModelFileError at this table and key (an unknown key's error first).
 
         Parameters
         ----------
-        message : str
-            What is wrong.
-        key : str, optional
-            The offending key.
-
-        Returns
-        -------
-        ModelFileError
-            Located at the table; if it holds an unknown key, that error instead.
+        message, key : str, str or None
+            What is wrong; the offending key.
         """
-        first = self.unknown_key_error()
-        if first is not None:
-            return first
-        return ModelFileError(f"{self.where(key)}: {message}")
+        return self.unknown_key_error() or ModelFileError(f"{self.where(key)}: {message}")
 
     # ------------------------------------------------------------ accessors
     def has(self, key: str) -> bool:
@@ -169,29 +152,29 @@ class Table:
         return key in self.data
 
     def raw(self, key: str, default=REQUIRED):
-        """Return the value of a key unconverted (and mark it read).
+        """The value of a key unconverted (and marks it read).
 
         Parameters
         ----------
         key, default : str, object
-            The key; the value returned if it is absent (none given: it is required).
+            The key; the value if it is absent (see :class:`Table`).
         """
         self._used.add(key)
-        if key not in self.data:
-            if default is REQUIRED:
-                typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1)
-                more = f" (is {typo[0]!r} a misspelling of it?)" if typo else ""
-                raise self.error("is missing" + more, key)
-            return default
-        return self.data[key]
+        if key in self.data:
+            return self.data[key]
+        if default is REQUIRED:
+            typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1)
+            raise self.error("is missing" + (f" (is {typo[0]!r} a misspelling of it?)"
+                                             if typo else ""), key)
+        return default
 
     def string(self, key: str, default=REQUIRED, choices=None) -> str:
-        """Return a non-empty string value.
+        """A non-empty string value.
 
         Parameters
         ----------
         key, default : str, object
-            The key; the value returned if it is absent (none given: it is required).
+            As for :meth:`raw`.
         choices : sequence of str, optional
             The allowed values (a wrong one gets a did-you-mean).
         """
@@ -208,16 +191,14 @@ class Table:
     def number(self, key: str, default=REQUIRED, *, minimum: float | None = None,
                positive: bool = False, integer: bool = False,
                maximum: float | None = None):
-        """Return a plain, finite number (no units).
+        """A plain, finite number (no units).
 
         Parameters
         ----------
         key, default : str, object
-            The key; the value returned if it is absent (none given: it is required).
-        minimum : float, optional
-            Smallest allowed value.
-        positive : bool, optional
-            Require a value > 0.
+            As for :meth:`raw`.
+        minimum, positive : float or None, bool
+            Smallest allowed value; require a value > 0.
         integer : bool, optional
             Require a whole number (returned as int).
         maximum : float, optional
@@ -228,12 +209,11 @@ class Table:
         v = self.raw(key, default)
         if v is default is not REQUIRED:
             return v
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise self.error(f"expected a number, got {short(v)}", key)
-        if not math.isfinite(v):
-            raise self.error(f"expected a finite number, got {v!r}", key)
-        if integer and not float(v).is_integer():
-            raise self.error(f"expected a whole number, got {v!r}", key)
+        bad = ("a number" if isinstance(v, bool) or not isinstance(v, int | float) else
+               "a finite number" if not math.isfinite(v) else
+               "a whole number" if integer and not float(v).is_integer() else "")
+        if bad:
+            raise self.error(f"expected {bad}, got {short(v)}", key)
         self._check_sign(v, key, minimum, positive)
         top = maximum if maximum is not None else (MAX_COUNT if integer else MAX_NUMBER)
         if (v if maximum is not None or integer else abs(v)) > top:
@@ -244,22 +224,15 @@ class Table:
 
     def quantity(self, key: str, kind: str, default=REQUIRED, *,
                  minimum: float | None = None, positive: bool = False) -> float:
-        """Return a quantity in SI (see :func:`torsion.units.to_si`).
+        """A quantity in SI (:func:`torsion.units.to_si`).
 
         Parameters
         ----------
-        key, kind, default : str, str, object
-            The key; a key of :data:`torsion.units.KINDS` (fixes the dimension); the
-            value returned if it is absent (none given: it is required).
-        minimum : float, optional
-            Smallest allowed value, in SI.
-        positive : bool, optional
-            Require a value > 0.
-
-        Notes
-        -----
-        A speed or a frequency needs its unit (``"800 rpm"``, ``"50 Hz"``): a bare
-        number other than 0 is refused with that hint.
+        key, default, minimum, positive
+            As for :meth:`number` (``minimum`` in SI).
+        kind : str
+            A key of :data:`torsion.units.KINDS` (fixes the dimension).  A speed or a
+            frequency needs its unit (``"800 rpm"``): a bare number other than 0 is refused.
         """
         v = self.raw(key, default)
         if v is default is not REQUIRED:
@@ -270,11 +243,11 @@ class Table:
 
     def quantity_list(self, key: str, kind: str, default=REQUIRED, *,
                       length: int | None = None) -> list[float]:
-        """Return a list of quantities in SI.
+        """A list of quantities in SI.
 
         Parameters
         ----------
-        key, kind, default : str, str, object
+        key, kind, default
             As for :meth:`quantity`.
         length : int, optional
             Required number of values.
@@ -295,7 +268,8 @@ class Table:
         return [self._si(x, kind, f"{self.where(key)}[{i}]") for i, x in enumerate(v)]
 
     def _si(self, v, kind: str, where: str) -> float:
-        if type(v) is float or type(v) is int:  # a bare SI number: the quick checks
+        """One value of ``kind`` in SI (a bare SI number in range: no parsing)."""
+        if type(v) is float or type(v) is int:
             x, (lo, hi) = float(v), LIMITS[kind]
             a = abs(x)
             if (a == 0 or ((lo is None or a >= lo) and a <= hi)) and (
@@ -307,12 +281,12 @@ class Table:
             raise self.unknown_key_error() or ModelFileError(str(exc)) from None
 
     def _check_sign(self, x: float, key: str, minimum, positive) -> None:
+        """Refuse ``x`` not > 0 (``positive``) or below ``minimum``."""
         if positive and not x > 0:
             raise self.error(f"must be positive, got {x:g} (in SI)", key)
         if minimum is not None and x < minimum:
-            if minimum == 0:
-                raise self.error(f"must not be negative, got {x:g} (in SI)", key)
-            raise self.error(f"must be at least {minimum:g}, got {x:g} (in SI)", key)
+            raise self.error(("must not be negative" if minimum == 0 else
+                              f"must be at least {minimum:g}") + f", got {x:g} (in SI)", key)
 
     def finish(self) -> None:
         """Refuse keys that no accessor read."""
@@ -330,12 +304,8 @@ class SubTable(Table):
 
     Parameters
     ----------
-    data : dict
-        The nested table.
-    parent : Table
-        The table it sits in.
-    key : str
-        Its key in the parent.
+    data, parent, key : dict, Table, str
+        The nested table; the table it sits in; its key there.
     index : int, optional
         Position in a list of tables.
     keys : iterable of str, optional
@@ -371,12 +341,9 @@ def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
 
     Parameters
     ----------
-    t : Table
-        The table being read.
-    exc : Exception
-        The error (its ``bare`` message and ``key`` are used when it has them).
-    key : str, optional
-        The key, if the error names none.
+    t, exc, key : Table, Exception, str or None
+        The table being read; the error (its ``bare`` message and ``key`` are used
+        when it has them); the key if the error names none.
     """
     return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
 
@@ -386,10 +353,8 @@ def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw)
 
     Parameters
     ----------
-    t : Table
-        The table being read.
-    fn : callable
-        A model class or function.
+    t, fn : Table, callable
+        The table being read; a model class or function.
     *args, **kw
         Its arguments.
     at_key : str, optional
