@@ -2,22 +2,14 @@
 
 The keys are declared once, next to the model (:data:`torsion.model.schema.SCHEMA`,
 :data:`torsion.excitation.schema.SOURCE_SCHEMA`, :data:`torsion.criteria.schema.LIMIT_SCHEMA`,
-:data:`torsion.model.schema.DAMPING_SCHEMA`): each a :class:`Field` with its key, unit
-dimension, bounds, choices and doc string, the default being the model class's own.
-This module only translates: :func:`read_keys` reads a table's keys into the class's
-keyword arguments (absent optional keys left out: they keep the class default), with the
-file:line / table / key messages of :class:`~.tables.Table`; :func:`write_keys` writes an
-object's fields back, defaults left out; :func:`keys` is the set of keys a table may hold.
-
-Besides the one-value kinds, a :class:`SourceField` may be ``"names"`` (station names;
-one string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of plain
-numbers), ``"KIND[]"`` (quantities, of a fixed ``length`` or as many as another key's
-list, ``length_of``), ``"(KIND, KIND)"`` (one value of each kind), ``"hz"`` (a frequency
-with its unit, kept in Hz) or ``"torques"`` (torques, or fractions of ``rated_torque``).
-A quantity key with ``choices`` may also hold one of those words; a key with ``same_as``
-is not written when it equals that attribute; ``"table"`` / ``"table[]"`` are nested
-tables, read and written as their parent is.  Keys of ``kind = "special"`` are read by
-the table's own reader.  The docs' key tables are made by :mod:`torsion.io.docs_tables`.
+:data:`torsion.model.schema.DAMPING_SCHEMA`): each a :class:`Field` with its key, kind (a
+unit dimension, a list kind of :class:`SourceField`, a nested ``"table"`` / ``"table[]"``,
+or ``"special"``: read by the table's own reader), bounds, choices and doc string, the
+default being the model class's own.  This module only translates: :func:`read_keys`
+reads a table's keys into the class's keyword arguments (absent optional keys left out)
+with the file:line / table / key messages of :class:`~.tables.Table`; :func:`write_keys`
+writes an object's fields back, defaults left out (a key with ``same_as`` too when it
+equals that attribute); :func:`keys` is the set of keys a table may hold.
 """
 
 from __future__ import annotations
@@ -41,26 +33,25 @@ def _is_list_kind(kind: str) -> bool:
     return kind in _LISTS or kind.endswith("[]") or kind.startswith("(")
 
 
-def _names(cls) -> tuple:
-    """The field names of a dataclass or a NamedTuple."""
-    if not dataclasses.is_dataclass(cls):
-        return getattr(cls, "_fields", ())
-    return tuple(f.name for f in dataclasses.fields(cls))
+def _fields_of(cls) -> dict:
+    """``name -> default`` (MISSING: none) of a dataclass or NamedTuple class, else {}."""
+    if not isinstance(cls, type):
+        return {}
+    if dataclasses.is_dataclass(cls):
+        return {f.name: f.default for f in dataclasses.fields(cls)}
+    given = getattr(cls, "_field_defaults", {})
+    return {n: given.get(n, _MISSING) for n in getattr(cls, "_fields", ())}
 
 
 def _default(cls, attr: str):
     """The class default of ``attr``; MISSING if required or no field of the class."""
-    if not isinstance(cls, type):
-        return _MISSING
-    if not dataclasses.is_dataclass(cls):       # a NamedTuple
-        return getattr(cls, "_field_defaults", {}).get(attr, _MISSING)
-    return next((f.default for f in dataclasses.fields(cls) if f.name == attr), _MISSING)
+    return _fields_of(cls).get(attr, _MISSING)
 
 
 def _required(f, cls) -> bool:
     """A key the file must hold: a class field without default (``f.required`` if no
     class is given or the key is no field of it: an input of a constructor)."""
-    if cls is None or (isinstance(cls, type) and f.name not in _names(cls)):
+    if cls is None or (isinstance(cls, type) and f.name not in _fields_of(cls)):
         return f.required
     return _default(cls, f.name) is _MISSING
 
@@ -70,19 +61,15 @@ def read_keys(t, fields, cls, skip=(), rated=None, given=None) -> dict:
 
     Parameters
     ----------
-    t : torsion.io.tables.Table
-        The table being read.
-    fields : sequence of Field
-        Its schema (in reading order).
+    t, fields : torsion.io.tables.Table, sequence of Field
+        The table being read; its schema (in reading order).
     cls : type or None
-        The model class (a field without default is a required key; None: the fields'
-        own ``required``).
-    skip : iterable of str, optional
-        Keys the caller reads itself.
-    rated : float, optional
-        The table's ``rated_torque``, N*m, for ``"torques"`` given as fractions.
-    given : dict, optional
-        Values read before (``attr -> value``), for a list as long as one of them.
+        The model class: its fields without default are the required keys (None: the
+        fields' own ``required``).
+    skip, rated, given : iterable of str, float, dict, optional
+        Keys the caller reads itself; the table's ``rated_torque`` (N*m) for
+        ``"torques"`` given as fractions; values read before (``attr -> value``), for
+        a list as long as one of them.
 
     Returns
     -------
@@ -198,15 +185,12 @@ def write_keys(obj, fields, text: bool = False, skip=()) -> dict:
 
     Parameters
     ----------
-    obj : dataclass instance
-        The object (a component, a source, a part of one).
-    fields : sequence of Field
-        Its schema.
-    text : bool, optional
-        Quantities as SI text (``"0.14 m"``, reading back to the same float); default
-        SI numbers.  Speeds and frequencies are text always, ``"hz"`` as ``"50.0 Hz"``.
-    skip : iterable of str, optional
-        Keys the caller writes itself.
+    obj, fields : dataclass instance, sequence of Field
+        The object (a component, a source, a part of one); its schema.
+    text, skip : bool, iterable of str, optional
+        Quantities as SI text (``"0.14 m"``, reading back to the same float; default SI
+        numbers: speeds and frequencies are text always, ``"hz"`` as ``"50.0 Hz"``);
+        keys the caller writes itself.
 
     Returns
     -------
@@ -260,21 +244,13 @@ def read_fields(t, fields, cls, skip=()) -> dict:
 
     Parameters
     ----------
-    t, fields, cls, skip
-        As for :func:`read_keys`.
+    t, fields, cls, skip : as for :func:`read_keys`
     """
     return read_keys(t, fields, cls, skip)
 
 
-def read_source(t, fields, cls, skip=(), rated=None, given=None) -> dict:
-    """The keys of an excitation table (:func:`read_keys`).
-
-    Parameters
-    ----------
-    t, fields, cls, skip, rated, given
-        As for :func:`read_keys`.
-    """
-    return read_keys(t, fields, cls, skip, rated, given)
+#: The keys of an excitation table.
+read_source = read_keys
 
 
 def write_fields(obj, fields) -> dict:
@@ -282,8 +258,7 @@ def write_fields(obj, fields) -> dict:
 
     Parameters
     ----------
-    obj, fields
-        As for :func:`write_keys`.
+    obj, fields : as for :func:`write_keys`
     """
     return write_keys(obj, fields)
 
@@ -293,8 +268,7 @@ def write_source(obj, fields, skip=()) -> dict:
 
     Parameters
     ----------
-    obj, fields, skip
-        As for :func:`write_keys`.
+    obj, fields, skip : as for :func:`write_keys`
     """
     return write_keys(obj, fields, True, skip)
 
@@ -317,10 +291,7 @@ def read_table(t, fields, cls, rules=(), skip=(), **extra):
 
     Parameters
     ----------
-    t : torsion.io.tables.Table
-        The table.
-    fields, skip
-        As for :func:`read_keys`.
+    t, fields, skip : as for :func:`read_keys`
     cls : callable
         What they make (a dataclass: its fields without default are required keys).
     rules : sequence of Rule, optional

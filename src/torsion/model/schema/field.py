@@ -88,8 +88,12 @@ class SourceField(Field):
     ----------
     key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
     type_doc, default_doc, fields, make, rules, least, most, single, same_as
-        As for :class:`Field` (``kind`` may also be one of the list
-        kinds of this module).
+        As for :class:`Field`; ``kind`` may also be ``"names"`` (station names; one
+        string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
+        plain numbers), ``"KIND[]"`` (quantities, of a fixed ``length`` or as many as
+        another key's list, ``length_of``), ``"(KIND, KIND)"`` (one value of each
+        kind), ``"hz"`` (a frequency with its unit, kept in Hz) or ``"torques"``
+        (torques, or fractions of the table's ``rated_torque``).
     length : int, optional
         A list of exactly this many values (of ``"numbers"``: at most this many).
     length_of : str, optional
