@@ -5,7 +5,8 @@ from __future__ import annotations
 
 
 def one_of(t, keys, message: str = "", at: str | None = None) -> list:
-    """The keys of ``keys`` that ``t`` holds: at most one, else an error at the second.
+    """The keys of ``keys`` that ``t`` holds (a list of one or none): at most one, else
+    an error at the second.
 
     Parameters
     ----------
@@ -13,11 +14,6 @@ def one_of(t, keys, message: str = "", at: str | None = None) -> list:
         The table; keys that exclude each other.
     message, at : str, optional
         The error instead of the standard one; the key it is placed at.
-
-    Returns
-    -------
-    list of str
-        The one key given, or none.
     """
     given = [k for k in keys if t.has(k)]
     if len(given) > 1:

@@ -57,7 +57,8 @@ def _required(f, cls) -> bool:
 
 
 def read_keys(t, fields, cls, skip=(), rated=None, given=None) -> dict:
-    """The declared keys of a table as keyword arguments of ``cls``.
+    """The declared keys of a table as keyword arguments of ``cls``: ``attr -> SI
+    value`` (lists as tuples; absent optional keys left out: they keep the default).
 
     Parameters
     ----------
@@ -70,12 +71,6 @@ def read_keys(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         Keys the caller reads itself; the table's ``rated_torque`` (N*m) for
         ``"torques"`` given as fractions; values read before (``attr -> value``), for
         a list as long as one of them.
-
-    Returns
-    -------
-    dict
-        ``attr -> SI value`` (lists as tuples); absent optional keys left out, so that
-        they keep the class's default.
     """
     out: dict = {}
     for f in fields:
@@ -181,7 +176,8 @@ def _tuple(t, key: str, kinds) -> list:
 
 
 def write_keys(obj, fields, text: bool = False, skip=()) -> dict:
-    """The declared fields of a model object as model-file values (defaults left out).
+    """The declared fields of a model object as model-file values ``key -> value``
+    (defaults left out).
 
     Parameters
     ----------
@@ -191,11 +187,6 @@ def write_keys(obj, fields, text: bool = False, skip=()) -> dict:
         Quantities as SI text (``"0.14 m"``, reading back to the same float; default SI
         numbers: speeds and frequencies are text always, ``"hz"`` as ``"50.0 Hz"``);
         keys the caller writes itself.
-
-    Returns
-    -------
-    dict
-        ``key -> value``.
     """
     out: dict = {}
     for f in fields:

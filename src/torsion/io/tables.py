@@ -66,23 +66,17 @@ class Table:
 
     Parameters
     ----------
-    data, section : dict, str
-        The parsed table; its name in the file (``"shaft"``).
-    index : int or None
-        Position in an array of tables (0-based), or ``None`` for a plain table.
+    data, section, index : dict, str, int or None
+        The parsed table; its name in the file (``"shaft"``); its position in an
+        array of tables (0-based; None: a plain table).
     file, line : str, int or None
-        File name for messages; line of the table header.
+        File name and line of the table header, for messages.
     keys : iterable of str, optional
-        Every key the table may hold (all its variants).  Given, an unknown key is
-        reported before any other error of the table.
+        Every key the table may hold (all its variants): an unknown key is reported
+        before any other error of the table.
     outer : Table, optional
         The table this one belongs to (``[[scenario]]`` of a ``[[scenario.load]]``),
         named before it in messages.
-
-    Notes
-    -----
-    Every accessor takes ``key`` and ``default``: the value returned if the key is
-    absent (none given: the key is required, its absence an error).
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
@@ -157,7 +151,7 @@ class Table:
         Parameters
         ----------
         key, default : str, object
-            The key; the value if it is absent (see :class:`Table`).
+            The key; the value returned if it is absent (none given: it is required).
         """
         self._used.add(key)
         if key in self.data:
@@ -173,8 +167,7 @@ class Table:
 
         Parameters
         ----------
-        key, default : str, object
-            As for :meth:`raw`.
+        key, default : as for :meth:`raw`
         choices : sequence of str, optional
             The allowed values (a wrong one gets a did-you-mean).
         """
@@ -195,16 +188,13 @@ class Table:
 
         Parameters
         ----------
-        key, default : str, object
-            As for :meth:`raw`.
-        minimum, positive : float or None, bool
-            Smallest allowed value; require a value > 0.
-        integer : bool, optional
-            Require a whole number (returned as int).
+        key, default : as for :meth:`raw`
+        minimum, positive, integer : float or None, bool, bool
+            Smallest allowed value; require a value > 0; require a whole number
+            (returned as int).
         maximum : float, optional
-            Largest allowed value.  Default: :data:`MAX_COUNT` for a whole number,
-            else :data:`MAX_NUMBER` in magnitude (far beyond any real value, so that
-            no result overflows).
+            Largest allowed value (default :data:`MAX_COUNT` for a whole number, else
+            :data:`MAX_NUMBER` in magnitude: far beyond any real value, no overflow).
         """
         v = self.raw(key, default)
         if v is default is not REQUIRED:
@@ -228,8 +218,7 @@ class Table:
 
         Parameters
         ----------
-        key, default, minimum, positive
-            As for :meth:`number` (``minimum`` in SI).
+        key, default, minimum, positive : as for :meth:`number` (``minimum`` in SI)
         kind : str
             A key of :data:`torsion.units.KINDS` (fixes the dimension).  A speed or a
             frequency needs its unit (``"800 rpm"``): a bare number other than 0 is refused.
@@ -247,8 +236,7 @@ class Table:
 
         Parameters
         ----------
-        key, kind, default
-            As for :meth:`quantity`.
+        key, kind, default : as for :meth:`quantity`
         length : int, optional
             Required number of values.
         """
@@ -306,18 +294,16 @@ class SubTable(Table):
     ----------
     data, parent, key : dict, Table, str
         The nested table; the table it sits in; its key there.
-    index : int, optional
-        Position in a list of tables.
-    keys : iterable of str, optional
-        Every key it may hold (an unknown one is named first, after the parent's).
+    index, keys : int, iterable of str, optional
+        Its position in a list of tables; every key it may hold (an unknown one is
+        named first, after the parent's).
     """
 
     def __init__(self, data, parent: Table, key: str, index: int | None = None,
                  keys=None):
-        super().__init__(data if isinstance(data, dict) else {"_": data}, parent.section,
-                         parent.index, parent.file, parent.line, keys)
         if not isinstance(data, dict):
             raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
+        super().__init__(data, parent.section, parent.index, parent.file, parent.line, keys)
         self._parent = parent
         self._key = key if index is None else f"{key}[{index}]"
 
@@ -353,14 +339,11 @@ def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw)
 
     Parameters
     ----------
-    t, fn : Table, callable
-        The table being read; a model class or function.
-    *args, **kw
-        Its arguments.
-    at_key : str, optional
-        The key an error is placed at if it names none.
-    catch : type, optional
-        The exceptions to place (a ModelFileError is passed on as it is).
+    t, fn, *args, **kw : Table, callable
+        The table being read; a model class or function, and its arguments.
+    at_key, catch : str, type, optional
+        The key an error is placed at if it names none; the exceptions to place (a
+        ModelFileError is passed on as it is).
     """
     try:
         return fn(*args, **kw)
@@ -379,10 +362,9 @@ def array_tables(data: dict, key: str, source: str, lines, keys=None,
     data, key, source, lines : dict, str, str, dict
         The parsed file, the array's name, the file name for messages and the header
         lines (:func:`header_lines`).
-    keys : iterable of str, optional
-        Every key each table may hold (see :class:`Table`).
-    hint : bool, optional
-        End the not-an-array message with `` [[key]]``.
+    keys, hint : iterable of str, bool, optional
+        Every key each table may hold (see :class:`Table`); end the not-an-array
+        message with `` [[key]]``.
     """
     v = data.get(key, [])
     if isinstance(v, dict):
@@ -401,8 +383,7 @@ def plain_table(data: dict, key: str, source: str, lines, keys=None) -> Table:
 
     Parameters
     ----------
-    data, key, source, lines, keys
-        As for :func:`array_tables` (``key`` names one table).
+    data, key, source, lines, keys : as for :func:`array_tables` (``key``: one table)
     """
     v = data.get(key, {})
     if not isinstance(v, dict):
