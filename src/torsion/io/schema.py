@@ -148,16 +148,13 @@ def _read_nested(t, f):
 
 def _read_one_table(t, f, raw, index=None):
     """One nested table: its unknown keys named first, then its rules, keys, ``make``."""
-    from .tables import SubTable, call
+    from .tables import SubTable
 
     if not isinstance(raw, dict):
         raise t.error(f"expected a table {_shape(f)}, got {short(raw)}",
                       f.key if index is None else f"{f.key}[{index}]")
     sub = SubTable(raw, t, f.key, index, keys=keys(f.fields))
-    check_rules(sub, f.rules)
-    kw = read_keys(sub, f.fields, f.make if isinstance(f.make, type) else None)
-    sub.finish()
-    return kw if f.make is None else call(sub, f.make, **kw)
+    return read_table(sub, f.fields, f.make or dict, f.rules)    # dict: the keywords
 
 
 def _kinds(kind: str) -> list:

@@ -278,13 +278,10 @@ class Table:
 
     def finish(self) -> None:
         """Refuse keys that no accessor read."""
-        first = self.unknown_key_error()
-        if first is not None:
-            raise first
-        for key in self.data:
-            if key not in self._used:
-                raise ModelFileError(f"{self.where(key)}: "
-                                     + unknown_key_message(key, self._used))
+        key = next((k for k in self.data if k not in self._used), None)
+        if key is not None:     # an unknown key of :attr:`keys` is named first
+            raise self.unknown_key_error() or ModelFileError(
+                f"{self.where(key)}: " + unknown_key_message(key, self._used))
 
 
 class SubTable(Table):
