@@ -1,39 +1,38 @@
 """The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file
 (``docs/model-format-excitation.md``), read and written from their declarations
-(:mod:`torsion.excitation.schema`): each excitation ``type`` has a reader and a writer in
-the one registry of source types (:mod:`torsion.excitation.registry`), the derived inputs
-(a rating, a firing order) being the classes' ``from_*`` constructors.  CSV pressure
-cards are read relative to the model file's directory (numbers only) and saved inline.
+(:mod:`torsion.excitation.schema`), each ``type``'s reader and writer registered in
+:mod:`torsion.excitation.registry`; CSV pressure cards are read relative to the model
+file's directory and saved inline.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from ..errors import ModelError, ModelFileError, did_you_mean
 from ..excitation.operating import Operating
 from ..excitation.registry import register_file_format, source_entry, source_types
 from ..excitation.schema import SOURCE_MAKERS, SOURCE_RULES, SOURCE_SCHEMA
-from ..units import si_text
-from . import excitation_engine_readers
-from .excitation_tables import read_csv_card  # noqa: F401  (public)
+from ..excitation.schema import TANGENTIAL_EFFORT_SCHEMA as TANGENTIAL
+from ..units import short, si_text
+from .excitation_tables import _card, _coef, _write_card, read_csv_card  # noqa: F401
 from .key_rules import check_rules
 from .schema import keys, read_source, read_table, write_source
-from .tables import Table, array_tables, call, plain_table
+from .tables import SubTable, Table, array_tables, call, plain_table
 
 #: Most speeds of a sweep (``points``).
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
-#: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
-#: these is named before any other error): the declared keys of every type and some
-#: keys of a compressor throw (refused at the table level when it is finished).
-EXCITATION_KEYS = frozenset({"type", "pressure", "action", "clearance_crank",
-                             "clearance_head", "crank_angle", "piston_rod", "unloaded"}
-                            .union(*(keys(v) for k, v in SOURCE_SCHEMA.items()
-                                     if k.startswith("excitation.")
-                                     and k not in ("excitation.synthetic",
-                                                   "excitation.throw"))))
+#: Every key an ``[[excitation]]`` table may hold, over all the types (and a compressor's
+#: throws, refused at the table level when it is finished): a key outside these is
+#: named before any other error.
+EXCITATION_KEYS = frozenset({"type"}).union(*(keys(v) for k, v in SOURCE_SCHEMA.items()
+                                              if k.startswith("excitation.")
+                                              and k != "excitation.synthetic"))
+#: Every key a ``[[load]]`` table may hold.
+LOAD_KEYS = keys(SOURCE_SCHEMA["load"])
 
 
 def read_operating(data: dict, source: str, lines) -> Operating | None:
@@ -78,13 +77,8 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     return tuple(out)
 
 
-#: Every key a ``[[load]]`` table may hold.
-LOAD_KEYS = keys(SOURCE_SCHEMA["load"])
-
-
 def read_loads(data: dict, source: str, lines, train) -> tuple:
-    """The ``[[load]]`` tables as a tuple of :class:`~torsion.excitation.load.Load`, in
-    file order.
+    """The ``[[load]]`` tables as :class:`~torsion.excitation.load.Load` s, in file order.
 
     Parameters
     ----------
@@ -105,9 +99,8 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
         if st not in names:
             raise t.error(f"no inertia is called {st!r}{did_you_mean(st, names)}", "at")
         kw = read_source(t, SOURCE_SCHEMA["load"], Load)
-        law = kw["law"]
-        torque, speed = load_law(t, law)
-        if law == "balance":        # torque and speed are refused by Load, at their key
+        torque, speed = load_law(t, kw["law"])
+        if kw["law"] == "balance":   # torque and speed are refused by Load, at their key
             torque, speed = (t.quantity(k, k, None) for k in ("torque", "speed"))
             if balance is not None:
                 raise t.error(f"a second 'balance' load (the first is [[load]] "
@@ -130,19 +123,16 @@ def load_law(t: Table, law: str) -> tuple:
     law : str
         Its law (``"balance"`` reads neither key).
     """
-    torque = speed = None
-    if law == "table":
-        if not isinstance(t.raw("torque"), list):
-            raise t.error("expected a list of torques, e.g. [\"0 N*m\", \"5 kN*m\"]", "torque")
-        torque = tuple(t.quantity_list("torque", "torque"))
-        if not isinstance(t.raw("speed"), list):
-            raise t.error("expected a list of speeds, e.g. [\"0 rpm\", \"1500 rpm\"]", "speed")
-        speed = tuple(t.quantity_list("speed", "speed", length=len(torque)))
-    elif law in ("constant", "quadratic"):
-        torque = t.quantity("torque", "torque", minimum=0.0)
-        if law == "quadratic":
-            speed = t.quantity("speed", "speed", positive=True)
-    return torque, speed
+    if law != "table":
+        torque = (t.quantity("torque", "torque", minimum=0.0)
+                  if law in ("constant", "quadratic") else None)
+        return torque, t.quantity("speed", "speed", positive=True) if law == "quadratic" else None
+    out: list = []
+    for key, eg in (("torque", '"0 N*m", "5 kN*m"'), ("speed", '"0 rpm", "1500 rpm"')):
+        if not isinstance(t.raw(key), list):
+            raise t.error(f"expected a list of {key}s, e.g. [{eg}]", key)
+        out.append(tuple(t.quantity_list(key, key, length=len(out[0]) if out else None)))
+    return tuple(out)
 
 
 def check_stations(excitations, train, source: str, lines) -> None:
@@ -169,18 +159,13 @@ def check_stations(excitations, train, source: str, lines) -> None:
 
 
 def write_sections(model) -> dict:
-    """The ``operating``, ``excitation`` and ``load`` entries for :func:`torsion.io.dumps`.
+    """The ``operating``, ``excitation`` and ``load`` entries (those present) for
+    :func:`torsion.io.dumps`, values in SI that read back to the same floats.
 
     Parameters
     ----------
     model : Model
         The model being written.
-
-    Returns
-    -------
-    dict
-        ``{"operating": {...}, "excitation": [...], "load": [...]}`` (the entries
-        present), values in SI that read back to the same floats.
 
     Raises
     ------
@@ -194,15 +179,11 @@ def write_sections(model) -> dict:
             raise ModelError(f"cannot save the {src.type!r} source: its type has no "
                              "model-file writer")
         ex.append({"type": src.type, **write(src)})
-    op = getattr(model, "operating", None)
-    doc = {"operating": None if op is None else _write_operating(op), "excitation": ex,
+    op = getattr(model, "operating", None)  # its margin is written even at its default
+    doc = {"operating": None if op is None else write_source(op, SOURCE_SCHEMA["operating"])
+           | {"margin": float(op.margin)}, "excitation": ex,
            "load": [write_load(ld) for ld in getattr(model, "loads", ()) or ()]}
     return {k: v for k, v in doc.items() if v}
-
-
-def _write_operating(op: Operating) -> dict:
-    # the margin is written even at its default: it is a verdict
-    return write_source(op, SOURCE_SCHEMA["operating"]) | {"margin": float(op.margin)}
 
 
 def write_load(ld) -> dict:
@@ -221,35 +202,131 @@ def write_load(ld) -> dict:
              if v is not None} | write_source(ld, SOURCE_SCHEMA["load"][-1:]))
 
 
+def _read(t: Table, name: str, cls, rated=None, **extra):
+    """A table of declared keys (``SOURCE_SCHEMA[name]``): its rules, its keys, and its
+    class or the class's constructor of a key that derives a field (``SOURCE_MAKERS``)."""
+    fields, makers = SOURCE_SCHEMA[name], SOURCE_MAKERS.get(name, {})
+    check_rules(t, SOURCE_RULES.get(name, ()))
+    given = next((k for k in makers if k in t.data), None)
+    kw = read_source(t, fields, cls, rated=rated, skip=[
+        f.key for f in fields if given and f.alternative == given])
+    t.finish()
+    return call(t, getattr(cls, makers[given]) if given else cls, **kw, **extra)
+
+
 def _reader(kind: str):
-    """The reader of a type whose keys are all declared: its rules, its keys (torque lists
-    as fractions of a ``rated_torque`` if it has that key) and its class, or the class's
-    constructor of a rating (:data:`~torsion.excitation.schema.SOURCE_MAKERS`)."""
+    """The reader of a type whose keys are all declared (torque lists as fractions of a
+    ``rated_torque`` if it has that key)."""
     name = f"excitation.{kind}"
-    fields, rules = SOURCE_SCHEMA[name], SOURCE_RULES.get(name, ())
-    makers = SOURCE_MAKERS.get(name, {})
-    rated = any(f.key == "rated_torque" and f.kind == "special" for f in fields)
-
-    def read(t: Table, base: Path):
-        cls = source_entry(kind).cls
-        check_rules(t, rules)
-        given = next((k for k in makers if k in t.data), None)
-        torque = t.quantity("rated_torque", "torque", None, positive=True) if rated else None
-        kw = read_source(t, fields, cls, rated=torque, skip=[
-            f.key for f in fields if given and f.alternative == given])
-        return (getattr(cls, makers[given]) if given else cls)(**kw)
-    return read
+    rated = any(f.key == "rated_torque" and f.kind == "special" for f in SOURCE_SCHEMA[name])
+    return lambda t, base: _read(t, name, source_entry(kind).cls, rated=t.quantity(
+        "rated_torque", "torque", None, positive=True) if rated else None)
 
 
-def _write(src) -> dict:
-    return write_source(src, SOURCE_SCHEMA[f"excitation.{src.type}"])
+def _read_engine(t: Table, base: Path):
+    from ..excitation.engine import EngineSource, TangentialEffort, cycle_length
+    from ..excitation.kinematics import SliderCrank
+    from ..excitation.pressure import SyntheticPressure
+
+    fields = SOURCE_SCHEMA["excitation.engine"]
+    kw = read_source(t, fields[:2], EngineSource)
+    period = call(t, cycle_length, kw["cycle"])
+    check_rules(t, SOURCE_RULES["excitation.engine"])
+    order = t.has("firing_order")
+    kw |= read_source(t, fields[2:], EngineSource, skip=("firing_angles",) if order else (),
+                      given=kw)
+    crank = call(t, SliderCrank, kw["stroke"] / 2, kw["rod"], kw.get("pin_offset", 0.0))
+    pressure = _card(t, base, period)
+    if pressure is None and t.has("synthetic"):
+        s = SubTable(t.raw("synthetic"), t, "synthetic")
+        pressure = _read(s, "excitation.synthetic", SyntheticPressure, crank=crank,
+                         bore=kw["bore"], period=period, **(
+                             {"cylinders": len(kw["at"])} if "rated_power" in s.data else {}))
+        call(s, pressure.heat)  # an unreachable peak pressure or IMEP is refused, placed
+    elif pressure is None:
+        s = SubTable(t.raw("tangential_effort"), t, "tangential_effort")
+        te = read_source(s, TANGENTIAL, None)
+        raw, rel, where = s.raw("coefficients"), te.get("relative", False), s.where(
+            "coefficients")
+        if not isinstance(raw, list):
+            raise s.error(f"expected one entry per order ({len(te['orders'])}), got "
+                          f"{short(raw)}", "coefficients")
+        te["coefficients"] = [[_coef(x, rel, f"{where}[{k}]") for x in c]
+                              if isinstance(c, list) and "imep_points" in te
+                              else _coef(c, rel, f"{where}[{k}]") for k, c in enumerate(raw)]
+        s.finish()
+        pressure = call(s, TangentialEffort.from_table, cycle=kw["cycle"], **te)
+    return call(t, EngineSource.from_firing_order if order else EngineSource,
+                pressure=pressure, **kw)
+
+
+def _write_engine(e) -> dict:
+    from ..excitation.engine import TangentialEffort
+    from ..excitation.pressure import PressureCard, SyntheticPressure
+
+    p = e.pressure
+    d = write_source(e, SOURCE_SCHEMA["excitation.engine"], skip=(
+        "compression_ratio",) if e.compression_ratio == getattr(p, "compression_ratio",
+                                                                 None) else ())
+    if isinstance(p, PressureCard):
+        return d | _write_card(p)
+    if isinstance(p, SyntheticPressure):
+        return d | {"synthetic": write_source(p, SOURCE_SCHEMA["excitation.synthetic"])}
+    if not isinstance(p, TangentialEffort):
+        raise ModelError(f"cannot save the engine's pressure model ({type(p).__name__}): "
+                         "not a card, synthetic or tangential-effort model")
+    te = write_source(p, TANGENTIAL) | {
+        "coefficients": [si_text(c, "pressure") for c in p.coefficients]}
+    if p.imep is None and p.mean:  # built in Python with a mean: the IMEP that gives it
+        te["imep"] = si_text(p.mean * (math.pi if e.cycle == 2 else 2 * math.pi), "pressure")
+    return d | {"tangential_effort": te}
+
+
+#: The keys of a throw that the ``[[excitation]]`` table may give for every throw.
+_SHARED = SOURCE_SCHEMA["excitation.throw"][7:10]
+
+
+def _read_compressor(t: Table, base: Path):
+    from ..excitation.compressor import CompressorSource, Throw
+
+    shared, raw = read_source(t, _SHARED, None), t.raw("throw")
+    if not isinstance(raw, list) or not raw:
+        raise t.error("write each throw as [[excitation.throw]] (an array of tables)"
+                      if isinstance(raw, dict) else "needs at least one [[excitation.throw]]",
+                      "throw")
+    throws = []
+    for k, item in enumerate(raw):
+        s = Table(item, "excitation.throw", k, t.file, t.line)
+        kw = {**shared, **read_source(s, _SHARED, None)}
+        for f in (f for f in _SHARED if f.name not in kw):
+            raise s.error("is missing (here or in the [[excitation]] table)", f.key)
+        kw |= read_source(s, SOURCE_SCHEMA["excitation.throw"], Throw,
+                          skip=("crank_angle", *kw))
+        kw["crank_angle"] = s.quantity("crank_angle", "angle", 0.0)
+        kw |= {c: _card(s, base, 2 * math.pi, c) for c in ("head_card", "crank_card")}
+        throws.append(call(s, Throw, **kw))
+        s.finish()
+    return CompressorSource(throws=tuple(throws), **read_source(
+        t, SOURCE_SCHEMA["excitation.compressor"], CompressorSource))
+
+
+def _write_compressor(src) -> dict:
+    def throw(th):  # the shared keys are written on every throw, even at their default
+        return (write_source(th, SOURCE_SCHEMA["excitation.throw"], skip=[
+            f.key for f in _SHARED]) | {f.key: float(getattr(th, f.name)) if f.kind ==
+                                        "number" else si_text(getattr(th, f.name), f.kind)
+                                        for f in _SHARED}
+                | {k: v for c in ("head_card", "crank_card") if getattr(th, c) is not None
+                   for k, v in _write_card(getattr(th, c), c).items()})
+
+    return write_source(src, SOURCE_SCHEMA["excitation.compressor"]) | {
+        "throw": [throw(th) for th in src.throws]}
 
 
 source_types()  # the built-in classes are registered
 for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
               "motor_startup", "short_circuit"):
-    register_file_format(_type, getattr(excitation_engine_readers, f"_read_{_type}", None)
-                         or _reader(_type),
-                         getattr(excitation_engine_readers, f"_write_{_type}", None)
-                         or _write)
+    register_file_format(_type, globals().get(f"_read_{_type}") or _reader(_type),
+                         globals().get(f"_write_{_type}")
+                         or (lambda s: write_source(s, SOURCE_SCHEMA[f"excitation.{s.type}"])))
 del _type

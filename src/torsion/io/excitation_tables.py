@@ -10,7 +10,7 @@ from pathlib import Path
 from ..errors import ModelError, ModelFileError
 from ..units import short, si_text, to_si
 from .key_rules import one_of
-from .tables import Table
+from .tables import Table, call
 
 _PLAIN_HZ = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([kM]?)Hz\s*")
 _PREFIX = {"": 1.0, "k": 1e3, "M": 1e6}
@@ -60,9 +60,8 @@ def _numbers(t: Table, key: str, *, integer=False, positive=False, maximum=None,
 
 
 def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tuple:
-    """Read a two-column CSV pressure card: crank angle and pressure.
-
-    Lines starting with ``#`` and a first non-numeric (header) line are skipped.
+    """Read a two-column CSV pressure card (crank angle, pressure); lines starting with
+    ``#`` and a first non-numeric (header) line are skipped.
 
     Parameters
     ----------
@@ -84,53 +83,45 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ModelFileError(f"{where}: cannot read the card {str(path)!r} ({exc})") from None
-    ang, pre = [], []
-    fa = to_si(f"1 {units[0]}", "angle", where)
-    fp = to_si(f"1 {units[1]}", "pressure", where)
+    scale = to_si(f"1 {units[0]}", "angle", where), to_si(f"1 {units[1]}", "pressure", where)
+    rows = []
     for n, row in enumerate(csv.reader(text.splitlines()), start=1):
-        if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+        if not "".join(row).strip() or row[0].lstrip().startswith("#"):
             continue
         try:
             vals = [float(x) for x in row if x.strip()]
         except ValueError:
-            if not ang:
+            if not rows:
                 continue  # header
             raise ModelFileError(f"{path}:{n}: expected two numbers, got {short(row)}") from None
         if len(vals) != 2 or not all(math.isfinite(x) for x in vals):
             raise ModelFileError(f"{path}:{n}: expected two finite numbers (angle, "
                                  f"pressure), got {short(row)}")
-        ang.append(vals[0] * fa)
-        pre.append(vals[1] * fp)
-    if len(ang) < 4:
+        rows.append((vals[0] * scale[0], vals[1] * scale[1]))
+    if len(rows) < 4:
         raise ModelFileError(f"{path}: a pressure card needs at least 4 rows of angle, "
                              "pressure")
-    return tuple(ang), tuple(pre)
+    return tuple(zip(*rows, strict=True))
 
 
 def _card(t: Table, base: Path, period: float, prefix: str = "card"):
-    """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``."""
+    """A PressureCard from ``card`` (CSV file) or ``card_angle``/``card_pressure``, or None."""
     from ..excitation.pressure import PressureCard
 
-    one_of(t, (prefix, f"{prefix}_angle"))
-    f, units = t.string(prefix, None), t.raw(f"{prefix}_units", None)
-    if f is not None:
+    given, units = one_of(t, (prefix, f"{prefix}_angle")), t.raw(f"{prefix}_units", None)
+    if given == [prefix]:
+        f = t.string(prefix)
         if units is not None and (not isinstance(units, list) or len(units) != 2
                                   or not all(isinstance(u, str) for u in units)):
             raise t.error("expected two unit names, e.g. [\"deg\", \"bar\"]",
                           f"{prefix}_units")
         ang, pre = read_csv_card(base / f, tuple(units or ("deg", "bar")), t.where(prefix))
-    elif t.has(f"{prefix}_angle"):
-        if units is not None:
-            raise t.error("only for a CSV card; give units in the values",
-                          f"{prefix}_units")
+    elif units is not None:
+        raise t.error("only for a CSV card; give units in the values", f"{prefix}_units")
+    elif given:
         ang = tuple(t.quantity_list(f"{prefix}_angle", "angle"))
         pre = tuple(t.quantity_list(f"{prefix}_pressure", "pressure", length=len(ang)))
-    else:
-        return None
-    try:
-        return PressureCard(ang, pre, period)
-    except ModelError as exc:
-        raise t.error(str(exc), prefix if f is not None else f"{prefix}_angle") from None
+    return call(t, PressureCard, ang, pre, period, at_key=given[0]) if given else None
 
 
 def _torque(x, where: str, what: str = "pressure") -> float:
