@@ -1,9 +1,6 @@
-"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables of a model file
-(``docs/model-format-excitation.md``), read and written from their declarations
-(:mod:`torsion.excitation.schema`), each ``type``'s reader and writer registered in
-:mod:`torsion.excitation.registry`; CSV pressure cards are read relative to the model
-file's directory and saved inline.
-"""
+"""The ``[operating]``, ``[[excitation]]`` and ``[[load]]`` tables, read and written from
+their declarations (:mod:`torsion.excitation.schema`), each excitation ``type``'s reader and
+writer registered in :mod:`torsion.excitation.registry`."""
 
 from __future__ import annotations
 
@@ -25,9 +22,8 @@ from .tables import SubTable, Table, array_tables, call, plain_table
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
-#: Every key an ``[[excitation]]`` table may hold, over all the types (and a compressor's
-#: throws, refused at the table level when it is finished): a key outside these is
-#: named before any other error.
+#: Every key an ``[[excitation]]`` table may hold, over all the types and the throws (a
+#: key outside these is named before any other error).
 EXCITATION_KEYS = frozenset({"type"}).union(*(keys(v) for k, v in SOURCE_SCHEMA.items()
                                               if k.startswith("excitation.")
                                               and k != "excitation.synthetic"))
@@ -40,12 +36,9 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
 
     Parameters
     ----------
-    data : dict
-        The whole parsed model file.
-    source : str
-        File name for messages.
-    lines : dict
-        Header line numbers (from :func:`torsion.io.tables.header_lines`).
+    data, source, lines : dict, str, dict
+        The parsed file, its name for messages and its header lines
+        (:func:`torsion.io.tables.header_lines`).
     """
     if "operating" not in data:
         return None
@@ -58,12 +51,9 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
 
     Parameters
     ----------
-    data : dict
-        The whole parsed model file.
-    source : str
-        File name (CSV cards are read relative to its directory).
-    lines : dict
-        Header line numbers.
+    data, source, lines : dict, str, dict
+        The parsed file, its name (CSV cards are read relative to its directory) and its
+        header lines.
     """
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
@@ -82,12 +72,8 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
 
     Parameters
     ----------
-    data : dict
-        The whole parsed model file.
-    source : str
-        File name for messages.
-    lines : dict
-        Header line numbers.
+    data, source, lines : dict, str, dict
+        The parsed file, its name for messages and its header lines.
     train : Train
         The model's train (``at`` must name one of its inertias).
     """
@@ -140,14 +126,10 @@ def check_stations(excitations, train, source: str, lines) -> None:
 
     Parameters
     ----------
-    excitations : tuple
-        Source objects from :func:`read_excitations`.
-    train : Train
-        The model's train.
-    source : str
-        File name for messages.
-    lines : dict
-        Header line numbers.
+    excitations, train : tuple, Train
+        The sources (:func:`read_excitations`) and the model's train.
+    source, lines : str, dict
+        File name and header lines, for messages.
     """
     names, at = sorted(train.station_names), lines.get("excitation", [])
     for i, src in enumerate(excitations):
@@ -300,12 +282,9 @@ def _read_compressor(t: Table, base: Path):
         kw = {**shared, **read_source(s, _SHARED, None)}
         for f in (f for f in _SHARED if f.name not in kw):
             raise s.error("is missing (here or in the [[excitation]] table)", f.key)
-        kw |= read_source(s, SOURCE_SCHEMA["excitation.throw"], Throw,
-                          skip=("crank_angle", *kw))
-        kw["crank_angle"] = s.quantity("crank_angle", "angle", 0.0)
-        kw |= {c: _card(s, base, 2 * math.pi, c) for c in ("head_card", "crank_card")}
-        throws.append(call(s, Throw, **kw))
-        s.finish()
+        throws.append(read_table(s, SOURCE_SCHEMA["excitation.throw"], Throw, (), (
+            "crank_angle", *kw), crank_angle=s.quantity("crank_angle", "angle", 0.0), **{
+                c: _card(s, base, 2 * math.pi, c) for c in ("head_card", "crank_card")}, **kw))
     return CompressorSource(throws=tuple(throws), **read_source(
         t, SOURCE_SCHEMA["excitation.compressor"], CompressorSource))
 

@@ -21,8 +21,7 @@ def _hz_text(f: float) -> str:
 
 
 def _hz(t: Table, key: str) -> float:
-    """A frequency in Hz, with its unit (a bare number would be rad/s); a value written
-    in Hz (kHz, MHz) is taken as that number exactly, so that it reads back equal."""
+    """A frequency in Hz, with its unit (a bare number is refused); "50 Hz" read exactly."""
     v = t.raw(key)
     if isinstance(v, int | float) and not isinstance(v, bool):
         raise t.error(f"write the unit, e.g. \"{v:g} Hz\" or \"{v / 1e3:g} kHz\": a bare "
@@ -124,18 +123,17 @@ def _card(t: Table, base: Path, period: float, prefix: str = "card"):
     return call(t, PressureCard, ang, pre, period, at_key=given[0]) if given else None
 
 
-def _torque(x, where: str, what: str = "pressure") -> float:
-    try:
-        return to_si(x, what, where)
-    except ModelError as exc:
-        raise ModelFileError(str(exc)) from None
-
-
-def _coef(x, rel: bool, where: str) -> float:
-    if rel and (isinstance(x, bool) or not isinstance(x, int | float)):
+def _coef(x, rel: bool, where: str, kind: str = "pressure") -> float:
+    """A quantity of ``kind`` at ``where`` (with ``rel``: a plain fraction)."""
+    if not rel:
+        try:
+            return to_si(x, kind, where)
+        except ModelError as exc:
+            raise ModelFileError(str(exc)) from None
+    if isinstance(x, bool) or not isinstance(x, int | float):
         raise ModelFileError(f"{where}: relative coefficients are plain fractions, "
                              f"got {short(x)}")
-    return float(x) if rel else _torque(x, where)
+    return float(x)
 
 
 def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
@@ -152,7 +150,7 @@ def _amplitudes(t: Table, key: str, rated: float | None) -> list[float]:
                           "not given; write torques with units (\"120 N*m\") or add "
                           "'rated_torque'", key)
         out.append(float(x) * rated if isinstance(x, int | float)
-                   else _torque(x, f"{t.where(key)}[{k}]", "torque"))
+                   else _coef(x, False, f"{t.where(key)}[{k}]", "torque"))
         if not math.isfinite(out[-1]) or out[-1] < 0:
             raise t.error(f"entry {k + 1} must be >= 0", key)
     return out
