@@ -142,17 +142,13 @@ def check_stations(excitations, train, source: str, lines) -> None:
 
 def write_sections(model) -> dict:
     """The ``operating``, ``excitation`` and ``load`` entries (those present) for
-    :func:`torsion.io.dumps`, values in SI that read back to the same floats.
+    :func:`torsion.io.dumps`, values in SI that read back to the same floats (a
+    ModelError for a source whose type has no model-file writer).
 
     Parameters
     ----------
     model : Model
         The model being written.
-
-    Raises
-    ------
-    ModelError
-        For a source whose type has no model-file writer.
     """
     ex = []
     for src in getattr(model, "excitations", ()) or ():
@@ -184,25 +180,20 @@ def write_load(ld) -> dict:
              if v is not None} | write_source(ld, SOURCE_SCHEMA["load"][-1:]))
 
 
-def _read(t: Table, name: str, cls, rated=None, **extra):
-    """A table of declared keys (``SOURCE_SCHEMA[name]``): its rules, its keys, and its
-    class or the class's constructor of a key that derives a field (``SOURCE_MAKERS``)."""
+def _read(t: Table, name: str, cls=None, **extra):
+    """A table of declared keys (``SOURCE_SCHEMA[name]``; torque lists as fractions of a
+    special ``rated_torque``): its rules, its keys, and its class (that of the type by
+    default) or the class's constructor of a key that derives a field (``SOURCE_MAKERS``)."""
     fields, makers = SOURCE_SCHEMA[name], SOURCE_MAKERS.get(name, {})
+    cls = cls or source_entry(name.removeprefix("excitation.")).cls
     check_rules(t, SOURCE_RULES.get(name, ()))
+    rated = any(f.key == "rated_torque" and f.kind == "special" for f in fields)
     given = next((k for k in makers if k in t.data), None)
-    kw = read_source(t, fields, cls, rated=rated, skip=[
-        f.key for f in fields if given and f.alternative == given])
+    kw = read_source(t, fields, cls, rated=t.quantity("rated_torque", "torque", None,
+                                                      positive=True) if rated else None,
+                     skip=[f.key for f in fields if given and f.alternative == given])
     t.finish()
     return call(t, getattr(cls, makers[given]) if given else cls, **kw, **extra)
-
-
-def _reader(kind: str):
-    """The reader of a type whose keys are all declared (torque lists as fractions of a
-    ``rated_torque`` if it has that key)."""
-    name = f"excitation.{kind}"
-    rated = any(f.key == "rated_torque" and f.kind == "special" for f in SOURCE_SCHEMA[name])
-    return lambda t, base: _read(t, name, source_entry(kind).cls, rated=t.quantity(
-        "rated_torque", "torque", None, positive=True) if rated else None)
 
 
 def _read_engine(t: Table, base: Path):
@@ -305,7 +296,8 @@ def _write_compressor(src) -> dict:
 source_types()  # the built-in classes are registered
 for _type in ("harmonic", "engine", "compressor", "propeller", "ripple", "vfd", "cardan",
               "motor_startup", "short_circuit"):
-    register_file_format(_type, globals().get(f"_read_{_type}") or _reader(_type),
+    register_file_format(_type, globals().get(f"_read_{_type}")
+                         or (lambda t, base, name=f"excitation.{_type}": _read(t, name)),
                          globals().get(f"_write_{_type}")
                          or (lambda s: write_source(s, SOURCE_SCHEMA[f"excitation.{s.type}"])))
 del _type

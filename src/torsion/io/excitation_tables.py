@@ -59,8 +59,9 @@ def _numbers(t: Table, key: str, *, integer=False, positive=False, maximum=None,
 
 
 def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tuple:
-    """Read a two-column CSV pressure card (crank angle, pressure); lines starting with
-    ``#`` and a first non-numeric (header) line are skipped.
+    """A two-column CSV pressure card (crank angle, pressure) as ``(angles, pressures)``,
+    tuples in radians and pascals; ``#`` lines and a first non-numeric (header) line are
+    skipped.
 
     Parameters
     ----------
@@ -70,11 +71,6 @@ def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tupl
         Units of the two columns (default degrees and bar).
     where : str
         Location for messages.
-
-    Returns
-    -------
-    (angles, pressures) : tuple of tuple of float
-        Radians and pascals.
     """
     import csv
 
