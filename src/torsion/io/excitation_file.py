@@ -172,12 +172,11 @@ def write_load(ld) -> dict:
     ld : torsion.excitation.load.Load
         The load.
     """
-    def text(v, kind):      # Load keeps a table's lists as tuples, an unused key None
-        return [si_text(x, kind) for x in v] if isinstance(v, tuple) else si_text(v, kind)
-
-    d = {"at": ld.at, "law": ld.law, "torque": ld.torque, "speed": ld.speed}
-    return ({k: v if k in ("at", "law") else text(v, k) for k, v in d.items()
-             if v is not None} | write_source(ld, SOURCE_SCHEMA["load"][-1:]))
+    out = {"at": ld.at, "law": ld.law}
+    for k in ("torque", "speed"):   # a table's lists are tuples; a key the law ignores None
+        if (v := getattr(ld, k)) is not None:
+            out[k] = [si_text(x, k) for x in v] if isinstance(v, tuple) else si_text(v, k)
+    return out | write_source(ld, SOURCE_SCHEMA["load"][-1:])
 
 
 def _read(t: Table, name: str, cls=None, **extra):
