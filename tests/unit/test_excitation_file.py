@@ -296,6 +296,10 @@ BAD = [
      "bore = 0.2\nstroke = 0.1\nrod = 0.4\nhead_card = \"x.csv\"\n"
      "head_card_angle = [0, 1, 2, 3]\nhead_card_pressure = [1, 2, 3, 4]\n",
      r"key 'head_card_angle': give one of 'head_card', 'head_card_angle'"),
+    # card units without a CSV card (they used to pass unread)
+    ("[[excitation]]\ntype = \"engine\"\nat = [\"A\"]\ncycle = 4\nbore = 0.1\nstroke = 0.1\n"
+     "rod = 0.2\nfiring_order = [1]\ncard_units = [\"deg\", \"bar\"]\n[excitation.synthetic]\n"
+     "compression_ratio = 15\nimep = \"10 bar\"\n", r"key 'card_units': only for a CSV card"),
     # the Hz trap: a bare line frequency would be rad/s, so it is refused
     ("[[excitation]]\ntype = \"vfd\"\nat = \"A\"\npole_pairs = 2\namplitudes = [\"1 N*m\"]\n"
      "line_frequency = 50\n", r"key 'line_frequency': write the unit, e.g. \"50 Hz\""),
