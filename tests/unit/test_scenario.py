@@ -73,3 +73,19 @@ def test_event_refuses(kw, pattern):
 
 def test_event_kinds_are_the_issues():
     assert EVENT_KINDS == ("misfire", "short_circuit", "trip", "clutch", "load_step")
+
+
+def test_python_api_checks_names_and_cylinder_lists():
+    from torsion.model.model import Model
+    from torsion.model.parts import Inertia
+    from torsion.model.train import Train
+
+    train = Train("t", [Inertia("A", 1.0)], [])
+    sc = Scenario("x", 1.0, 100.0)
+    with pytest.raises(ModelError, match="a second scenario called 'x'") as info:
+        Model(train=train, scenarios=(sc, sc))
+    assert info.value.key == "name" and info.value.index == ("scenario", 1)
+    two = ScenarioEvent.each(kind="misfire", time=0.1, cylinder=[1, 3])
+    assert [e.cylinder for e in two] == [1, 3]
+    with pytest.raises(ModelError, match="empty list"):
+        ScenarioEvent.each(kind="misfire", time=0.1, cylinder=[])

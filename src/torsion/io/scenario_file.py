@@ -1,23 +1,18 @@
 """The ``[[scenario]]`` tables of a model file: transient scenarios, read and written.
 
-Read by :func:`torsion.io.model_file._build` once the rest of the model is known (the
-stations, shafts and excitations a scenario names are checked), written by
-:func:`torsion.io.model_writer.dumps`.  The keys are declared in
-:data:`torsion.io.schema.SCHEMA` (``scenario``, ``scenario.initial``, ``scenario.drive``,
-``scenario.load``, ``scenario.event``; ``docs/model-format-scenario.md``).  Every message
-names the file, the line, the scenario, the sub-table and the key.
+The keys are declared in :data:`torsion.io.schema.SCHEMA` (``scenario``, ``scenario.initial``,
+``scenario.drive``, ``scenario.load``, ``scenario.event``; ``docs/model-format-scenario.md``)
+and the checks are the model's (:mod:`torsion.model.scenario`, unique names:
+:class:`~torsion.model.model.Model`).  Every message names the file, the line, the scenario,
+the sub-table and the key.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..errors import ModelError
-from ..model.scenario import (
-    SCENARIO_LAWS,
-    InitialState,
-    Scenario,
-    ScenarioEvent,
-    check_scenario,
-)
+from ..model.scenario import SCENARIO_LAWS, InitialState, Scenario, ScenarioEvent, check_scenario
 from ..units import short
 from .schema import SCHEMA, keys, read_fields, read_source, read_table, write_fields
 from .tables import SubTable, Table, array_tables, call, located
@@ -51,67 +46,51 @@ def read_scenarios(data: dict, source: str, lines, model) -> tuple:
     ModelFileError
         For a bad key or value, naming file:line, scenario, table and key.
     """
-    at = lines.get("scenario", [])
-    out: list = []
+    at, out = lines.get("scenario", []), ()
     for i, t in enumerate(array_tables(data, "scenario", source, lines,
                                        SCENARIO_KEYS["scenario"])):
         nxt = at[i + 1] if i + 1 < len(at) else None
-        subs = {k: _nested_tables(t, lines, nxt, k) if t.has(k) else []
-                for k in ("load", "event")}
-        sc = _read_one(t, subs)
-        first = next((j for j, s in enumerate(out) if s.name == sc.name), None)
-        if first is not None:
-            raise t.error(f"a second scenario called {sc.name!r} (the first is "
-                          f"[[scenario]] #{first + 1})", "name")
+        subs = {k: _sub_tables(t, k, lines, nxt) for k in ("load", "event")}
+        initial = {st: read_table(SubTable(v, t, f"initial.{st}"), SCHEMA["scenario.initial"],
+                                  InitialState) for st, v in _initial(t).items()}
+        loads = tuple(map(_read_load, subs["load"]))
+        events = [(et, e) for et in subs["event"] for e in _read_event(et)]
+        subs["event"] = [et for et, _ in events]    # the table of each event
+        kw = read_source(t, SCHEMA["scenario"], Scenario)
+        t.finish()
         try:
+            sc = Scenario(**kw, initial=initial, loads=loads, events=tuple(e for _, e in events))
+            replace(model, scenarios=(*out, sc))      # a name used twice
             check_scenario(sc, model)
-        except ModelError as exc:
-            raise _placed(t, subs, sc.events, exc) from None
-        out.append(sc)
-    return tuple(out)
+        except ModelError as exc:       # placed at the table its index names
+            kind, j = getattr(exc, "index", None) or (None, None)
+            raise located(subs[kind][j] if kind in subs else t, exc) from None
+        out += (sc,)
+    return out
 
 
-def _placed(t: Table, subs: dict, events, exc: ModelError):
-    """The error at the table it names (``exc.index = (kind, i)``), else the scenario's."""
-    kind, j = getattr(exc, "index", None) or (None, None)
-    if kind == "event":  # a list of cylinders is one table, several events
-        j = getattr(events[j], "_table", j)
-    return located(subs[kind][j] if kind else t, exc)
-
-
-def _nested_tables(t: Table, lines, nxt, kind: str) -> list:
-    section = f"scenario.{kind}"
-    items = t.raw(kind)
-    if isinstance(items, dict):
-        raise t.error(f"write [[{section}]] (an array of tables), not [{section}]", kind)
-    if not isinstance(items, list):
-        raise t.error(f"expected [[{section}]] tables, got {short(items)}", kind)
-    sub = [n for n in lines.get(section, []) if (t.line is None or n > t.line)
-           and (nxt is None or n < nxt)]
-    for j, d in enumerate(items):
-        if not isinstance(d, dict):
-            raise t.error(f"entry {j + 1}: expected a table, got {short(d)}", kind)
-    return [Table(d, section, j, t.file, sub[j] if j < len(sub) else t.line,
-                  keys=SCENARIO_KEYS[section], outer=t) for j, d in enumerate(items)]
-
-
-def _read_one(t: Table, subs: dict) -> Scenario:
-    initial = {}
+def _initial(t: Table) -> dict:
     raw = t.raw("initial", {})
     if not isinstance(raw, dict):
         raise t.error("expected a table { STATION = { angle = ..., speed = ... } }, "
                       f"got {short(raw)}", "initial")
-    for st, value in raw.items():
-        initial[st] = read_table(SubTable(value, t, f"initial.{st}"),
-                                 SCHEMA["scenario.initial"], InitialState)
-    loads = tuple(_read_load(lt) for lt in subs["load"])
-    events = tuple(e for et in subs["event"] for e in _read_event(et))
-    kw = read_source(t, SCHEMA["scenario"], Scenario)
-    t.finish()
-    try:
-        return Scenario(**kw, initial=initial, loads=loads, events=events)
-    except ModelError as exc:
-        raise _placed(t, subs, events, exc) from None
+    return raw
+
+
+def _sub_tables(t: Table, kind: str, lines, nxt) -> list:
+    """The ``[[scenario.KIND]]`` tables of scenario ``t``, each at its own header line."""
+    section, items = f"scenario.{kind}", t.raw(kind, [])
+    if isinstance(items, dict):
+        raise t.error(f"write [[{section}]] (an array of tables), not [{section}]", kind)
+    if not isinstance(items, list):
+        raise t.error(f"expected [[{section}]] tables, got {short(items)}", kind)
+    for j, d in enumerate(items):
+        if not isinstance(d, dict):
+            raise t.error(f"entry {j + 1}: expected a table, got {short(d)}", kind)
+    at = [n for n in lines.get(section, []) if (t.line is None or n > t.line)
+          and (nxt is None or n < nxt)]
+    return [Table(d, section, j, t.file, at[j] if j < len(at) else t.line,
+                  keys=SCENARIO_KEYS[section], outer=t) for j, d in enumerate(items)]
 
 
 def _read_load(t: Table):
@@ -127,20 +106,13 @@ def _read_load(t: Table):
     return call(t, Load, **kw, torque=torque, speed=speed, where=t.where(), at_key="torque")
 
 
-def _read_event(t: Table) -> list:
+def _read_event(t: Table) -> tuple:
     kw = read_fields(t, SCHEMA["scenario.event"], ScenarioEvent)
-    cyl = t.raw("cylinder", None)
-    cylinders = cyl if isinstance(cyl, list) else [cyl]
-    if not cylinders:
-        raise t.error("expected cylinder numbers, got an empty list", "cylinder")
+    cylinder = t.raw("cylinder", None)
     t.finish()
-    out = [call(t, ScenarioEvent, **kw, cylinder=c) for c in cylinders]
-    for ev in out:
-        object.__setattr__(ev, "_table", t.index)  # not a field: not compared
-    return out
+    return call(t, ScenarioEvent.each, **kw, cylinder=cylinder)
 
 
-# --------------------------------------------------------------------------- writing
 def write_scenarios(scenarios) -> list[dict]:
     """The ``[[scenario]]`` tables of a model's scenarios (SI values that read back equal).
 
@@ -157,16 +129,10 @@ def write_scenarios(scenarios) -> list[dict]:
     """
     from .excitation_file import write_load
 
-    out = []
-    for sc in scenarios:
-        d = write_fields(sc, SCHEMA["scenario"])
-        if sc.initial:
-            d["initial"] = {st: write_fields(InitialState(*v), SCHEMA["scenario.initial"])
-                            for st, v in sc.initial.items()}
-        if sc.loads:
-            d["load"] = [write_load(ld) for ld in sc.loads]
-        if sc.events:
-            d["event"] = [write_fields(ev, SCHEMA["scenario.event"]) | (
-                {} if ev.cylinder is None else {"cylinder": ev.cylinder}) for ev in sc.events]
-        out.append(d)
-    return out
+    return [write_fields(sc, SCHEMA["scenario"]) | {k: v for k, v in (
+        ("initial", {st: write_fields(InitialState(*v), SCHEMA["scenario.initial"])
+                     for st, v in sc.initial.items()}),
+        ("load", [write_load(ld) for ld in sc.loads]),
+        ("event", [write_fields(ev, SCHEMA["scenario.event"]) | (
+            {} if ev.cylinder is None else {"cylinder": ev.cylinder}) for ev in sc.events]),
+    ) if v} for sc in scenarios]

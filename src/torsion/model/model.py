@@ -33,7 +33,7 @@ class Model:
     loads : tuple, optional
         Steady load torques (``[[load]]``): :class:`torsion.excitation.load.Load`.
     scenarios : tuple, optional
-        Transient scenarios (``[[scenario]]``):
+        Transient scenarios (``[[scenario]]``), each of its own name:
         :class:`torsion.model.scenario.Scenario`.
     measurements : tuple, optional
         Measured records compared in the report (``[[measurement]]``):
@@ -53,6 +53,18 @@ class Model:
     scenarios: tuple = ()
     measurements: tuple = ()
     rotor: Any = None
+
+    def __post_init__(self):
+        names = [getattr(sc, "name", None) for sc in self.scenarios]
+        for j, n in enumerate(names):
+            if n in names[:j]:
+                from ..errors import ModelError
+
+                msg = (f"a second scenario called {n!r} (the first is scenario "
+                       f"#{names.index(n) + 1})")
+                err = ModelError(msg)
+                err.key, err.bare, err.index = "name", msg, ("scenario", j)
+                raise err
 
     @property
     def name(self) -> str:

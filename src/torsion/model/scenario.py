@@ -142,6 +142,22 @@ class ScenarioEvent:
     cylinder: int | None = None
     name: str = ""
 
+    @classmethod
+    def each(cls, cylinder=None, **kw) -> tuple:
+        """The events of one description: one per cylinder of a list (several misfires).
+
+        Parameters
+        ----------
+        cylinder : int or list of int, optional
+            The cylinder, or a non-empty list of them.
+        **kw
+            The other fields.
+        """
+        cylinders = cylinder if isinstance(cylinder, list | tuple) else [cylinder]
+        if not cylinders:
+            raise _bad("expected cylinder numbers, got an empty list", "cylinder")
+        return tuple(cls(**kw, cylinder=c) for c in cylinders)
+
     def __post_init__(self):
         if self.kind not in EVENT_KINDS:
             raise _bad(f"unknown event kind {self.kind!r}{did_you_mean(self.kind, EVENT_KINDS)}"
