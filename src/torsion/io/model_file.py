@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-from dataclasses import replace
 from importlib import resources
 from itertools import repeat
 from pathlib import Path
@@ -25,34 +24,15 @@ from ..model.parts import Gear, Inertia, Shaft
 from ..model.schema import RULES
 from ..model.train import Train
 from ..units import _RATE_KINDS, LIMITS
-from .damping_keys import (
-    INERTIA_DAMPING_KEYS,
-    SHAFT_DAMPING_KEYS,
-    read_damping,
-    shaft_damping,
-    station_damping,
-    station_law,
-)
-from .geometry_keys import (
-    COMPONENT_KEYS,
-    COMPONENT_TABLES,
-    INERTIA_GEOMETRY_KEYS,
-    SHAFT_GEOMETRY_KEYS,
-)
+from . import damping_keys as dk
+from . import geometry_keys as geo
+from .damping_keys import read_damping, shaft_damping, station_damping, station_law
 from .key_rules import check_rules
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
 from .schema import SCHEMA, Field, _default, keys, read_fields
-from .tables import (
-    MAX_COUNT,
-    MAX_NUMBER,
-    Table,
-    array_tables,
-    call,
-    header_lines,
-    plain_table,
-)
+from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, call, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
 TOP_LEVEL = {
@@ -67,7 +47,7 @@ TOP_LEVEL = {
     "limit": "acceptance criteria (docs/model-format-limits.md)",
     "scenario": "transient scenarios (docs/model-format-scenario.md)",
 }
-TOP_LEVEL.update(COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
+TOP_LEVEL.update(geo.COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
 TOP_LEVEL["measurement"] = "measured records compared in the report (docs/measurements.md)"
 TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file.py
 
@@ -75,20 +55,23 @@ TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file
 #: before any other error of its table (:class:`~torsion.io.tables.Table`).
 TABLE_KEYS: dict[str, frozenset] = {
     "model": keys("model"),
-    "inertia": keys("inertia") | INERTIA_DAMPING_KEYS | INERTIA_GEOMETRY_KEYS,
-    "shaft": keys("shaft") | SHAFT_DAMPING_KEYS | SHAFT_GEOMETRY_KEYS,
+    "inertia": keys("inertia") | dk.INERTIA_DAMPING_KEYS | geo.INERTIA_GEOMETRY_KEYS,
+    "shaft": keys("shaft") | dk.SHAFT_DAMPING_KEYS | geo.SHAFT_GEOMETRY_KEYS,
     "gear": keys("gear"),
-    **COMPONENT_KEYS,
+    **geo.COMPONENT_KEYS,
     "limit": frozenset().union(*map(keys, LIMIT_SCHEMA.values())),  # over all the types
     "measurement": MEASUREMENT_KEYS,
     **ROTOR_KEYS,
 }
 
 
+def _data():
+    return resources.files("torsion") / "data"
+
+
 def bundled_examples() -> list[str]:
     """Names of the example models shipped with torsion."""
-    root = resources.files("torsion") / "data"
-    return sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml"))
+    return sorted(p.name[:-5] for p in _data().iterdir() if p.name.endswith(".toml"))
 
 
 def example_path(name: str) -> Path:
@@ -98,15 +81,9 @@ def example_path(name: str) -> Path:
     ----------
     name : str
         Example name (see :func:`bundled_examples`), without ``example:``.
-
-    Returns
-    -------
-    pathlib.Path
     """
-    root = resources.files("torsion") / "data"
-    p = root / f"{name}.toml"
+    p, names = _data() / f"{name}.toml", bundled_examples()
     if not p.is_file():
-        names = bundled_examples()
         raise ModelFileError(f"no bundled example called {name!r}{did_you_mean(name, names)}; "
                              f"bundled: {', '.join(names)}")
     return Path(str(p))
@@ -120,23 +97,17 @@ def resolve(path_or_name: str | Path) -> Path:
     path_or_name : str or pathlib.Path
         What the user gave.
 
-    Returns
-    -------
-    pathlib.Path
-
     Raises
     ------
     ModelFileError
         If there is no such file or example.
     """
     s = str(path_or_name)
-    if s.startswith("example:"):
-        return example_path(s.split(":", 1)[1])
-    p = Path(s)
-    if p.exists():
-        return p
-    if "/" not in s and not s.endswith(".toml") and s in bundled_examples():
-        return example_path(s)
+    if not s.startswith("example:") and Path(s).exists():
+        return Path(s)
+    if s.startswith("example:") or ("/" not in s and not s.endswith(".toml")
+                                    and s in bundled_examples()):
+        return example_path(s.removeprefix("example:"))
     raise ModelFileError(f"{s}: no such model file (bundled examples: "
                          f"{', '.join('example:' + n for n in bundled_examples())})")
 
@@ -178,10 +149,6 @@ def loads(text: str, source: str = "<model>") -> Model:
         The TOML text.
     source : str, optional
         A file name for messages.
-
-    Returns
-    -------
-    Model
     """
     from .fast_toml import parse
 
@@ -194,26 +161,29 @@ def loads(text: str, source: str = "<model>") -> Model:
     return _build(fast[0], source, fast[1])
 
 
-def _tables(data: dict, key: str, source: str, lines) -> list[Table]:
-    return array_tables(data, key, source, lines, TABLE_KEYS.get(key))
+_TRAIN_TABLES = ("inertia", "shaft", "gear", *geo.COMPONENT_TABLES)
 
 
-_TRAIN_TABLES = ("inertia", "shaft", "gear", *COMPONENT_TABLES)
-
-
-class _LazyTables(dict):
+class _Tables(dict):
     """Table name -> its :class:`Table` list, made on first use (the quick path needs none)."""
 
     def __init__(self, data, source, lines):
         super().__init__()
-        self._args = (data, source, lines)
+        self.args = data, source, lines
 
     def __missing__(self, key):
-        value = self[key] = _tables(self._args[0], key, *self._args[1:])
+        data, source, lines = self.args
+        value = self[key] = array_tables(data, key, source, lines, TABLE_KEYS.get(key))
         return value
 
 
 def _build(data: dict, source: str, lines) -> Model:
+    from .excitation_file import check_stations, read_excitations, read_loads, read_operating
+    from .limits_file import read_limits
+    from .measurement_file import read_measurements
+    from .rotor_file import read_rotor, torsional_parts
+    from .scenario_file import read_scenarios
+
     for key in data:
         if key not in TOP_LEVEL:
             raise ModelFileError(f"{source}: unknown table [{key}]{did_you_mean(key, TOP_LEVEL)}"
@@ -221,64 +191,49 @@ def _build(data: dict, source: str, lines) -> Model:
     meta = plain_table(data, "model", source, lines, TABLE_KEYS["model"])
     kw = read_fields(meta, SCHEMA["model"], None)
     meta.finish()
-    version = kw.get("format_version", FORMAT_VERSION)
-    if version != FORMAT_VERSION:
+    if kw.get("format_version", FORMAT_VERSION) != FORMAT_VERSION:
         raise meta.error(f"this torsion reads format {FORMAT_VERSION}, the file says "
-                         f"{version}", "format_version")
-    name = kw.get("name", Path(source).stem if source != "<model>" else "model")
-    description, reference = kw.get("description", ""), kw.get("reference")
-
-    tabs = _LazyTables(data, source, lines)
+                         f"{kw['format_version']}", "format_version")
+    tabs, args = _Tables(data, source, lines), (data, source, lines)
     inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
     shafts = _quick(data, "shaft") or [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
-    from .geometry_keys import READERS
-
-    components = [READERS[k](t) for k in COMPONENT_TABLES for t in tabs[k]]
-    rotor = None
-    if any(k in data for k in ROTOR_TABLES):
-        from .rotor_file import read_rotor, torsional_parts
-
-        rotor = read_rotor(tabs, source)
-        # a rotor's own torsional train; broadband dampers attached to its disks
-        # join it (the coupled transients of docs/rotor.md)
-        if rotor is not None and not inertias and all(
-                getattr(c, "table", "") == "broadband_damper"
-                and getattr(c, "attach", None) for c in components):
-            inertias, shafts = torsional_parts(rotor, keep={c.attach for c in components})
+    components = [geo.READERS[k](t) for k in geo.COMPONENT_TABLES for t in tabs[k]]
+    rotor = read_rotor(tabs, source) if any(k in data for k in ROTOR_TABLES) else None
+    # a rotor's own torsional train; broadband dampers attached to its disks join it
+    if rotor is not None and not inertias and all(getattr(c, "table", "") == "broadband_damper"
+                                                  and getattr(c, "attach", None)
+                                                  for c in components):
+        inertias, shafts = torsional_parts(rotor, keep={c.attach for c in components})
     if not inertias and not components:
         raise ModelFileError(f"{source}: the model has no [[inertia]]: add at least one")
     try:
-        train = Train(name, inertias, shafts, gears, reference=reference,
-                      description=description, components=components)
+        train = Train(kw.get("name", Path(source).stem if source != "<model>" else "model"),
+                      inertias, shafts, gears, reference=kw.get("reference"),
+                      description=kw.get("description", ""), components=components)
     except ModelError as exc:
-        key, kind = getattr(exc, "key", None), getattr(exc, "part_kind", None)
-        if key is not None and kind in _TRAIN_TABLES and exc.part_index is not None:
-            raise tabs[kind][exc.part_index].error(getattr(exc, "bare", str(exc)),
-                                                   key) from None
-        cls = ModelFileError if isinstance(exc, UnitError) else type(exc)
-        raise cls(f"{_part_location(exc, source, lines, data)}: {exc}") from None
-    from .excitation_file import check_stations, read_excitations, read_loads, read_operating
-    from .limits_file import read_limits
-
-    operating = read_operating(data, source, lines)
-    excitations = read_excitations(data, source, lines)
+        raise _train_error(exc, tabs, *args) from None
+    operating, excitations = read_operating(*args), read_excitations(*args)
     check_stations(excitations, train, source, lines)
-    loads = read_loads(data, source, lines, train)
-    damping = read_damping(data, source, lines)
-    limits = read_limits(_tables(data, "limit", source, lines), train)
     model = Model(train=train, operating=operating, excitations=excitations,
-                  damping=damping, limits=limits, source=source, loads=loads, rotor=rotor)
-    if "scenario" in data:
-        from .scenario_file import read_scenarios
+                  loads=read_loads(*args, train), damping=read_damping(*args),
+                  limits=read_limits(tabs["limit"], train), source=source, rotor=rotor)
+    model = dataclasses.replace(model, scenarios=read_scenarios(*args, model))
+    return dataclasses.replace(model, measurements=read_measurements(tabs["measurement"], train))
 
-        model = replace(model, scenarios=read_scenarios(data, source, lines, model))
-    if "measurement" in data:
-        from .measurement_file import read_measurements
 
-        model = replace(model, measurements=read_measurements(
-            _tables(data, "measurement", source, lines), train))
-    return model
+def _train_error(exc: ModelError, tabs, data: dict, source: str, lines) -> Exception:
+    """A Train error at the table of the part it names (by index, else by name)."""
+    kind, index = getattr(exc, "part_kind", None), getattr(exc, "part_index", None)
+    if getattr(exc, "key", None) is not None and kind in _TRAIN_TABLES and index is not None:
+        return tabs[kind][index].error(getattr(exc, "bare", str(exc)), exc.key)
+    if index is None and kind is not None:
+        names = [d.get("name") if isinstance(d, dict) else None for d in data.get(kind, [])]
+        index = names.index(exc.part) if getattr(exc, "part", None) in names else None
+    at = lines.get(kind, []) if index is not None else ()
+    cls = ModelFileError if isinstance(exc, UnitError) else type(exc)
+    return cls(f"{source}:{at[index]}: {exc}" if index is not None and index < len(at)
+               else f"{source}: {exc}")
 
 
 # ------------------------------------------------------------- large plain files
@@ -348,23 +303,6 @@ def _shafts_ok(c: dict, n: int) -> bool:
              | (np.array(c.get("friction_torque", z)) > 0))
     return moves.all() and all(d is None or b < d for d, b in zip(
         c.get("diameter", ()), c.get("inner_diameter", z), strict=False))
-
-
-def _part_location(exc: ModelError, source: str, lines, data: dict) -> str:
-    """``file:line`` of the table of the part a Train error names (or just ``file``)."""
-    kind = getattr(exc, "part_kind", None)
-    part = getattr(exc, "part", None)
-    index = getattr(exc, "part_index", None)
-    if kind is None:
-        return source
-    if index is None:
-        names = [t.get("name") if isinstance(t, dict) else None
-                 for t in data.get(kind, [])]
-        index = names.index(part) if part in names else None
-    at = lines.get(kind, [])
-    if index is None or index >= len(at):
-        return source
-    return f"{source}:{at[index]}"
 
 
 def _inertia(t: Table) -> Inertia:
