@@ -65,80 +65,50 @@ def _classes() -> dict:
             "disk": Disk, "beam": Beam, "bearing": Bearing, "measurement": Measurement}
 
 
+def _type(f: Field, cls) -> str:
+    """The "type / unit" column: the kind, its bounds, and whether the key is required."""
+    nested = f.kind in ("table", "table[]")
+    listed = _is_list_kind(f.kind) and hasattr(f, "length_of") and not nested
+    if f.type_doc:
+        text = f.type_doc
+    elif nested:
+        keys = ", ".join(g.key for g in f.fields)
+        text = f"table {{{keys}}}" if f.kind == "table" else f"list of tables {{{keys}}}"
+    elif f.kind == "special":
+        text = "see meaning"
+    elif listed and f.kind in ("names", "numbers", "integers"):
+        text = "list of strings" if f.kind == "names" else f"list of {f.kind}" + (
+            ", > 0" if f.positive else "")
+    elif listed:
+        text = f"list of {_unit(f.kind[:-2])}" + (
+            f", {f.length} values" if f.length is not None else
+            f", one per `{f.length_of}`" if f.length_of is not None else "")
+    else:
+        text = _unit(f.kind) if f.kind in KINDS else f.kind
+    if not (listed or nested or f.type_doc or f.kind in ("special", "string", "bool")):
+        text += (", > 0" if f.positive else "" if f.minimum is None else
+                 f", >= {f.minimum:g}")
+    if f.per_throw:
+        text += ", or a list (one per throw)"
+    # a special key as declared; a key with an alternative or a default: not by the file
+    required = f.required if f.kind == "special" else _required(f, cls) and not (
+        getattr(f, "alternative", "") or f.default_doc)
+    return text + (", required" if required else "")
+
+
 def _unit(kind: str) -> str:
     return (KINDS[kind][0] or "number").replace("*", "\\*")
 
 
-def _plain_type(f: Field, cls) -> str:
-    if f.type_doc:
-        text = f.type_doc
-    elif f.kind == "special":
-        text = "see meaning"
-    elif f.kind in KINDS:
-        text = KINDS[f.kind][0].replace("*", "\\*") or "number"
-    else:
-        text = f.kind
-    bound = (" > 0" if f.positive else "" if f.minimum is None else
-             f" >= {f.minimum:g}")
-    if f.kind not in ("special", "string", "bool") and not f.type_doc:
-        text += "," + bound if bound else ""
-    if f.per_throw:
-        text += ", or a list (one per throw)"
-    required = f.required or (f.kind != "special" and cls is not None
-                              and _default(cls, f.name) is dataclasses.MISSING)
-    return text + (", required" if required else "")
-
-
-def _nested_type(f: Field) -> str:
-    keys = ", ".join(g.key for g in f.fields)
-    return f.type_doc or (f"table {{{keys}}}" if f.kind == "table"
-                          else f"list of tables {{{keys}}}")
-
-
-def _type(f: Field, cls) -> str:
-    if f.kind in ("table", "table[]"):
-        required = _default(cls, f.name) is dataclasses.MISSING if cls else f.required
-        return _nested_type(f) + (", required" if required else "")
-    if f.kind == "special" or not hasattr(f, "length_of"):   # a train-table Field
-        return _plain_type(f, cls)
-    if not _is_list_kind(f.kind):
-        text = _plain_type(f, cls)
-        if f.alternative or f.default_doc:      # required by the class, not by the file
-            text = text.removesuffix(", required")
-        return text
-    if f.type_doc:
-        text = f.type_doc
-    elif f.kind == "names":
-        text = "list of strings"
-    elif f.kind in ("numbers", "integers"):
-        text = "list of " + f.kind + (", > 0" if f.positive else "")
-    else:
-        text = f"list of {_unit(f.kind[:-2])}"
-        if f.length is not None:
-            text += f", {f.length} values"
-        elif f.length_of is not None:
-            text += f", one per `{f.length_of}`"
-    # a constructor's input (no class field) or a key with an alternative: not required
-    required = _required(f, cls) and not f.alternative
-    return text + (", required" if required else "")
-
-
 def _shown_default(f: Field, cls) -> str:
-    if _is_list_kind(f.kind) and not f.default_doc:
-        d = _default(cls, f.name)
-        return "" if d in (dataclasses.MISSING, None, ()) else f"`{d}`"
-    if f.default_doc or cls is None or f.kind == "special":
+    d = dataclasses.MISSING if f.kind == "special" else _default(cls, f.name)
+    if f.default_doc or d is dataclasses.MISSING or d is None or d == ():
         return f.default_doc
-    d = _default(cls, f.name)
-    if d is dataclasses.MISSING or d is None:
-        return ""
     if isinstance(d, bool):
         return f"`{str(d).lower()}`"
     if isinstance(d, str):
         return f'`"{d}"`'
-    if isinstance(d, float) and math.isfinite(d):
-        return f"`{d:g}`"
-    return f"`{d}`"
+    return f"`{d:g}`" if isinstance(d, float) and math.isfinite(d) else f"`{d}`"
 
 
 def docs_table(table: str) -> str:
