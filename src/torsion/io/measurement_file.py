@@ -1,18 +1,9 @@
 """``[[measurement]]`` tables: measured records the report compares with the model.
 
-```toml
-[[measurement]]
-file = "coastdown.csv"     # CSV, WAV, TDMS or UFF 58; relative to the model file
-station = "CYL1"           # the station whose angle was measured
-orders = [6, 9]            # orders compared
-signal = "angle"           # the angle column (its unit from the file or signal_unit)
-speed = "speed"            # a speed column, or tacho = "tacho" (pulses_per_rev = 1)
-label = "coast-down, 2026-12-16"   # optional
-```
-
-The keys are declared in :data:`torsion.model.measurement.MEASUREMENT_FIELDS`; the file
-is read when the report is made (not when the model is loaded): the checks here are the
-keys, their types, the station and the orders.  See docs/measurements.md.
+The keys are declared in :data:`torsion.model.measurement.MEASUREMENT_FIELDS` (an example
+table in docs/measurements.md); the record itself is read when the report is made, not
+when the model is loaded: the checks here are the keys, their types, the station and
+the orders.
 """
 
 from __future__ import annotations

@@ -1,14 +1,8 @@
 """``[[disk]]``, ``[[beam]]`` and ``[[bearing]]`` tables: the lateral rotor (issue 14).
 
-The keys are declared in :data:`torsion.rotor.schema.ROTOR_SCHEMA` (docs/rotor.md); a
-disk is a :class:`~torsion.rotor.parts.Disk`, a beam a :meth:`~torsion.rotor.parts.Beam.build`
-(a named ``material`` or its E, G and density), a bearing a
-:meth:`~torsion.rotor.parts.Bearing.build` (one ``stiffness`` or ``kxx`` and ``kyy``); the
-names are checked by :class:`~torsion.rotor.parts.LateralRotor`.  A model file with only
-these tables gets the rotor's own torsional train
-(:func:`torsion.rotor.assembly.torsional_parts`).  :func:`write_rotor` writes the tables
-back (SI numbers, every beam with its ``youngs_modulus``, ``shear_modulus`` and
-``density``), so that a saved model reads back equal.
+The keys are declared in :data:`torsion.rotor.schema.ROTOR_SCHEMA` (docs/rotor.md), the
+parts and their checks are :mod:`torsion.rotor.parts`; a file with only these tables gets
+the rotor's own torsional train (:func:`torsion.rotor.assembly.torsional_parts`).
 """
 
 from __future__ import annotations
@@ -74,24 +68,20 @@ def write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
     rotor : LateralRotor
         The rotor.
     train : Train, optional
-        The model's torsional train, to tell whether it is the one the rotor's tables
-        make (:func:`~torsion.rotor.assembly.torsional_parts`).
+        The model's torsional train.
 
     Returns
     -------
     tables : dict
-        ``{"disk": [...], "beam": [...], "bearing": [...]}`` (the empty ones left out),
-        values in SI that :func:`read_rotor` reads back to an equal rotor.
+        ``{"disk": [...], "beam": [...], "bearing": [...]}`` (the empty ones left out).
     derived : bool
-        True when ``train`` is exactly the train the rotor makes: then the writer leaves
-        out its ``[[inertia]]``/``[[shaft]]`` tables, which reading would make again
-        (written out, they would read back as a train given beside the rotor).
+        True when ``train`` is the one the rotor's tables make (with the
+        ``[[broadband_damper]]`` s on its disks): its ``[[inertia]]``/``[[shaft]]``
+        tables are then left out, as reading makes them again.
     """
     tables = {k: [_table(p, ROTOR_SCHEMA[k]) for p in parts] for k, parts in
               (("disk", rotor.disks), ("beam", rotor.beams), ("bearing", rotor.bearings))}
-    derived = False
-    comps = train.components if train is not None else ()
-    # the reader makes the rotor's own train also with [[broadband_damper]]s on its disks
+    comps, derived = getattr(train, "components", ()), False
     if train is not None and not train.gears and all(
             getattr(c, "table", None) == "broadband_damper" and getattr(c, "attach", None)
             for c in comps):
