@@ -118,10 +118,6 @@ def docs_table(table: str) -> str:
     ----------
     table : str
         A key of :data:`TABLES`.
-
-    Returns
-    -------
-    str
     """
     cls = _classes()[table]
     rows = ["| key | type / unit | default | meaning |", "| --- | --- | --- | --- |"]
@@ -137,10 +133,6 @@ def render_docs(text: str) -> str:
     ----------
     text : str
         A docs page holding ``BEGIN``/``END`` markers.
-
-    Returns
-    -------
-    str
     """
     for table in TABLES:
         b, e = BEGIN.format(table), END.format(table)

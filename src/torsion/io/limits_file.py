@@ -91,10 +91,6 @@ def limits_to_tables(limits) -> list[dict]:
     ----------
     limits : sequence
         Criteria objects.
-
-    Returns
-    -------
-    list of dict
     """
     out = []
     for lim in limits:

@@ -26,10 +26,6 @@ def read_measurements(tables: list[Table], train) -> tuple:
         The tables.
     train : Train
         The model's train (its stations are checked).
-
-    Returns
-    -------
-    tuple of Measurement
     """
     out = []
     for t in tables:
@@ -48,10 +44,6 @@ def write_measurements(measurements) -> list[dict]:
     ----------
     measurements : sequence of Measurement
         The measurements.
-
-    Returns
-    -------
-    list of dict
     """
     return [{**write_fields(m, MEASUREMENT_FIELDS),    # whole orders as integers
              "orders": [int(o) if float(o).is_integer() else o for o in m.orders]}

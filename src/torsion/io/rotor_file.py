@@ -29,10 +29,6 @@ def read_rotor(tables: dict, source: str) -> LateralRotor | None:
         ``bearing``).
     source : str
         The file, for messages.
-
-    Returns
-    -------
-    LateralRotor or None
     """
     made = {k: tuple(read_table(t, ROTOR_SCHEMA[k], make) for t in tables[k])
             for k, make in _MAKE.items()}
