@@ -244,9 +244,8 @@ _DAMPING = Field("damping", "damping", "", minimum=0.0)
 
 
 def _quick(data: dict, kind: str) -> list | None:
-    """All the ``[[kind]]`` tables as parts if each holds only plain keys within their
-    declared bounds (a key checked over the whole list at once); else None: the Table
-    readers read them and give the message."""
+    """The ``[[kind]]`` tables as parts if all hold plain keys within bounds (checked a
+    key at a time over the list), else None: the Table readers give the message."""
     items, cls = data.get(kind), _QUICK[kind]
     if (not isinstance(items, list) or len(items) < 64
             or not all(type(d) is dict for d in items)):
@@ -255,13 +254,10 @@ def _quick(data: dict, kind: str) -> list | None:
     given = set().union(*items)
     if not given <= fields.keys():
         return None
-    cols = {}
-    for f in map(fields.get, given):
-        if (col := _column(items, f, _default(cls, f.name))) is None:
-            return None
-        cols[f.name] = col
+    cols = {f.name: _column(items, f, _default(cls, f.name)) for f in map(fields.get, given)}
     parts = dataclasses.fields(cls)
-    if any(p.default is dataclasses.MISSING and p.name not in cols for p in parts) or (
+    if None in cols.values() or any(p.default is dataclasses.MISSING and p.name not in cols
+                                    for p in parts) or (
             kind == "shaft" and not _shafts_ok(cols, len(items))):
         return None
     try:
