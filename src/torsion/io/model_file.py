@@ -293,12 +293,11 @@ def _column(items, f, default) -> list | None:
 
 
 def _shafts_ok(c: dict, n: int) -> bool:
-    """The shaft reader's checks between keys: it connects something, bore < diameter."""
+    """The shaft reader's check between keys: each connects something (a bore smaller
+    than the diameter is the Shaft's own check)."""
     z = [0.0] * n
-    moves = ((np.array(c["stiffness"]) > 0) | (np.array(c.get("damping", z)) > 0)
-             | (np.array(c.get("friction_torque", z)) > 0))
-    return moves.all() and all(d is None or b < d for d, b in zip(
-        c.get("diameter", ()), c.get("inner_diameter", z), strict=False))
+    return ((np.array(c["stiffness"]) > 0) | (np.array(c.get("damping", z)) > 0)
+            | (np.array(c.get("friction_torque", z)) > 0)).all()
 
 
 def _inertia(t: Table) -> Inertia:
