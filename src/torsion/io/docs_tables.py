@@ -2,12 +2,8 @@
 
 ``python -m torsion.io.docs_tables [FILE ...]`` rewrites, in place, every block between
 ``<!-- schema:TABLE ... -->`` and ``<!-- /schema:TABLE -->`` of the docs pages (default
-:data:`PAGES`) from :data:`torsion.model.schema.SCHEMA`,
-:data:`torsion.excitation.schema.SOURCE_SCHEMA`, :data:`torsion.criteria.schema.LIMIT_SCHEMA`,
-:data:`torsion.model.schema.DAMPING_SCHEMA`, :data:`torsion.rotor.schema.ROTOR_SCHEMA` and
-:data:`torsion.model.measurement.MEASUREMENT_FIELDS`.
-``tests/unit/test_schema.py`` and ``tests/unit/test_schema_excitation.py`` check the
-pages are current.
+:data:`PAGES`) from the declarations of :data:`TABLES`; ``tests/unit/test_schema.py``
+and ``tests/unit/test_schema_excitation.py`` check the pages are current.
 """
 
 from __future__ import annotations
