@@ -55,7 +55,7 @@ class Model:
     rotor: Any = None
 
     def __post_init__(self):
-        names = [getattr(sc, "name", None) for sc in self.scenarios]
+        names = [getattr(sc, "name", None) for sc in self.scenarios or ()]
         for j, n in enumerate(names):
             if n in names[:j]:
                 from ..errors import ModelError
