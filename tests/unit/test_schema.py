@@ -2,6 +2,7 @@
 and the docs' key tables generated from it are current."""
 
 import dataclasses
+import inspect
 from pathlib import Path
 
 import pytest
@@ -44,7 +45,9 @@ def test_schema_covers_the_class_fields(table):
     assert names - attrs <= {"sections", "throw_geometry", "damping_law", "tolerance",
                              "bodies", "dynamic_table"}, names - attrs
     plain = {f.name for f in SCHEMA[table] if f.kind != "special"}
-    assert plain <= names
+    for name in plain - names:   # a plain key of no field: an input of a from_* of the class
+        assert any(name in inspect.signature(getattr(cls, m)).parameters
+                   for m in dir(cls) if m.startswith("from_")), name
     keys = [f.key for f in SCHEMA[table]]
     assert len(keys) == len(set(keys))
 

@@ -7,14 +7,10 @@ their declarations (:mod:`torsion.model.schema.damping`; documented in
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 from ..errors import ModelFileError
-from ..model.damping import (
-    DynamicTable,
-    MaxwellElement,
-    ModalDamping,
-    PropellerDamping,
-    RayleighDamping,
-)
+from ..model.damping import MaxwellElement, ModalDamping, RayleighDamping
 from ..model.damping_shaft import ShaftDamping
 from ..model.schema.damping import (
     DAMPING_RULES,
@@ -24,9 +20,8 @@ from ..model.schema.damping import (
     SHAFT_DAMPING_RULES,
 )
 from ..model.schema.field import Rule
-from ..units import si_text
 from .key_rules import check_rules
-from .schema import keys, read_inline, read_source, read_table, write_source
+from .schema import keys, read_inline, read_source, read_table, write_fields, write_source
 from .tables import Table, call, plain_table
 
 #: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
@@ -50,69 +45,33 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
     -------
     ShaftDamping
         From the keys of :data:`~torsion.model.schema.damping.SHAFT_DAMPING`
-        (:meth:`ShaftDamping.from_keys`); ``damping_frequency`` is ``"excitation"``
-        (the default) or a frequency.
+        (:meth:`ShaftDamping.from_keys`).
     """
     check_rules(t, SHAFT_DAMPING_RULES)
-    kw = read_source(t, SHAFT_DAMPING, None)
-    if t.has("damping_frequency") and t.raw("damping_frequency") != "excitation":
-        kw["damping_frequency"] = t.quantity("damping_frequency", "frequency", positive=True)
-    return call(t, ShaftDamping.from_keys, stiffness, t.name or "shaft", **kw)
+    return call(t, ShaftDamping.from_keys, stiffness, t.name or "shaft",
+                **read_source(t, SHAFT_DAMPING, None))
 
 
-def _station(t: Table) -> dict:
+def station_damping(t: Table) -> dict:
+    """The damping keys of an ``[[inertia]]``, as keyword arguments of its class.
+
+    Parameters
+    ----------
+    t : Table
+        The ``[[inertia]]`` table being read.
+
+    Returns
+    -------
+    dict
+        ``damping`` (N*m*s/rad; ``cylinder_damping = {coefficient, bore, stroke}`` is
+        ``coefficient * bore * stroke^2``, seed 001 Eq. 4) or ``damping_law`` (a
+        :class:`PropellerDamping` from ``propeller_damping = {torque, speed, exponent}``),
+        as given.
+    """
     check_rules(t, _INERTIA_RULE)       # the nested tables name their unknown keys first:
     return {**read_source(t, INERTIA_DAMPING[:1], None), **{
         f.name: read_inline(t, f.key, f.fields, f.make) for f in INERTIA_DAMPING[1:]
         if t.has(f.key)}}
-
-
-def station_damping(t: Table) -> float:
-    """Absolute damping of an ``[[inertia]]``: ``damping`` or ``cylinder_damping``.
-
-    Parameters
-    ----------
-    t : Table
-        The ``[[inertia]]`` table being read.
-
-    Returns
-    -------
-    float
-        N*m*s/rad (``cylinder_damping = {coefficient, bore, stroke}``: ``coefficient *
-        bore * stroke^2``, seed 001 Eq. 4, the coefficient with its units).
-    """
-    kw = _station(t)
-    return kw.get("damping", kw.get("cylinder_damping", 0.0))
-
-
-def station_law(t: Table) -> PropellerDamping | None:
-    """Speed-dependent absolute damping of an ``[[inertia]]``, if given.
-
-    Parameters
-    ----------
-    t : Table
-        The ``[[inertia]]`` table being read.
-
-    Returns
-    -------
-    PropellerDamping or None
-        From ``propeller_damping = {torque, speed, exponent}``.
-    """
-    return _station(t).get("damping_law")
-
-
-def write_station_damping(inertia) -> dict:
-    """The speed-dependent damping keys of an Inertia: ``{"propeller_damping": {...}}``
-    or ``{}``.
-
-    Parameters
-    ----------
-    inertia : Inertia
-        The part.
-    """
-    if getattr(inertia, "damping_law", None) is None:
-        return {}
-    return write_source(inertia, INERTIA_DAMPING[2:])
 
 
 #: Every key the ``[damping]`` table may hold (declared in
@@ -146,31 +105,24 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
 
 
 def write_shaft_damping(shaft) -> dict:
-    """The damping keys of a Shaft, to merge into its ``[[shaft]]`` table (SI numbers;
-    empty for no damping).
+    """The damping keys of a Shaft, to merge into its ``[[shaft]]`` table (empty for no
+    damping): the keys :meth:`ShaftDamping.from_keys` reads back, written as declared.
 
     Parameters
     ----------
     shaft : Shaft
         The part.
     """
-    out: dict = {}
     law, tab = getattr(shaft, "damping_law", None), getattr(shaft, "dynamic_table", None)
-    if law is not None:
-        out[law.kind] = law.value
-        if law.frequency is not None:
-            out["damping_frequency"] = si_text(law.frequency, "frequency")
-    elif shaft.damping:
-        out["damping"] = shaft.damping
+    kw = ({"damping": shaft.damping or None} if law is None else
+          {law.kind: law.value, "damping_frequency": law.frequency})
     if isinstance(tab, MaxwellElement):
-        out.update(maxwell_stiffness=tab.stiffness, maxwell_damping=tab.damping)
-    elif isinstance(tab, DynamicTable):
-        out["table_frequency"] = [si_text(f, "frequency") for f in tab.frequency]
-        if tab.stiffness is not None:
-            out["table_stiffness"] = list(tab.stiffness)
-        if tab.damping_kind is not None:
-            out[f"table_{tab.damping_kind}"] = list(tab.damping)
-    return out
+        kw.update(maxwell_stiffness=tab.stiffness, maxwell_damping=tab.damping)
+    elif tab is not None:
+        kw.update({"table_frequency": tab.frequency, "table_stiffness": tab.stiffness,
+                   f"table_{tab.damping_kind}": tab.damping})
+    seqs = {k: tuple(v) for k, v in kw.items() if hasattr(v, "__len__")}
+    return write_fields(SimpleNamespace(**{**kw, **seqs}), SHAFT_DAMPING)
 
 
 def write_damping(damping) -> dict:

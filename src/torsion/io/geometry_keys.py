@@ -14,7 +14,7 @@ from __future__ import annotations
 from functools import partial
 
 from ..model import components as comp
-from ..model.geometry import GeometricShaft, Material, Piece, material
+from ..model.geometry import GeometricShaft, Material, Piece
 from ..model.schema import (
     GEOMETRY,
     GEOMETRY_KEYS,
@@ -24,6 +24,7 @@ from ..model.schema import (
     SECTIONS,
     STUB_FIELDS,
 )
+from ..model.schema.train import MATERIAL_FIELDS
 from .key_rules import check_rules
 from .schema import keys, read_fields, read_table, write_fields, write_material
 from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
@@ -63,18 +64,10 @@ def shaft_has_geometry(t: Table) -> bool:
         "stiffness" not in t.data and "diameter" in t.data)
 
 
-def _read_material(t: Table, names=("material", "shear_modulus", "density")):
-    """``material``, ``shear_modulus`` (+ ``density``) or a bare ``density`` of a table
-    (its rules checked before), or None."""
-    name = t.string("material", None)
-    g = t.quantity("shear_modulus", "pressure", None, positive=True) if (
-        "shear_modulus" in names) else None
-    rho = t.quantity("density", "density", None, positive=True)
-    if name is not None:
-        return call(t, material, name, at_key="material")
-    if g is None:
-        return None if rho is None else Material(0.0, rho, "given density")
-    return Material(g, rho, "given")
+def _material(t: Table):
+    """``material``, ``shear_modulus`` (+ ``density``) or a bare ``density`` (rules checked
+    before) as a :class:`Material`, or None."""
+    return call(t, Material.from_keys, **read_fields(t, MATERIAL_FIELDS, None))
 
 
 # ----------------------------------------------------------------------- shafts
@@ -94,7 +87,7 @@ def read_shaft(t: Table) -> GeometricShaft:
 
     check_rules(t, RULES["shaft_geometry"])
     kw = {**read_fields(t, SCHEMA["shaft_geometry"], GeometricShaft),
-          **read_fields(t, (SECTIONS,), None), "material": _read_material(t)}
+          **read_fields(t, (SECTIONS,), None), "material": _material(t)}
     if "sections" not in kw:
         kw["sections"] = (call(t, Piece, **read_fields(t, PIECE_FIELDS, Piece)),)
     d = shaft_damping(t, call(t, GeometricShaft, **kw).geometry().stiffness())
@@ -148,12 +141,11 @@ def read_inertia_geometry(t: Table) -> comp.BodyInertia:
     -------
     BodyInertia
     """
-    from .damping_keys import station_damping, station_law
+    from .damping_keys import station_damping
 
     check_rules(t, RULES["inertia_geometry"])
-    return read_table(t, _BODY_INERTIA, comp.BodyInertia,
-                      material=_read_material(t, ("material", "density")),
-                      damping=station_damping(t), damping_law=station_law(t))
+    return read_table(t, _BODY_INERTIA, comp.BodyInertia, material=_material(t),
+                      **station_damping(t))
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
@@ -181,22 +173,17 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     if mat is not None:
         out.update({"density": mat.density} if mat.label == "given density"
                    else {"material": mat.label})
-    if p.damping:
-        out["damping"] = p.damping
     return {**out, **write_fields(p, _BODY_INERTIA[2:])}
 
 
 # -------------------------------------------------------------------- components
 def _special(table: str, t: Table) -> dict:
     """The keys of a component table the schema does not read (``kind = "special"``)."""
-    out = {}
-    if table in ("crank", "rotor"):
-        out["material"] = _read_material(t)
+    out = {"material": _material(t)} if table in ("crank", "rotor") else {}
     if table == "crank" and t.has("stroke"):
         out["radius"] = t.quantity("stroke", "length", positive=True) / 2.0
-    tol = t.raw("tolerance", None) if table == "coupling" else None
-    if tol is not None:
-        out["tolerance"] = tuple(tol) if isinstance(tol, list) else tol
+    if table == "coupling" and t.has("tolerance"):
+        out["tolerance"] = t.raw("tolerance")   # a number or [minus, plus]: Coupling checks
     return out
 
 

@@ -31,7 +31,6 @@ from .damping_keys import (
     read_damping,
     shaft_damping,
     station_damping,
-    station_law,
 )
 from .geometry_keys import (
     COMPONENT_KEYS,
@@ -39,11 +38,10 @@ from .geometry_keys import (
     INERTIA_GEOMETRY_KEYS,
     SHAFT_GEOMETRY_KEYS,
 )
-from .key_rules import check_rules
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, Field, _default, keys, read_fields
+from .schema import SCHEMA, Field, _default, keys, read_fields, read_table
 from .tables import (
     MAX_COUNT,
     MAX_NUMBER,
@@ -372,10 +370,7 @@ def _inertia(t: Table) -> Inertia:
         from .geometry_keys import read_inertia_geometry
 
         return read_inertia_geometry(t)
-    part = Inertia(**read_fields(t, SCHEMA["inertia"], Inertia),
-                   damping=station_damping(t), damping_law=station_law(t))
-    t.finish()
-    return part
+    return read_table(t, SCHEMA["inertia"], Inertia, **station_damping(t))
 
 
 def _shaft(t: Table) -> Shaft:
@@ -403,12 +398,4 @@ def _shaft(t: Table) -> Shaft:
 
 
 def _gear(t: Table) -> Gear:
-    check_rules(t, RULES["gear"])
-    kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
-    rb = t.quantity("base_radius", "length", None, positive=True)
-    kw = read_fields(t, SCHEMA["gear"], Gear)
-    t.finish()
-    if kl is not None:   # the mesh stiffness on the line of action, referred to the shaft
-        kw.update(mesh_stiffness=kl * rb**2, source=f"{kw.get('source', 'given')}; mesh "
-                  f"{kl:g} N/m x base radius {rb:g} m squared")
-    return call(t, Gear, **kw)
+    return read_table(t, SCHEMA["gear"], Gear.from_linear_mesh, RULES["gear"])

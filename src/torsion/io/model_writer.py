@@ -12,13 +12,10 @@ from pathlib import Path
 
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Inertia, Shaft
+from ..model.schema.damping import INERTIA_DAMPING
 from ..model.train import Train
-from .damping_keys import (
-    write_damping,
-    write_shaft_damping,
-    write_station_damping,
-)
-from .schema import SCHEMA, write_fields
+from .damping_keys import write_damping, write_shaft_damping
+from .schema import SCHEMA, write_fields, write_source
 
 
 def dumps(model: Model | Train) -> str:
@@ -71,44 +68,39 @@ def dumps(model: Model | Train) -> str:
 def _toml_text(doc: dict) -> str:
     """TOML text of a document: every array of tables as ``[[name]]`` blocks of
     ``key = value`` lines (the layout of the format's docs, and the plain subset that
-    :mod:`torsion.io.fast_toml` reads quickly), other tables by tomli-w."""
+    :mod:`torsion.io.fast_toml` reads quickly; a scenario's arrays of tables as
+    ``[[scenario.load]]`` ... blocks after it), other tables by tomli-w."""
     import tomli_w
 
     out = []
     for key, value in doc.items():
-        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-            for item in value:
-                nested = {k: v for k, v in item.items() if key in _NESTED and
-                          isinstance(v, list) and v and all(isinstance(x, dict) for x in v)}
-                out.append(f"[[{key}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
-                                                    for k, v in item.items()
-                                                    if k not in nested))
-                for sub, rows in nested.items():  # [[scenario.load]] ... blocks
-                    for row in rows:
-                        out.append(f"[[{key}.{sub}]]\n" + "".join(
-                            f"{_toml_key(k)} = {_literal(v)}\n" for k, v in row.items()))
-        else:
+        if not _tables(value):
             out.append(tomli_w.dumps({key: value}))
+            continue
+        for item in value:
+            subs = {k: v for k, v in item.items() if key == "scenario" and _tables(v)}
+            out.append(_block(key, item, subs))
+            out += [_block(f"{key}.{k}", row) for k, rows in subs.items() for row in rows]
     return "\n".join(out)
 
 
-#: Arrays of tables whose nested arrays of tables are written as ``[[key.sub]]``
-#: blocks (``[[scenario.load]]``, ``[[scenario.event]]``).
-_NESTED = frozenset(("scenario",))
+def _tables(v) -> bool:
+    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
-_BARE = re.compile(r"[A-Za-z0-9_\-]+")
+
+def _block(name: str, item: dict, skip=()) -> str:
+    return f"[[{name}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
+                                     for k, v in item.items() if k not in skip)
 
 
 def _toml_key(k: str) -> str:
-    return k if _BARE.fullmatch(k) else json.dumps(k)
+    return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else json.dumps(k)
 
 
 def _literal(v) -> str:
     """One TOML value (inline form)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int | float):
-        return str(v)
+    if isinstance(v, bool | int | float):
+        return str(v).lower()                   # true, 1.5e-07, inf
     if isinstance(v, str):
         if v.isprintable() and '"' not in v and "\\" not in v:
             return f'"{v}"'
@@ -116,27 +108,24 @@ def _literal(v) -> str:
 
         return tomli_w.dumps({"v": v})[4:].rstrip("\n")
     if isinstance(v, list | tuple):
-        return "[" + ", ".join(_literal(x) for x in v) + "]"
+        return "[" + ", ".join(map(_literal, v)) + "]"
     if isinstance(v, dict):
-        if not v:
-            return "{}"
-        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}" for k, x in v.items()) + " }"
+        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}"
+                                for k, x in v.items()) + " }" if v else "{}"
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
 def _train_tables(train: Train, parts: bool = True) -> dict:
     """The train's tables: its parts as listed (``parts``), geometric shafts and
     components as their own tables (what the user means, not the parts derived)."""
-    from .geometry_keys import write_component, write_shaft
+    from .geometry_keys import write_component
 
     inertias, shafts = train.given if train.given is not None else (train.inertias,
                                                                     train.shafts)
-    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]} if parts else {}
-    if shafts and parts:
-        doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
-                        for s in shafts]
-    if train.gears and parts:
-        doc["gear"] = [write_fields(g, SCHEMA["gear"]) for g in train.gears]
+    doc = {"inertia": [_write_inertia(p) for p in inertias],
+           "shaft": [_write_shaft(s) for s in shafts],
+           "gear": [write_fields(g, SCHEMA["gear"]) for g in train.gears]} if parts else {}
+    doc = {k: v for k, v in doc.items() if v or k == "inertia"}
     for c in train.components:
         table, data = write_component(c)
         doc.setdefault(table, []).append(data)
@@ -144,23 +133,22 @@ def _train_tables(train: Train, parts: bool = True) -> dict:
 
 
 def _write_inertia(p) -> dict:
-    if not isinstance(p, Inertia):
-        from .geometry_keys import write_inertia_geometry
+    from .geometry_keys import write_inertia_geometry
 
-        return {**write_inertia_geometry(p), **write_station_damping(p)}
-    out = write_fields(p, SCHEMA["inertia"])
-    if p.damping:
-        out["damping"] = p.damping
-    return {**out, **write_station_damping(p)}
+    out = write_fields(p, SCHEMA["inertia"]) if isinstance(p, Inertia) else (
+        write_inertia_geometry(p))
+    return {**out, **write_fields(p, INERTIA_DAMPING[:1]),
+            **write_source(p, INERTIA_DAMPING[2:])}
 
 
-def _write_shaft(s: Shaft) -> dict:
+def _write_shaft(s) -> dict:
+    if not isinstance(s, Shaft):
+        from .geometry_keys import write_shaft
+
+        return write_shaft(s)
     out = write_fields(s, SCHEMA["shaft"])
-    ch = getattr(s, "characteristic", None)
-    if ch is not None:
+    if s.characteristic is not None:
         out.pop("stiffness", None)      # the characteristic's slope at zero twist
-        out["characteristic"] = {"twist": [float(x) for x in ch.twist],
-                                 "torque": [float(x) for x in ch.torque]}
     return {**out, **write_shaft_damping(s)}
 
 

@@ -52,7 +52,7 @@ class ShaftDamping:
         **keys
             ``damping`` (N*m*s/rad) or one ratio law (``relative_damping``,
             ``dynamic_magnifier``, ``loss_factor``) with ``damping_frequency`` (rad/s;
-            absent: the excitation frequency); a table ``table_frequency`` with
+            absent or ``"excitation"``: the excitation frequency); a table ``table_frequency`` with
             ``table_stiffness`` and/or one ``table_*`` damping (:data:`TABLE_LAWS`); or
             a Maxwell element ``maxwell_stiffness`` with ``maxwell_damping``.
 
@@ -72,6 +72,7 @@ class ShaftDamping:
         elif keys.get("maxwell_stiffness") is not None:
             table = MaxwellElement(keys["maxwell_stiffness"], keys["maxwell_damping"])
         freq = keys.get("damping_frequency")
+        freq = None if freq == "excitation" else freq
         if freq is not None and law in (None, "damping"):
             raise _bad("is only used with 'relative_damping', 'dynamic_magnifier' or "
                        "'loss_factor' (a damping coefficient needs no frequency)",

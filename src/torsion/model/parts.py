@@ -210,6 +210,37 @@ class Gear:
                 exc.key, exc.bare = "backlash", msg
                 raise exc
 
+    @classmethod
+    def from_linear_mesh(cls, *args, mesh_stiffness_linear: float | None = None,
+                         base_radius: float | None = None, **kw) -> Gear:
+        """A gear whose mesh stiffness is given on the line of action.
+
+        Parameters
+        ----------
+        *args, **kw
+            As for :class:`Gear`.
+        mesh_stiffness_linear : float, optional
+            Mesh stiffness on the line of action, N/m (instead of ``mesh_stiffness``):
+            ``mesh_stiffness = mesh_stiffness_linear * base_radius**2``.
+        base_radius : float, optional
+            Base radius of the ``from`` gear, m (needed with it).
+        """
+        kl, rb = mesh_stiffness_linear, base_radius
+        if kl is None or rb is None or "mesh_stiffness" in kw:
+            if kl is None and rb is None:
+                return cls(*args, **kw)
+            key, msg = (("base_radius", "is only used with 'mesh_stiffness_linear'")
+                        if kl is None else ("mesh_stiffness_linear", "give 'mesh_stiffness'"
+                                            " or 'mesh_stiffness_linear', not both")
+                        if rb is not None else ("base_radius", "is needed with "
+                                                "'mesh_stiffness_linear'"))
+            exc = ModelError(f"gear: {key}: {msg}")
+            exc.key, exc.bare = key, msg
+            raise exc
+        kw["source"] = (f"{kw.get('source', 'given')}; mesh {kl:g} N/m x base radius "
+                        f"{rb:g} m squared")
+        return cls(*args, **kw, mesh_stiffness=kl * rb**2)
+
     @property
     def rigid(self) -> bool:
         """True if the mesh is a rigid constraint."""

@@ -64,6 +64,26 @@ class Material:
     density: float | None
     label: str
 
+    @classmethod
+    def from_keys(cls, material: str | None = None, shear_modulus: float | None = None,
+                  density: float | None = None) -> Material | None:
+        """The material a table's keys give (None for none of them).
+
+        Parameters
+        ----------
+        material : str, optional
+            A name of :data:`MATERIALS` (:func:`material`).
+        shear_modulus : float, optional
+            Or G, Pa (label ``"given"``) ...
+        density : float, optional
+            ... with rho, kg/m^3; alone: a body's density (label ``"given density"``).
+        """
+        if material is not None:
+            return _tabulated(material)
+        if shear_modulus is None:
+            return None if density is None else cls(0.0, density, "given density")
+        return cls(shear_modulus, density, "given")
+
     def describe(self) -> str:
         """Short text for source strings, e.g. ``"G=79.3 GPa (steel)"``."""
         s = f"G={self.shear_modulus / 1e9:.4g} GPa"
@@ -87,14 +107,20 @@ def material(name: str) -> Material:
     Raises
     ------
     ModelError
-        For an unknown name (with the list of known ones).
+        For an unknown name (with the list of known ones; its ``key`` is
+        ``"material"``).
     """
     key = name.strip().lower().replace(" ", "_").replace("-", "_")
     if key not in MATERIALS:
-        raise ModelError(f"unknown material {name!r}{did_you_mean(key, MATERIALS)}; known: "
+        exc = ModelError(f"unknown material {name!r}{did_you_mean(key, MATERIALS)}; known: "
                          + ", ".join(sorted(MATERIALS)))
+        exc.key = "material"
+        raise exc
     g, rho, _ = MATERIALS[key]
     return Material(g, rho, key)
+
+
+_tabulated = material   # for Material.from_keys, whose argument is called 'material'
 
 
 # ------------------------------------------------------------------------ sections

@@ -18,16 +18,11 @@ from .field import Field, Rule
 def _body(material=None, **kw):
     """A :class:`~torsion.model.calculators.Body` (``material``: a name giving its
     density)."""
-    from ...errors import ModelError
     from ..calculators import Body
     from ..sections import material as named
 
     if material is not None:
-        try:
-            kw["density"] = named(material).density
-        except ModelError as exc:
-            exc.key = "material"
-            raise
+        kw["density"] = named(material).density
     return Body(**kw)
 
 

@@ -62,7 +62,8 @@ SHAFT_DAMPING: tuple[SourceField, ...] = (
     F("relative_damping", "number", "psi", minimum=0.0),
     F("dynamic_magnifier", "number", "M", positive=True),
     F("loss_factor", "number", "eta", minimum=0.0),
-    F("damping_frequency", "special", '`"excitation"` or a frequency'),
+    F("damping_frequency", "frequency", '`"excitation"` or a frequency', positive=True,
+      choices=("excitation",)),
     F("table_frequency", "frequency[]", "frequencies of the table"),
     F("table_stiffness", "stiffness[]", "stiffness", length_of="table_frequency"),
     F("table_damping", "damping[]", "coefficient", length_of="table_frequency"),
@@ -106,7 +107,7 @@ PROPELLER_DAMPING: tuple[SourceField, ...] = (
 INERTIA_DAMPING: tuple[SourceField, ...] = (
     F("damping", "damping", "absolute damping", minimum=0.0),
     F("cylinder_damping", "table", "`coefficient * bore * stroke^2` (seed 001 Eq. 4)",
-      fields=CYLINDER_DAMPING, make=cylinder_damping),
+      attr="damping", fields=CYLINDER_DAMPING, make=cylinder_damping),
     F("propeller_damping", "table", "speed-dependent damping of a propeller law",
       attr="damping_law", fields=PROPELLER_DAMPING, make=PropellerDamping),
 )

@@ -14,6 +14,8 @@ one value (``material`` / ``shear_modulus`` / ``density``, ``stroke``, a couplin
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..drive_components import StiffnessTable, TemperatureFactor
 from ..nonlinear import Characteristic
 from ..sections import Piece
@@ -34,6 +36,13 @@ def _mat(required: bool = True) -> tuple[Field, ...]:
                   attr="material", type_doc="Pa, > 0"),
             Field("density", "special", "with `shear_modulus` (not with `material`: it sets "
                   "the density)", attr="material", type_doc="kg/m^3, > 0"))
+
+
+#: ``material`` / ``shear_modulus`` / ``density`` as read (declared ``"special"`` in the
+#: tables, for the docs), into :meth:`~torsion.model.sections.Material.from_keys`.
+MATERIAL_FIELDS: tuple[Field, ...] = tuple(
+    replace(f, kind=kind, attr=None, positive=kind != "string")
+    for f, kind in zip(_mat(), ("string", "pressure", "density"), strict=True))
 
 
 #: ``[[shaft]] characteristic = {twist = [...], torque = [...]}``.
@@ -98,19 +107,23 @@ SCHEMA: dict[str, tuple[Field, ...]] = {
               "speed_stiffness * Omega^2`, `Omega` the `from` station's speed in rad/s (a "
               "`[[pendulum_absorber]]` makes it)", minimum=0.0, type_doc="N\\*m\\*s^2/rad"),
     ),
-    "gear": (
-        Field("name", "string", "unique among all parts"),
-        Field("from", "string", "the gear on one side (by convention the faster)"),
-        Field("to", "string", "the gear on the other side; never `\"ground\"`"),
+    "gear": (   # read into Gear.from_linear_mesh: its required keys marked
+        Field("name", "string", "unique among all parts", required=True),
+        Field("from", "string", "the gear on one side (by convention the faster)",
+              required=True),
+        Field("to", "string", "the gear on the other side; never `\"ground\"`",
+              required=True),
         Field("ratio", "number", "speed ratio `speed(from) / speed(to)`; a step-up is < 1 "
-              "(1e-4 to 1e4)", positive=True, minimum=1e-4, maximum=1e4),
+              "(1e-4 to 1e4)", positive=True, minimum=1e-4, maximum=1e4, required=True),
         Field("mesh_stiffness", "stiffness", "mesh stiffness referred to the `from` shaft; "
               "absent: a **rigid** mesh", positive=True, default_doc="none (rigid)"),
-        Field("mesh_stiffness_linear", "special", "mesh stiffness on the line of action; "
-              "needs `base_radius`; exclusive with `mesh_stiffness`", type_doc="N/m, > 0",
-              default_doc="none"),
-        Field("base_radius", "special", "base radius of the `from` gear: `mesh_stiffness = "
-              "k_linear * base_radius^2`", type_doc="m, > 0", default_doc="none"),
+        # inputs of Gear.from_linear_mesh (a SourceField: the docs call it optional)
+        SourceField("mesh_stiffness_linear", "linear_stiffness", "mesh stiffness on the line "
+                    "of action; needs `base_radius`; exclusive with `mesh_stiffness`",
+                    positive=True, type_doc="N/m, > 0", default_doc="none"),
+        SourceField("base_radius", "length", "base radius of the `from` gear: "
+                    "`mesh_stiffness = k_linear * base_radius^2`", positive=True,
+                    type_doc="m, > 0", default_doc="none"),
         Field("mesh_damping", "damping", "mesh damping referred to the `from` shaft",
               minimum=0.0),
         Field("source", "string", "where the data came from"),
