@@ -21,7 +21,7 @@ from ..model.schema.damping import (
 )
 from ..model.schema.field import Rule
 from .key_rules import check_rules
-from .schema import keys, read_inline, read_source, read_table, write_fields, write_source
+from .schema import keys, read_inline, read_source, read_table, write_fields
 from .tables import Table, call, plain_table
 
 #: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
@@ -32,7 +32,8 @@ _INERTIA_RULE = (Rule("one_of", tuple(f.key for f in INERTIA_DAMPING)),)
 
 
 def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
-    """Read the relative damping keys of a ``[[shaft]]`` (or coupling).
+    """The relative damping keys of a ``[[shaft]]`` (:data:`~torsion.model.schema.damping.
+    SHAFT_DAMPING`) read into :meth:`ShaftDamping.from_keys`.
 
     Parameters
     ----------
@@ -40,12 +41,6 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
         The ``[[shaft]]`` table being read.
     stiffness : float
         Its nominal stiffness, N*m/rad.
-
-    Returns
-    -------
-    ShaftDamping
-        From the keys of :data:`~torsion.model.schema.damping.SHAFT_DAMPING`
-        (:meth:`ShaftDamping.from_keys`).
     """
     check_rules(t, SHAFT_DAMPING_RULES)
     return call(t, ShaftDamping.from_keys, stiffness, t.name or "shaft",
@@ -53,20 +48,14 @@ def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
 
 
 def station_damping(t: Table) -> dict:
-    """The damping keys of an ``[[inertia]]``, as keyword arguments of its class.
+    """The damping keys of an ``[[inertia]]`` as keyword arguments of its class:
+    ``damping`` (also made by ``cylinder_damping``) or ``damping_law`` (made by
+    ``propeller_damping``), as given.
 
     Parameters
     ----------
     t : Table
         The ``[[inertia]]`` table being read.
-
-    Returns
-    -------
-    dict
-        ``damping`` (N*m*s/rad; ``cylinder_damping = {coefficient, bore, stroke}`` is
-        ``coefficient * bore * stroke^2``, seed 001 Eq. 4) or ``damping_law`` (a
-        :class:`PropellerDamping` from ``propeller_damping = {torque, speed, exponent}``),
-        as given.
     """
     check_rules(t, _INERTIA_RULE)       # the nested tables name their unknown keys first:
     return {**read_source(t, INERTIA_DAMPING[:1], None), **{
@@ -123,20 +112,3 @@ def write_shaft_damping(shaft) -> dict:
                    f"table_{tab.damping_kind}": tab.damping})
     seqs = {k: tuple(v) for k, v in kw.items() if hasattr(v, "__len__")}
     return write_fields(SimpleNamespace(**{**kw, **seqs}), SHAFT_DAMPING)
-
-
-def write_damping(damping) -> dict:
-    """The ``[damping]`` table of a system-level damping model: ``{"damping": {...}}``
-    or ``{}``.
-
-    Parameters
-    ----------
-    damping : RayleighDamping, ModalDamping or None
-        The model's ``damping``.
-    """
-    if damping is None:
-        return {}
-    skip = ("alpha", "beta") if getattr(damping, "ratios", None) and \
-        damping.type == "rayleigh" else ()
-    return {"damping": {"type": damping.type, **write_source(
-        damping, DAMPING_SCHEMA[f"damping.{damping.type}"], skip=skip)}}

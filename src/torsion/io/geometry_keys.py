@@ -1,12 +1,8 @@
-"""Model-file keys for geometry and components (``docs/model-format.md``, last section).
-
-The meaning lives in the model: a ``[[shaft]]`` without ``stiffness`` is a
-:class:`~torsion.model.geometry.GeometricShaft`, an ``[[inertia]]`` with ``geometry`` a
-:class:`~torsion.model.components.BodyInertia`, and each component table is its class of
-:data:`torsion.model.components.COMPONENTS` (which checks it); the Train expands them.
-This module only translates: each table is read by its declared keys, nested tables and
-rules (:data:`torsion.model.schema.SCHEMA`, :data:`~torsion.model.schema.RULES`,
-:mod:`torsion.io.schema`) into its model object, and written back from it.
+"""Model-file keys for geometry and components (``docs/model-format.md``, last section):
+each table read by its declarations (:data:`torsion.model.schema.SCHEMA`, ``RULES``) into
+its model object (a :class:`~torsion.model.geometry.GeometricShaft`, a
+:class:`~torsion.model.components.BodyInertia`, a component of
+:data:`~torsion.model.components.COMPONENTS`, which checks it) and written back from it.
 """
 
 from __future__ import annotations
@@ -27,19 +23,13 @@ from ..model.schema import (
 from ..model.schema.train import MATERIAL_FIELDS
 from .key_rules import check_rules
 from .schema import keys, read_fields, read_table, write_fields, write_material
-from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
+from .tables import Table, call
 
-#: Component tables this module reads, with what they are for.
-COMPONENT_TABLES = {
-    "crank": "crankshaft throws from dimensions (Carter / Ker Wilson) with running gear",
-    "coupling": "a coupling from catalogue data (stiffness tolerance, psi or M)",
-    "damper": "a viscous (Houdaille) damper: housing, ring and fluid",
-    "rotor": "a motor/generator rotor core as several masses",
-    "pendulum_absorber": "a centrifugal pendulum absorber tuned to an order",
-    "dmf": "a dual-mass flywheel: primary, secondary, staged arc springs, friction, stop",
-    "clutch": "a slipping friction clutch (capacity torque, disc damper spring)",
-    "broadband_damper": "seed 004's broadband damper: hub and rings with cubic laws",
-}
+#: Component tables this module reads (in reading order), with what they are (their
+#: classes' summaries).
+COMPONENT_TABLES = {k: " ".join(comp.COMPONENTS[k].__doc__.split("\n\n")[0].split())
+                    for k in ("crank", "coupling", "damper", "rotor", "pendulum_absorber",
+                              "dmf", "clutch", "broadband_damper")}
 
 #: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
 SHAFT_GEOMETRY_KEYS = keys("shaft_geometry")
@@ -52,39 +42,26 @@ _BODY_INERTIA = (*(f for f in SCHEMA["inertia"] if f.key == "name"), GEOMETRY,
                  *(f for f in SCHEMA["inertia"] if f.key == "source"))
 
 
-def shaft_has_geometry(t: Table) -> bool:
-    """True if a [[shaft]] table uses geometry keys (and so needs :func:`read_shaft`).
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    return any(k in t.data for k in GEOMETRY_KEYS) or (
-        "stiffness" not in t.data and "diameter" in t.data)
-
-
 def _material(t: Table):
     """``material``, ``shear_modulus`` (+ ``density``) or a bare ``density`` (rules checked
     before) as a :class:`Material`, or None."""
     return call(t, Material.from_keys, **read_fields(t, MATERIAL_FIELDS, None))
 
 
-# ----------------------------------------------------------------------- shafts
-def read_shaft(t: Table) -> GeometricShaft:
-    """Read a [[shaft]] given by geometry (``stiffness`` absent).
+def read_shaft(t: Table) -> GeometricShaft | None:
+    """A [[shaft]] given by geometry (a geometry key, or ``diameter`` without
+    ``stiffness``), else None.
 
     Parameters
     ----------
     t : Table
         The table.
-
-    Returns
-    -------
-    GeometricShaft
     """
     from .damping_keys import shaft_damping
 
+    if not any(k in t.data for k in GEOMETRY_KEYS) and (
+            "stiffness" in t.data or "diameter" not in t.data):
+        return None
     check_rules(t, RULES["shaft_geometry"])
     kw = {**read_fields(t, SCHEMA["shaft_geometry"], GeometricShaft),
           **read_fields(t, (SECTIONS,), None), "material": _material(t)}
@@ -92,14 +69,7 @@ def read_shaft(t: Table) -> GeometricShaft:
         kw["sections"] = (call(t, Piece, **read_fields(t, PIECE_FIELDS, Piece)),)
     d = shaft_damping(t, call(t, GeometricShaft, **kw).geometry().stiffness())
     t.finish()
-    if d.table is not None:
-        raise t.error("frequency-dependent damping (a law at the excitation frequency, a "
-                      "table or a Maxwell element) is only read for a [[shaft]] with an "
-                      "explicit 'stiffness'; here give 'damping' or the law with a "
-                      "'damping_frequency'", next(
-                          k for k in ("table_frequency", "maxwell_stiffness") if k in t.data))
-    law = {"damping_law": d.law} if d.law is not None else {"damping": d.coefficient}
-    return call(t, GeometricShaft, **kw, **law)
+    return call(t, GeometricShaft, **kw, **call(t, d.shared))
 
 
 def write_shaft(s: GeometricShaft) -> dict:
@@ -109,10 +79,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     ----------
     s : GeometricShaft
         The shaft.
-
-    Returns
-    -------
-    dict
     """
     from .damping_keys import write_shaft_damping
 
@@ -128,7 +94,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     return {**out, **rest, **write_shaft_damping(s)}
 
 
-# ---------------------------------------------------------------------- inertias
 def read_inertia_geometry(t: Table) -> comp.BodyInertia:
     """An ``[[inertia]]`` given by ``geometry = ...`` (rigid bodies, summed).
 
@@ -136,10 +101,6 @@ def read_inertia_geometry(t: Table) -> comp.BodyInertia:
     ----------
     t : Table
         The table being read.
-
-    Returns
-    -------
-    BodyInertia
     """
     from .damping_keys import station_damping
 
@@ -162,10 +123,6 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     ----------
     p : BodyInertia
         The station.
-
-    Returns
-    -------
-    dict
     """
     out: dict = {"name": p.name,
                  "geometry": [_write_body(b, p.material) for b in p.bodies]}
@@ -176,7 +133,6 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     return {**out, **write_fields(p, _BODY_INERTIA[2:])}
 
 
-# -------------------------------------------------------------------- components
 def _special(table: str, t: Table) -> dict:
     """The keys of a component table the schema does not read (``kind = "special"``)."""
     out = {"material": _material(t)} if table in ("crank", "rotor") else {}

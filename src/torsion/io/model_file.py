@@ -374,10 +374,10 @@ def _inertia(t: Table) -> Inertia:
 
 
 def _shaft(t: Table) -> Shaft:
-    from .geometry_keys import read_shaft, shaft_has_geometry
+    from .geometry_keys import read_shaft
 
-    if shaft_has_geometry(t):
-        return read_shaft(t)
+    if (geometric := read_shaft(t)) is not None:
+        return geometric
     kw = read_fields(t, SCHEMA["shaft"], Shaft,
                      skip=("stiffness",) if "characteristic" in t.data else ())
     char = kw.get("characteristic")

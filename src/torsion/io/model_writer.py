@@ -1,8 +1,5 @@
-"""Saving model files: a Model or Train as TOML text (SI numbers).
-
-Moved from :mod:`torsion.io.model_file` (which loads, and re-exports every name here);
-the format is described in ``docs/model-format.md``.
-"""
+"""Saving model files: a Model or Train as TOML text (SI numbers; the format is
+``docs/model-format.md``; :mod:`torsion.io.model_file` loads and re-exports these)."""
 
 from __future__ import annotations
 
@@ -12,24 +9,20 @@ from pathlib import Path
 
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Inertia, Shaft
-from ..model.schema.damping import INERTIA_DAMPING
+from ..model.schema.damping import DAMPING_SCHEMA, INERTIA_DAMPING
 from ..model.train import Train
-from .damping_keys import write_damping, write_shaft_damping
+from .damping_keys import write_shaft_damping
 from .schema import SCHEMA, write_fields, write_source
 
 
 def dumps(model: Model | Train) -> str:
-    """Write a model as TOML text (SI numbers).
+    """A model as TOML text (SI numbers) that :func:`~torsion.io.model_file.loads` reads
+    back to an equal model.
 
     Parameters
     ----------
     model : Model or Train
         What to write.
-
-    Returns
-    -------
-    str
-        TOML that :func:`~torsion.io.model_file.loads` reads back to an equal model.
 
     A lateral rotor is written as its ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]``
     tables (:func:`torsion.io.rotor_file.write_rotor`); a torsional train that those
@@ -41,11 +34,7 @@ def dumps(model: Model | Train) -> str:
         from .rotor_file import write_rotor
 
         rotor_tables, derived = write_rotor(model.rotor, train)
-    meta: dict = {"format_version": FORMAT_VERSION, "name": train.name}
-    if train.description:
-        meta["description"] = train.description
-    if train.reference is not None:
-        meta["reference"] = train.reference
+    meta = {"format_version": FORMAT_VERSION, **write_fields(train, SCHEMA["model"])}
     # of a rotor's own train only the dampers on its disks are written
     doc: dict = {"model": meta, **_train_tables(train, parts=not derived)}
     doc.update(rotor_tables)
@@ -56,7 +45,10 @@ def dumps(model: Model | Train) -> str:
         from .scenario_file import write_scenarios
 
         doc.update(write_sections(model))
-        doc.update(write_damping(model.damping))
+        if (d := model.damping) is not None:    # with 'ratios' alpha and beta follow
+            doc["damping"] = {"type": d.type, **write_source(d, DAMPING_SCHEMA[
+                f"damping.{d.type}"], skip=("alpha", "beta") if getattr(d, "ratios", None)
+                and d.type == "rayleigh" else ())}
         for key, items, write in (("limit", model.limits, limits_to_tables),
                                   ("scenario", model.scenarios, write_scenarios),
                                   ("measurement", model.measurements, write_measurements)):
@@ -98,15 +90,11 @@ def _toml_key(k: str) -> str:
 
 
 def _literal(v) -> str:
-    """One TOML value (inline form)."""
+    """One TOML value (inline form; a string's escapes are JSON's, valid in TOML)."""
     if isinstance(v, bool | int | float):
         return str(v).lower()                   # true, 1.5e-07, inf
     if isinstance(v, str):
-        if v.isprintable() and '"' not in v and "\\" not in v:
-            return f'"{v}"'
-        import tomli_w
-
-        return tomli_w.dumps({"v": v})[4:].rstrip("\n")
+        return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(v, list | tuple):
         return "[" + ", ".join(map(_literal, v)) + "]"
     if isinstance(v, dict):

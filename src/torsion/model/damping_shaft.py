@@ -39,6 +39,24 @@ class ShaftDamping:
         tab_zero = self.table is None or getattr(self.table, "damping_kind", 1) is None
         return self.coefficient == 0 and law_zero and tab_zero
 
+    def shared(self) -> dict:
+        """The damping of a shaft of elements (:class:`~torsion.model.geometry.GeometricShaft`),
+        which shares it in proportion to their stiffness: ``{"damping": c}`` or
+        ``{"damping_law": law}``; a frequency table or Maxwell element is refused.
+
+        Returns
+        -------
+        dict
+            Keyword arguments of the shaft.
+        """
+        if self.table is not None:
+            raise _bad("frequency-dependent damping (a law at the excitation frequency, a "
+                       "table or a Maxwell element) is only read for a [[shaft]] with an "
+                       "explicit 'stiffness'; here give 'damping' or the law with a "
+                       "'damping_frequency'", "table_frequency" if isinstance(
+                           self.table, DynamicTable) else "maxwell_stiffness")
+        return {"damping": self.coefficient} if self.law is None else {"damping_law": self.law}
+
     @classmethod
     def from_keys(cls, stiffness: float, name: str = "shaft", **keys) -> ShaftDamping:
         """The damping of a shaft from its model-file keys (SI values).
