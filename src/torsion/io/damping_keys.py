@@ -1,9 +1,7 @@
 """Damping keys of a model file: ``[[shaft]]`` relative damping, ``[[inertia]]`` cylinder
 and propeller damping and the system-level ``[damping]`` table, read and written from
-their declarations (:mod:`torsion.model.schema.damping`; documented in
-``docs/model-format-damping.md``).  The models and their checks live in
-:mod:`torsion.model.damping`; conflicting inputs are errors: nothing is guessed.
-"""
+their declarations (:mod:`torsion.model.schema.damping`, ``docs/model-format-damping.md``)
+into the models of :mod:`torsion.model.damping`, which check them."""
 
 from __future__ import annotations
 
@@ -63,8 +61,7 @@ def station_damping(t: Table) -> dict:
         if t.has(f.key)}}
 
 
-#: Every key the ``[damping]`` table may hold (declared in
-#: :data:`torsion.model.schema.DAMPING_SCHEMA`).
+#: Every key the ``[damping]`` table may hold (of any type).
 DAMPING_TABLE_KEYS = frozenset().union(*map(keys, DAMPING_SCHEMA.values()))
 
 
@@ -94,8 +91,8 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
 
 
 def write_shaft_damping(shaft) -> dict:
-    """The damping keys of a Shaft, to merge into its ``[[shaft]]`` table (empty for no
-    damping): the keys :meth:`ShaftDamping.from_keys` reads back, written as declared.
+    """The damping keys of a Shaft (those :meth:`ShaftDamping.from_keys` reads back), to
+    merge into its ``[[shaft]]`` table.
 
     Parameters
     ----------

@@ -38,8 +38,7 @@ INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
 COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
 #: An ``[[inertia]]`` given by ``geometry``: its keys besides the material and damping.
-_BODY_INERTIA = (*(f for f in SCHEMA["inertia"] if f.key == "name"), GEOMETRY,
-                 *(f for f in SCHEMA["inertia"] if f.key == "source"))
+_BODY_INERTIA = (SCHEMA["inertia"][0], GEOMETRY, SCHEMA["inertia"][-1])
 
 
 def _material(t: Table):
@@ -133,19 +132,14 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     return {**out, **write_fields(p, _BODY_INERTIA[2:])}
 
 
-def _special(table: str, t: Table) -> dict:
-    """The keys of a component table the schema does not read (``kind = "special"``)."""
-    out = {"material": _material(t)} if table in ("crank", "rotor") else {}
-    if table == "crank" and t.has("stroke"):
-        out["radius"] = t.quantity("stroke", "length", positive=True) / 2.0
-    if table == "coupling" and t.has("tolerance"):
-        out["tolerance"] = t.raw("tolerance")   # a number or [minus, plus]: Coupling checks
-    return out
-
-
 def _read_component(table: str, t: Table):
+    """A component table by its declared keys and its special ones."""
     check_rules(t, RULES.get(table, ()))
-    extra = _special(table, t)
+    extra = {"material": _material(t)} if table in ("crank", "rotor") else {}
+    if table == "crank" and t.has("stroke"):
+        extra["radius"] = t.quantity("stroke", "length", positive=True) / 2.0
+    if table == "coupling" and t.has("tolerance"):
+        extra["tolerance"] = t.raw("tolerance")   # a number or [minus, plus]: Coupling checks
     return read_table(t, SCHEMA[table], comp.COMPONENTS[table], skip=tuple(extra),
                       **extra)
 
@@ -155,19 +149,12 @@ READERS = {k: partial(_read_component, k) for k in COMPONENT_TABLES}
 
 
 def write_component(c) -> tuple[str, dict]:
-    """A component as its model-file table (SI values, defaults left out).
+    """A component as ``(table name, its keys)`` (SI values, defaults left out).
 
     Parameters
     ----------
     c : object
         A component of :data:`torsion.model.components.COMPONENTS`.
-
-    Returns
-    -------
-    table : str
-        The table's name (``"crank"`` ...).
-    data : dict
-        Its keys.
     """
     table = c.table
     out = write_fields(c, SCHEMA[table])

@@ -12,6 +12,7 @@ from ..model.parts import Inertia, Shaft
 from ..model.schema.damping import DAMPING_SCHEMA, INERTIA_DAMPING
 from ..model.train import Train
 from .damping_keys import write_shaft_damping
+from .geometry_keys import write_component, write_inertia_geometry, write_shaft
 from .schema import SCHEMA, write_fields, write_source
 
 
@@ -47,8 +48,7 @@ def dumps(model: Model | Train) -> str:
         doc.update(write_sections(model))
         if (d := model.damping) is not None:    # with 'ratios' alpha and beta follow
             doc["damping"] = {"type": d.type, **write_source(d, DAMPING_SCHEMA[
-                f"damping.{d.type}"], skip=("alpha", "beta") if getattr(d, "ratios", None)
-                and d.type == "rayleigh" else ())}
+                f"damping.{d.type}"], skip=("alpha", "beta") if d.ratios else ())}
         for key, items, write in (("limit", model.limits, limits_to_tables),
                                   ("scenario", model.scenarios, write_scenarios),
                                   ("measurement", model.measurements, write_measurements)):
@@ -106,8 +106,6 @@ def _literal(v) -> str:
 def _train_tables(train: Train, parts: bool = True) -> dict:
     """The train's tables: its parts as listed (``parts``), geometric shafts and
     components as their own tables (what the user means, not the parts derived)."""
-    from .geometry_keys import write_component
-
     inertias, shafts = train.given if train.given is not None else (train.inertias,
                                                                     train.shafts)
     doc = {"inertia": [_write_inertia(p) for p in inertias],
@@ -121,8 +119,6 @@ def _train_tables(train: Train, parts: bool = True) -> dict:
 
 
 def _write_inertia(p) -> dict:
-    from .geometry_keys import write_inertia_geometry
-
     out = write_fields(p, SCHEMA["inertia"]) if isinstance(p, Inertia) else (
         write_inertia_geometry(p))
     return {**out, **write_fields(p, INERTIA_DAMPING[:1]),
@@ -131,8 +127,6 @@ def _write_inertia(p) -> dict:
 
 def _write_shaft(s) -> dict:
     if not isinstance(s, Shaft):
-        from .geometry_keys import write_shaft
-
         return write_shaft(s)
     out = write_fields(s, SCHEMA["shaft"])
     if s.characteristic is not None:
