@@ -42,8 +42,7 @@ _BODY_INERTIA = (SCHEMA["inertia"][0], GEOMETRY, SCHEMA["inertia"][-1])
 
 
 def _material(t: Table):
-    """``material``, ``shear_modulus`` (+ ``density``) or a bare ``density`` (rules checked
-    before) as a :class:`Material`, or None."""
+    """The table's material keys (rules checked before) as a :class:`Material`, or None."""
     return call(t, Material.from_keys, **read_fields(t, MATERIAL_FIELDS, None))
 
 
@@ -123,9 +122,8 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     p : BodyInertia
         The station.
     """
-    out: dict = {"name": p.name,
-                 "geometry": [_write_body(b, p.material) for b in p.bodies]}
     mat = p.material
+    out: dict = {"name": p.name, "geometry": [_write_body(b, mat) for b in p.bodies]}
     if mat is not None:
         out.update({"density": mat.density} if mat.label == "given density"
                    else {"material": mat.label})

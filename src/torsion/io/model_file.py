@@ -9,7 +9,6 @@ part and the key.
 from __future__ import annotations
 
 import dataclasses
-import math
 import tomllib
 from dataclasses import replace
 from importlib import resources
@@ -380,13 +379,9 @@ def _shaft(t: Table) -> Shaft:
         return geometric
     kw = read_fields(t, SCHEMA["shaft"], Shaft,
                      skip=("stiffness",) if "characteristic" in t.data else ())
-    char = kw.get("characteristic")
-    if char is not None:
-        k0, k = char.slope_at_zero, t.quantity("stiffness", "stiffness", None, minimum=0.0)
-        if k is not None and not math.isclose(k, k0, rel_tol=1e-9, abs_tol=1e-300):
-            raise t.error(f"is the characteristic's slope at zero twist ({k0:g} N*m/rad) "
-                          "with a 'characteristic': leave it out", "stiffness")
-        kw["stiffness"] = k0
+    if (char := kw.get("characteristic")) is not None:
+        kw["stiffness"] = call(t, char.stiffness, t.quantity("stiffness", "stiffness", None,
+                                                             minimum=0.0))
     damping = shaft_damping(t, kw["stiffness"])
     t.finish()
     if (kw["stiffness"] == 0 and damping.is_zero and not kw.get("friction_torque")

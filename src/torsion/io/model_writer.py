@@ -106,8 +106,7 @@ def _literal(v) -> str:
 def _train_tables(train: Train, parts: bool = True) -> dict:
     """The train's tables: its parts as listed (``parts``), geometric shafts and
     components as their own tables (what the user means, not the parts derived)."""
-    inertias, shafts = train.given if train.given is not None else (train.inertias,
-                                                                    train.shafts)
+    inertias, shafts = train.given or (train.inertias, train.shafts)
     doc = {"inertia": [_write_inertia(p) for p in inertias],
            "shaft": [_write_shaft(s) for s in shafts],
            "gear": [write_fields(g, SCHEMA["gear"]) for g in train.gears]} if parts else {}

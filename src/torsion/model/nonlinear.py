@@ -20,6 +20,7 @@ stiffness as if in contact, no friction, no cubic terms.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -119,6 +120,23 @@ class Characteristic:
     def slope_at_zero(self) -> float:
         """The slope of the segment holding zero twist, N*m/rad (the linearisation)."""
         return float(self.slopes[int(self.segment(0.0))])
+
+    def stiffness(self, given: float | None = None) -> float:
+        """The stiffness of a shaft with this characteristic: its slope at zero twist.
+
+        Parameters
+        ----------
+        given : float, optional
+            A stiffness given with it, N*m/rad: it must be that slope (else a ModelError
+            at the key ``stiffness``).
+        """
+        k0 = self.slope_at_zero
+        if given is not None and not math.isclose(given, k0, rel_tol=1e-9, abs_tol=1e-300):
+            exc = ModelError(f"is the characteristic's slope at zero twist ({k0:g} N*m/rad) "
+                             "with a 'characteristic': leave it out")
+            exc.key = "stiffness"
+            raise exc
+        return k0
 
 
 def _pl_integral(ch: Characteristic, x: np.ndarray) -> np.ndarray:
