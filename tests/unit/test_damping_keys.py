@@ -250,3 +250,28 @@ def test_geometry_shaft_takes_constant_damping_only():
                   "maxwell_stiffness = 1\nmaxwell_damping = 1"):
         with pytest.raises(torsion.ModelFileError, match="explicit 'stiffness'"):
             torsion.loads(GEOMETRY_SHAFT + extra + "\n", "m.toml")
+
+
+def test_shaft_damping_from_keys_and_shared_in_python():
+    from torsion.model.damping_shaft import ShaftDamping
+
+    d = ShaftDamping.from_keys(1e5, loss_factor=0.1, damping_frequency="excitation")
+    assert d.law.frequency is None and d == ShaftDamping.from_keys(1e5, loss_factor=0.1)
+    assert d.shared() == {"damping_law": d.law}
+    assert ShaftDamping.from_keys(1e5, damping=3.0).shared() == {"damping": 3.0}
+    for keys, key in (({"maxwell_stiffness": 1.0, "maxwell_damping": 1.0}, "maxwell_stiffness"),
+                      ({"table_frequency": (1.0, 2.0), "table_stiffness": (1.0, 2.0)},
+                       "table_frequency")):
+        with pytest.raises(torsion.ModelError, match="explicit 'stiffness'") as exc:
+            ShaftDamping.from_keys(1e5, **keys).shared()
+        assert exc.value.key == key
+
+
+def test_characteristic_stiffness_is_its_slope_at_zero():
+    from torsion.model.nonlinear import Characteristic
+
+    ch = Characteristic((-0.1, 0.1), (-100.0, 100.0))
+    assert ch.stiffness() == ch.stiffness(1000.0) == pytest.approx(1000.0)
+    with pytest.raises(torsion.ModelError, match="slope at zero twist") as exc:
+        ch.stiffness(5.0)
+    assert exc.value.key == "stiffness"

@@ -278,3 +278,53 @@ def test_crank_throw_inertia_from_geometry():
     with pytest.raises(torsion.ModelError, match="not both"):
         torsion.loads(CRANK.replace('rod_mass', 'throw_geometry = {shape = "disc", diameter '
                                     '= 1, length = 1}\nrod_mass'))
+
+
+GEAR = '\n[[gear]]\nname = "g"\nfrom = "A"\nto = "B"\nratio = 2.0\n'
+
+
+def test_gear_mesh_stiffness_on_the_line_of_action():
+    g = load(GEAR + 'mesh_stiffness_linear = "1e8 N/m"\nbase_radius = "0.1 m"\n').train.gears[0]
+    assert g.mesh_stiffness == pytest.approx(1e6)
+    assert g.source == "given; mesh 1e+08 N/m x base radius 0.1 m squared"
+    assert g == torsion.Gear.from_linear_mesh("g", "A", "B", 2.0, mesh_stiffness_linear=1e8,
+                                              base_radius=0.1)
+    assert torsion.Gear.from_linear_mesh("g", "A", "B", 2.0) == torsion.Gear("g", "A", "B", 2.0)
+
+
+@pytest.mark.parametrize("keys, key, message", [
+    ("mesh_stiffness_linear = 1e8\n", "mesh_stiffness_linear", "needs 'base_radius'"),
+    ("base_radius = 0.1\n", "base_radius", "only used with 'mesh_stiffness_linear'"),
+    ("mesh_stiffness_linear = 1e8\nbase_radius = 0.1\nmesh_stiffness = 5\n",
+     "mesh_stiffness_linear", "not both"),
+    ("mesh_stiffness_linear = 0\nbase_radius = 0.1\n", "mesh_stiffness_linear",
+     "must be positive"),
+])
+def test_gear_linear_mesh_errors_are_placed(keys, key, message):
+    with pytest.raises(torsion.ModelFileError, match=message) as exc:
+        load(GEAR + keys)
+    assert f"[[gear]] #1 'g', key '{key}'" in str(exc.value)
+
+
+@pytest.mark.parametrize("kw, key", [
+    ({"mesh_stiffness_linear": 1e8}, "base_radius"),
+    ({"base_radius": 0.1}, "base_radius"),
+    ({"mesh_stiffness_linear": 1e8, "base_radius": 0.1, "mesh_stiffness": 5.0},
+     "mesh_stiffness_linear"),
+])
+def test_gear_linear_mesh_checked_in_python(kw, key):
+    with pytest.raises(torsion.ModelError) as exc:
+        torsion.Gear.from_linear_mesh("g", "A", "B", 2.0, **kw)
+    assert exc.value.key == key
+
+
+def test_material_from_keys():
+    from torsion.model.sections import Material, material
+
+    assert Material.from_keys("Steel") == material("steel")
+    assert Material.from_keys(shear_modulus=8e10, density=7e3) == Material(8e10, 7e3, "given")
+    assert Material.from_keys(density=7e3) == Material(0.0, 7e3, "given density")
+    assert Material.from_keys() is None
+    with pytest.raises(torsion.ModelError, match="unknown material") as exc:
+        Material.from_keys("stel")
+    assert exc.value.key == "material"
