@@ -1,7 +1,7 @@
 """Damping keys of a model file: ``[[shaft]]`` relative damping, ``[[inertia]]`` cylinder
-and propeller damping and the system-level ``[damping]`` table, read and written from
-their declarations (:mod:`torsion.model.schema.damping`, ``docs/model-format-damping.md``)
-into the models of :mod:`torsion.model.damping`, which check them."""
+and propeller damping and the system-level ``[damping]`` table, read from their
+declarations (:mod:`torsion.model.schema.damping`, ``docs/model-format-damping.md``) into
+the models of :mod:`torsion.model.damping`, which check them (and the shaft keys written)."""
 
 from __future__ import annotations
 

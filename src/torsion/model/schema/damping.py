@@ -2,9 +2,9 @@
 one table per ``type``), and its key tables in ``docs/model-format-damping.md``
 (made by :mod:`torsion.io.docs_tables`).
 
-:mod:`torsion.io.damping_keys` reads and writes the tables from these keys (a key of
-the other ``[damping]`` type is an error), with the damping keys of ``[[shaft]]`` and
-``[[inertia]]``.
+:mod:`torsion.io.damping_keys` reads the tables from these keys (a key of the other
+``[damping]`` type is an error), with the damping keys of ``[[shaft]]`` and
+``[[inertia]]``; :mod:`torsion.io.model_writer` writes them back.
 """
 
 from __future__ import annotations

@@ -6,9 +6,11 @@ bounds, its choices and its doc string.  The default is the model class's own (t
 dataclass field's default), so it is written nowhere else.  :mod:`torsion.io.schema`
 reads and writes a table from these declarations and :mod:`torsion.io.docs_tables`
 makes the key tables of ``docs/model-format.md`` from them.  Keys whose reading is not
-one value (``material`` / ``shear_modulus`` / ``density``, ``stroke``, a coupling's
-``tolerance``) have ``kind = "special"``: the table's reader in
-:mod:`torsion.io.geometry_keys` handles them; nested tables are ``kind = "table"`` /
+one value (``stroke``, a coupling's ``tolerance``; ``material`` / ``shear_modulus`` /
+``density``, read by :data:`MATERIAL_FIELDS` into one Material) have ``kind =
+"special"``: the table's reader in :mod:`torsion.io.geometry_keys` handles them; a plain
+key that is no field of the class is an input of one of its ``from_*`` constructors
+(a gear's ``mesh_stiffness_linear``); nested tables are ``kind = "table"`` /
 ``"table[]"`` and :data:`RULES` are the rules between a table's keys.
 """
 
