@@ -85,8 +85,7 @@ def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDampi
     t = plain_table(data, "damping", source, lines, DAMPING_TABLE_KEYS)
     kind = "damping." + t.string("type", choices=("rayleigh", "modal"))
     cls = RayleighDamping if kind == "damping.rayleigh" else ModalDamping
-    empty = cls is ModalDamping and t.raw("ratios", None) == []   # accepted, with 'ratio'
-    skip = ("ratios",) if empty else ()
+    skip = ("ratios",) if cls is ModalDamping and t.raw("ratios", None) == [] else ()  # ok: 'ratio'
     return read_table(t, DAMPING_SCHEMA[kind], cls, DAMPING_RULES[kind], skip=skip)
 
 
@@ -107,5 +106,5 @@ def write_shaft_damping(shaft) -> dict:
     elif tab is not None:
         kw.update({"table_frequency": tab.frequency, "table_stiffness": tab.stiffness,
                    f"table_{tab.damping_kind}": tab.damping})
-    seqs = {k: tuple(v) for k, v in kw.items() if hasattr(v, "__len__")}
-    return write_fields(SimpleNamespace(**{**kw, **seqs}), SHAFT_DAMPING)
+    kw = {k: tuple(v) if hasattr(v, "__len__") else v for k, v in kw.items() if v is not None}
+    return write_fields(SimpleNamespace(**kw), [f for f in SHAFT_DAMPING if f.key in kw])

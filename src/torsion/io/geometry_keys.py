@@ -125,8 +125,7 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     mat = p.material
     out: dict = {"name": p.name, "geometry": [_write_body(b, mat) for b in p.bodies]}
     if mat is not None:
-        out.update({"density": mat.density} if mat.label == "given density"
-                   else {"material": mat.label})
+        out |= {"density": mat.density} if mat.label == "given density" else {"material": mat.label}
     return {**out, **write_fields(p, _BODY_INERTIA[2:])}
 
 

@@ -91,10 +91,12 @@ def _toml_key(k: str) -> str:
 
 def _literal(v) -> str:
     """One TOML value (inline form; a string's escapes are JSON's, valid in TOML)."""
-    if isinstance(v, bool | int | float):
-        return str(v).lower()                   # true, 1.5e-07, inf
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
+        plain = v.isprintable() and '"' not in v and "\\" not in v
+        return f'"{v}"' if plain else json.dumps(v, ensure_ascii=False).replace(
+            "\x7f", "\\u007f")
+    if isinstance(v, bool | int | float):
+        return str(v).lower() if isinstance(v, bool) else str(v)
     if isinstance(v, list | tuple):
         return "[" + ", ".join(map(_literal, v)) + "]"
     if isinstance(v, dict):
@@ -120,8 +122,9 @@ def _train_tables(train: Train, parts: bool = True) -> dict:
 def _write_inertia(p) -> dict:
     out = write_fields(p, SCHEMA["inertia"]) if isinstance(p, Inertia) else (
         write_inertia_geometry(p))
-    return {**out, **write_fields(p, INERTIA_DAMPING[:1]),
-            **write_source(p, INERTIA_DAMPING[2:])}
+    if p.damping or p.damping_law is not None:      # (most stations have none: quicker)
+        out |= {**write_fields(p, INERTIA_DAMPING[:1]), **write_source(p, INERTIA_DAMPING[2:])}
+    return out
 
 
 def _write_shaft(s) -> dict:
