@@ -1,12 +1,8 @@
-"""Model-file keys for geometry and components (``docs/model-format.md``, last section).
-
-The meaning lives in the model: a ``[[shaft]]`` without ``stiffness`` is a
-:class:`~torsion.model.geometry.GeometricShaft`, an ``[[inertia]]`` with ``geometry`` a
-:class:`~torsion.model.components.BodyInertia`, and each component table is its class of
-:data:`torsion.model.components.COMPONENTS` (which checks it); the Train expands them.
-This module only translates: each table is read by its declared keys, nested tables and
-rules (:data:`torsion.model.schema.SCHEMA`, :data:`~torsion.model.schema.RULES`,
-:mod:`torsion.io.schema`) into its model object, and written back from it.
+"""Model-file keys for geometry and components (``docs/model-format.md``, last section):
+each table read by its declarations (:data:`torsion.model.schema.SCHEMA`, ``RULES``) into
+its model object (a :class:`~torsion.model.geometry.GeometricShaft`, a
+:class:`~torsion.model.components.BodyInertia`, a component of
+:data:`~torsion.model.components.COMPONENTS`, which checks it) and written back from it.
 """
 
 from __future__ import annotations
@@ -14,7 +10,7 @@ from __future__ import annotations
 from functools import partial
 
 from ..model import components as comp
-from ..model.geometry import GeometricShaft, Material, Piece, material
+from ..model.geometry import GeometricShaft, Material, Piece
 from ..model.schema import (
     GEOMETRY,
     GEOMETRY_KEYS,
@@ -24,21 +20,16 @@ from ..model.schema import (
     SECTIONS,
     STUB_FIELDS,
 )
+from ..model.schema.train import MATERIAL_FIELDS
 from .key_rules import check_rules
 from .schema import keys, read_fields, read_table, write_fields, write_material
-from .tables import SubTable, Table, call  # noqa: F401  (SubTable: re-exported)
+from .tables import Table, call
 
-#: Component tables this module reads, with what they are for.
-COMPONENT_TABLES = {
-    "crank": "crankshaft throws from dimensions (Carter / Ker Wilson) with running gear",
-    "coupling": "a coupling from catalogue data (stiffness tolerance, psi or M)",
-    "damper": "a viscous (Houdaille) damper: housing, ring and fluid",
-    "rotor": "a motor/generator rotor core as several masses",
-    "pendulum_absorber": "a centrifugal pendulum absorber tuned to an order",
-    "dmf": "a dual-mass flywheel: primary, secondary, staged arc springs, friction, stop",
-    "clutch": "a slipping friction clutch (capacity torque, disc damper spring)",
-    "broadband_damper": "seed 004's broadband damper: hub and rings with cubic laws",
-}
+#: Component tables this module reads (in reading order), with what they are (their
+#: classes' summaries).
+COMPONENT_TABLES = {k: " ".join(comp.COMPONENTS[k].__doc__.split("\n\n")[0].split())
+                    for k in ("crank", "coupling", "damper", "rotor", "pendulum_absorber",
+                              "dmf", "clutch", "broadband_damper")}
 
 #: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
 SHAFT_GEOMETRY_KEYS = keys("shaft_geometry")
@@ -47,66 +38,36 @@ INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
 #: Every key each component table may hold (for naming unknown keys first).
 COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
 #: An ``[[inertia]]`` given by ``geometry``: its keys besides the material and damping.
-_BODY_INERTIA = (*(f for f in SCHEMA["inertia"] if f.key == "name"), GEOMETRY,
-                 *(f for f in SCHEMA["inertia"] if f.key == "source"))
+_BODY_INERTIA = (SCHEMA["inertia"][0], GEOMETRY, SCHEMA["inertia"][-1])
 
 
-def shaft_has_geometry(t: Table) -> bool:
-    """True if a [[shaft]] table uses geometry keys (and so needs :func:`read_shaft`).
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    return any(k in t.data for k in GEOMETRY_KEYS) or (
-        "stiffness" not in t.data and "diameter" in t.data)
+def _material(t: Table):
+    """The table's material keys (rules checked before) as a :class:`Material`, or None."""
+    return call(t, Material.from_keys, **read_fields(t, MATERIAL_FIELDS, None))
 
 
-def _read_material(t: Table, names=("material", "shear_modulus", "density")):
-    """``material``, ``shear_modulus`` (+ ``density``) or a bare ``density`` of a table
-    (its rules checked before), or None."""
-    name = t.string("material", None)
-    g = t.quantity("shear_modulus", "pressure", None, positive=True) if (
-        "shear_modulus" in names) else None
-    rho = t.quantity("density", "density", None, positive=True)
-    if name is not None:
-        return call(t, material, name, at_key="material")
-    if g is None:
-        return None if rho is None else Material(0.0, rho, "given density")
-    return Material(g, rho, "given")
-
-
-# ----------------------------------------------------------------------- shafts
-def read_shaft(t: Table) -> GeometricShaft:
-    """Read a [[shaft]] given by geometry (``stiffness`` absent).
+def read_shaft(t: Table) -> GeometricShaft | None:
+    """A [[shaft]] given by geometry (a geometry key, or ``diameter`` without
+    ``stiffness``), else None.
 
     Parameters
     ----------
     t : Table
         The table.
-
-    Returns
-    -------
-    GeometricShaft
     """
     from .damping_keys import shaft_damping
 
+    if not any(k in t.data for k in GEOMETRY_KEYS) and (
+            "stiffness" in t.data or "diameter" not in t.data):
+        return None
     check_rules(t, RULES["shaft_geometry"])
     kw = {**read_fields(t, SCHEMA["shaft_geometry"], GeometricShaft),
-          **read_fields(t, (SECTIONS,), None), "material": _read_material(t)}
+          **read_fields(t, (SECTIONS,), None), "material": _material(t)}
     if "sections" not in kw:
         kw["sections"] = (call(t, Piece, **read_fields(t, PIECE_FIELDS, Piece)),)
     d = shaft_damping(t, call(t, GeometricShaft, **kw).geometry().stiffness())
     t.finish()
-    if d.table is not None:
-        raise t.error("frequency-dependent damping (a law at the excitation frequency, a "
-                      "table or a Maxwell element) is only read for a [[shaft]] with an "
-                      "explicit 'stiffness'; here give 'damping' or the law with a "
-                      "'damping_frequency'", next(
-                          k for k in ("table_frequency", "maxwell_stiffness") if k in t.data))
-    law = {"damping_law": d.law} if d.law is not None else {"damping": d.coefficient}
-    return call(t, GeometricShaft, **kw, **law)
+    return call(t, GeometricShaft, **kw, **call(t, d.shared))
 
 
 def write_shaft(s: GeometricShaft) -> dict:
@@ -116,10 +77,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     ----------
     s : GeometricShaft
         The shaft.
-
-    Returns
-    -------
-    dict
     """
     from .damping_keys import write_shaft_damping
 
@@ -135,7 +92,6 @@ def write_shaft(s: GeometricShaft) -> dict:
     return {**out, **rest, **write_shaft_damping(s)}
 
 
-# ---------------------------------------------------------------------- inertias
 def read_inertia_geometry(t: Table) -> comp.BodyInertia:
     """An ``[[inertia]]`` given by ``geometry = ...`` (rigid bodies, summed).
 
@@ -143,17 +99,12 @@ def read_inertia_geometry(t: Table) -> comp.BodyInertia:
     ----------
     t : Table
         The table being read.
-
-    Returns
-    -------
-    BodyInertia
     """
-    from .damping_keys import station_damping, station_law
+    from .damping_keys import station_damping
 
     check_rules(t, RULES["inertia_geometry"])
-    return read_table(t, _BODY_INERTIA, comp.BodyInertia,
-                      material=_read_material(t, ("material", "density")),
-                      damping=station_damping(t), damping_law=station_law(t))
+    return read_table(t, _BODY_INERTIA, comp.BodyInertia, material=_material(t),
+                      **station_damping(t))
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
@@ -170,39 +121,22 @@ def write_inertia_geometry(p: comp.BodyInertia) -> dict:
     ----------
     p : BodyInertia
         The station.
-
-    Returns
-    -------
-    dict
     """
-    out: dict = {"name": p.name,
-                 "geometry": [_write_body(b, p.material) for b in p.bodies]}
     mat = p.material
+    out: dict = {"name": p.name, "geometry": [_write_body(b, mat) for b in p.bodies]}
     if mat is not None:
-        out.update({"density": mat.density} if mat.label == "given density"
-                   else {"material": mat.label})
-    if p.damping:
-        out["damping"] = p.damping
+        out |= {"density": mat.density} if mat.label == "given density" else {"material": mat.label}
     return {**out, **write_fields(p, _BODY_INERTIA[2:])}
 
 
-# -------------------------------------------------------------------- components
-def _special(table: str, t: Table) -> dict:
-    """The keys of a component table the schema does not read (``kind = "special"``)."""
-    out = {}
-    if table in ("crank", "rotor"):
-        out["material"] = _read_material(t)
-    if table == "crank" and t.has("stroke"):
-        out["radius"] = t.quantity("stroke", "length", positive=True) / 2.0
-    tol = t.raw("tolerance", None) if table == "coupling" else None
-    if tol is not None:
-        out["tolerance"] = tuple(tol) if isinstance(tol, list) else tol
-    return out
-
-
 def _read_component(table: str, t: Table):
+    """A component table by its declared keys and its special ones."""
     check_rules(t, RULES.get(table, ()))
-    extra = _special(table, t)
+    extra = {"material": _material(t)} if table in ("crank", "rotor") else {}
+    if table == "crank" and t.has("stroke"):
+        extra["radius"] = t.quantity("stroke", "length", positive=True) / 2.0
+    if table == "coupling" and t.has("tolerance"):
+        extra["tolerance"] = t.raw("tolerance")   # a number or [minus, plus]: Coupling checks
     return read_table(t, SCHEMA[table], comp.COMPONENTS[table], skip=tuple(extra),
                       **extra)
 
@@ -212,19 +146,12 @@ READERS = {k: partial(_read_component, k) for k in COMPONENT_TABLES}
 
 
 def write_component(c) -> tuple[str, dict]:
-    """A component as its model-file table (SI values, defaults left out).
+    """A component as ``(table name, its keys)`` (SI values, defaults left out).
 
     Parameters
     ----------
     c : object
         A component of :data:`torsion.model.components.COMPONENTS`.
-
-    Returns
-    -------
-    table : str
-        The table's name (``"crank"`` ...).
-    data : dict
-        Its keys.
     """
     table = c.table
     out = write_fields(c, SCHEMA[table])

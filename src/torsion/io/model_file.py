@@ -9,7 +9,6 @@ part and the key.
 from __future__ import annotations
 
 import dataclasses
-import math
 import tomllib
 from importlib import resources
 from itertools import repeat
@@ -26,12 +25,11 @@ from ..model.train import Train
 from ..units import _RATE_KINDS, LIMITS
 from . import damping_keys as dk
 from . import geometry_keys as geo
-from .damping_keys import read_damping, shaft_damping, station_damping, station_law
-from .key_rules import check_rules
+from .damping_keys import read_damping, shaft_damping, station_damping
 from .measurement_file import MEASUREMENT_KEYS
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
-from .schema import SCHEMA, Field, _default, keys, read_fields
+from .schema import SCHEMA, Field, _default, keys, read_fields, read_table
 from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, call, header_lines, plain_table
 
 #: Top-level tables a model file may hold, with what they are for.
@@ -305,26 +303,19 @@ def _inertia(t: Table) -> Inertia:
         from .geometry_keys import read_inertia_geometry
 
         return read_inertia_geometry(t)
-    part = Inertia(**read_fields(t, SCHEMA["inertia"], Inertia),
-                   damping=station_damping(t), damping_law=station_law(t))
-    t.finish()
-    return part
+    return read_table(t, SCHEMA["inertia"], Inertia, **station_damping(t))
 
 
 def _shaft(t: Table) -> Shaft:
-    from .geometry_keys import read_shaft, shaft_has_geometry
+    from .geometry_keys import read_shaft
 
-    if shaft_has_geometry(t):
-        return read_shaft(t)
+    if (geometric := read_shaft(t)) is not None:
+        return geometric
     kw = read_fields(t, SCHEMA["shaft"], Shaft,
                      skip=("stiffness",) if "characteristic" in t.data else ())
-    char = kw.get("characteristic")
-    if char is not None:
-        k0, k = char.slope_at_zero, t.quantity("stiffness", "stiffness", None, minimum=0.0)
-        if k is not None and not math.isclose(k, k0, rel_tol=1e-9, abs_tol=1e-300):
-            raise t.error(f"is the characteristic's slope at zero twist ({k0:g} N*m/rad) "
-                          "with a 'characteristic': leave it out", "stiffness")
-        kw["stiffness"] = k0
+    if (char := kw.get("characteristic")) is not None:
+        kw["stiffness"] = call(t, char.stiffness, t.quantity("stiffness", "stiffness", None,
+                                                             minimum=0.0))
     damping = shaft_damping(t, kw["stiffness"])
     t.finish()
     if (kw["stiffness"] == 0 and damping.is_zero and not kw.get("friction_torque")
@@ -336,12 +327,4 @@ def _shaft(t: Table) -> Shaft:
 
 
 def _gear(t: Table) -> Gear:
-    check_rules(t, RULES["gear"])
-    kl = t.quantity("mesh_stiffness_linear", "linear_stiffness", None, positive=True)
-    rb = t.quantity("base_radius", "length", None, positive=True)
-    kw = read_fields(t, SCHEMA["gear"], Gear)
-    t.finish()
-    if kl is not None:   # the mesh stiffness on the line of action, referred to the shaft
-        kw.update(mesh_stiffness=kl * rb**2, source=f"{kw.get('source', 'given')}; mesh "
-                  f"{kl:g} N/m x base radius {rb:g} m squared")
-    return call(t, Gear, **kw)
+    return read_table(t, SCHEMA["gear"], Gear.from_linear_mesh, RULES["gear"])

@@ -1,8 +1,5 @@
-"""Saving model files: a Model or Train as TOML text (SI numbers).
-
-Moved from :mod:`torsion.io.model_file` (which loads, and re-exports every name here);
-the format is described in ``docs/model-format.md``.
-"""
+"""Saving model files: a Model or Train as TOML text (SI numbers; the format is
+``docs/model-format.md``; :mod:`torsion.io.model_file` loads and re-exports these)."""
 
 from __future__ import annotations
 
@@ -12,27 +9,21 @@ from pathlib import Path
 
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Inertia, Shaft
+from ..model.schema.damping import DAMPING_SCHEMA, INERTIA_DAMPING
 from ..model.train import Train
-from .damping_keys import (
-    write_damping,
-    write_shaft_damping,
-    write_station_damping,
-)
-from .schema import SCHEMA, write_fields
+from .damping_keys import write_shaft_damping
+from .geometry_keys import write_component, write_inertia_geometry, write_shaft
+from .schema import SCHEMA, write_fields, write_source
 
 
 def dumps(model: Model | Train) -> str:
-    """Write a model as TOML text (SI numbers).
+    """A model as TOML text (SI numbers) that :func:`~torsion.io.model_file.loads` reads
+    back to an equal model.
 
     Parameters
     ----------
     model : Model or Train
         What to write.
-
-    Returns
-    -------
-    str
-        TOML that :func:`~torsion.io.model_file.loads` reads back to an equal model.
 
     A lateral rotor is written as its ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]``
     tables (:func:`torsion.io.rotor_file.write_rotor`); a torsional train that those
@@ -44,11 +35,7 @@ def dumps(model: Model | Train) -> str:
         from .rotor_file import write_rotor
 
         rotor_tables, derived = write_rotor(model.rotor, train)
-    meta: dict = {"format_version": FORMAT_VERSION, "name": train.name}
-    if train.description:
-        meta["description"] = train.description
-    if train.reference is not None:
-        meta["reference"] = train.reference
+    meta = {"format_version": FORMAT_VERSION, **write_fields(train, SCHEMA["model"])}
     # of a rotor's own train only the dampers on its disks are written
     doc: dict = {"model": meta, **_train_tables(train, parts=not derived)}
     doc.update(rotor_tables)
@@ -59,7 +46,9 @@ def dumps(model: Model | Train) -> str:
         from .scenario_file import write_scenarios
 
         doc.update(write_sections(model))
-        doc.update(write_damping(model.damping))
+        if (d := model.damping) is not None:    # with 'ratios' alpha and beta follow
+            doc["damping"] = {"type": d.type, **write_source(d, DAMPING_SCHEMA[
+                f"damping.{d.type}"], skip=("alpha", "beta") if d.ratios else ())}
         for key, items, write in (("limit", model.limits, limits_to_tables),
                                   ("scenario", model.scenarios, write_scenarios),
                                   ("measurement", model.measurements, write_measurements)):
@@ -71,72 +60,59 @@ def dumps(model: Model | Train) -> str:
 def _toml_text(doc: dict) -> str:
     """TOML text of a document: every array of tables as ``[[name]]`` blocks of
     ``key = value`` lines (the layout of the format's docs, and the plain subset that
-    :mod:`torsion.io.fast_toml` reads quickly), other tables by tomli-w."""
+    :mod:`torsion.io.fast_toml` reads quickly; a scenario's arrays of tables as
+    ``[[scenario.load]]`` ... blocks after it), other tables by tomli-w."""
     import tomli_w
 
     out = []
     for key, value in doc.items():
-        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
-            for item in value:
-                nested = {k: v for k, v in item.items() if key in _NESTED and
-                          isinstance(v, list) and v and all(isinstance(x, dict) for x in v)}
-                out.append(f"[[{key}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
-                                                    for k, v in item.items()
-                                                    if k not in nested))
-                for sub, rows in nested.items():  # [[scenario.load]] ... blocks
-                    for row in rows:
-                        out.append(f"[[{key}.{sub}]]\n" + "".join(
-                            f"{_toml_key(k)} = {_literal(v)}\n" for k, v in row.items()))
-        else:
+        if not _tables(value):
             out.append(tomli_w.dumps({key: value}))
+            continue
+        for item in value:
+            subs = {k: v for k, v in item.items() if key == "scenario" and _tables(v)}
+            out.append(_block(key, item, subs))
+            out += [_block(f"{key}.{k}", row) for k, rows in subs.items() for row in rows]
     return "\n".join(out)
 
 
-#: Arrays of tables whose nested arrays of tables are written as ``[[key.sub]]``
-#: blocks (``[[scenario.load]]``, ``[[scenario.event]]``).
-_NESTED = frozenset(("scenario",))
+def _tables(v) -> bool:
+    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
 
-_BARE = re.compile(r"[A-Za-z0-9_\-]+")
+
+def _block(name: str, item: dict, skip=()) -> str:
+    return f"[[{name}]]\n" + "".join(f"{_toml_key(k)} = {_literal(v)}\n"
+                                     for k, v in item.items() if k not in skip)
 
 
 def _toml_key(k: str) -> str:
-    return k if _BARE.fullmatch(k) else json.dumps(k)
+    return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else json.dumps(k)
 
 
 def _literal(v) -> str:
-    """One TOML value (inline form)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int | float):
-        return str(v)
+    """One TOML value (inline form; a string's escapes are JSON's, valid in TOML)."""
     if isinstance(v, str):
-        if v.isprintable() and '"' not in v and "\\" not in v:
-            return f'"{v}"'
-        import tomli_w
-
-        return tomli_w.dumps({"v": v})[4:].rstrip("\n")
+        plain = v.isprintable() and '"' not in v and "\\" not in v
+        return f'"{v}"' if plain else json.dumps(v, ensure_ascii=False).replace(
+            "\x7f", "\\u007f")
+    if isinstance(v, bool | int | float):
+        return str(v).lower() if isinstance(v, bool) else str(v)
     if isinstance(v, list | tuple):
-        return "[" + ", ".join(_literal(x) for x in v) + "]"
+        return "[" + ", ".join(map(_literal, v)) + "]"
     if isinstance(v, dict):
-        if not v:
-            return "{}"
-        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}" for k, x in v.items()) + " }"
+        return "{ " + ", ".join(f"{_toml_key(k)} = {_literal(x)}"
+                                for k, x in v.items()) + " }" if v else "{}"
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
 def _train_tables(train: Train, parts: bool = True) -> dict:
     """The train's tables: its parts as listed (``parts``), geometric shafts and
     components as their own tables (what the user means, not the parts derived)."""
-    from .geometry_keys import write_component, write_shaft
-
-    inertias, shafts = train.given if train.given is not None else (train.inertias,
-                                                                    train.shafts)
-    doc: dict = {"inertia": [_write_inertia(p) for p in inertias]} if parts else {}
-    if shafts and parts:
-        doc["shaft"] = [_write_shaft(s) if isinstance(s, Shaft) else write_shaft(s)
-                        for s in shafts]
-    if train.gears and parts:
-        doc["gear"] = [write_fields(g, SCHEMA["gear"]) for g in train.gears]
+    inertias, shafts = train.given or (train.inertias, train.shafts)
+    doc = {"inertia": [_write_inertia(p) for p in inertias],
+           "shaft": [_write_shaft(s) for s in shafts],
+           "gear": [write_fields(g, SCHEMA["gear"]) for g in train.gears]} if parts else {}
+    doc = {k: v for k, v in doc.items() if v or k == "inertia"}
     for c in train.components:
         table, data = write_component(c)
         doc.setdefault(table, []).append(data)
@@ -144,23 +120,19 @@ def _train_tables(train: Train, parts: bool = True) -> dict:
 
 
 def _write_inertia(p) -> dict:
-    if not isinstance(p, Inertia):
-        from .geometry_keys import write_inertia_geometry
-
-        return {**write_inertia_geometry(p), **write_station_damping(p)}
-    out = write_fields(p, SCHEMA["inertia"])
-    if p.damping:
-        out["damping"] = p.damping
-    return {**out, **write_station_damping(p)}
+    out = write_fields(p, SCHEMA["inertia"]) if isinstance(p, Inertia) else (
+        write_inertia_geometry(p))
+    if p.damping or p.damping_law is not None:      # (most stations have none: quicker)
+        out |= {**write_fields(p, INERTIA_DAMPING[:1]), **write_source(p, INERTIA_DAMPING[2:])}
+    return out
 
 
-def _write_shaft(s: Shaft) -> dict:
+def _write_shaft(s) -> dict:
+    if not isinstance(s, Shaft):
+        return write_shaft(s)
     out = write_fields(s, SCHEMA["shaft"])
-    ch = getattr(s, "characteristic", None)
-    if ch is not None:
+    if s.characteristic is not None:
         out.pop("stiffness", None)      # the characteristic's slope at zero twist
-        out["characteristic"] = {"twist": [float(x) for x in ch.twist],
-                                 "torque": [float(x) for x in ch.torque]}
     return {**out, **write_shaft_damping(s)}
 
 

@@ -39,6 +39,24 @@ class ShaftDamping:
         tab_zero = self.table is None or getattr(self.table, "damping_kind", 1) is None
         return self.coefficient == 0 and law_zero and tab_zero
 
+    def shared(self) -> dict:
+        """The damping of a shaft of elements (:class:`~torsion.model.geometry.GeometricShaft`),
+        which shares it in proportion to their stiffness: ``{"damping": c}`` or
+        ``{"damping_law": law}``; a frequency table or Maxwell element is refused.
+
+        Returns
+        -------
+        dict
+            Keyword arguments of the shaft.
+        """
+        if self.table is not None:
+            raise _bad("frequency-dependent damping (a law at the excitation frequency, a "
+                       "table or a Maxwell element) is only read for a [[shaft]] with an "
+                       "explicit 'stiffness'; here give 'damping' or the law with a "
+                       "'damping_frequency'", "table_frequency" if isinstance(
+                           self.table, DynamicTable) else "maxwell_stiffness")
+        return {"damping": self.coefficient} if self.law is None else {"damping_law": self.law}
+
     @classmethod
     def from_keys(cls, stiffness: float, name: str = "shaft", **keys) -> ShaftDamping:
         """The damping of a shaft from its model-file keys (SI values).
@@ -52,7 +70,7 @@ class ShaftDamping:
         **keys
             ``damping`` (N*m*s/rad) or one ratio law (``relative_damping``,
             ``dynamic_magnifier``, ``loss_factor``) with ``damping_frequency`` (rad/s;
-            absent: the excitation frequency); a table ``table_frequency`` with
+            absent or ``"excitation"``: the excitation frequency); a table ``table_frequency`` with
             ``table_stiffness`` and/or one ``table_*`` damping (:data:`TABLE_LAWS`); or
             a Maxwell element ``maxwell_stiffness`` with ``maxwell_damping``.
 
@@ -72,6 +90,7 @@ class ShaftDamping:
         elif keys.get("maxwell_stiffness") is not None:
             table = MaxwellElement(keys["maxwell_stiffness"], keys["maxwell_damping"])
         freq = keys.get("damping_frequency")
+        freq = None if freq == "excitation" else freq
         if freq is not None and law in (None, "damping"):
             raise _bad("is only used with 'relative_damping', 'dynamic_magnifier' or "
                        "'loss_factor' (a damping coefficient needs no frequency)",
