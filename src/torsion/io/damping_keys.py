@@ -1,7 +1,5 @@
-"""Damping keys of a model file: ``[[shaft]]`` relative damping, ``[[inertia]]`` cylinder
-and propeller damping and the system-level ``[damping]`` table, read from their
-declarations (:mod:`torsion.model.schema.damping`, ``docs/model-format-damping.md``) into
-the models of :mod:`torsion.model.damping`, which check them (and the shaft keys written)."""
+"""Damping keys of ``[[shaft]]``, ``[[inertia]]`` and ``[damping]`` (docs/model-format-damping.md),
+read from :mod:`torsion.model.schema.damping` into :mod:`torsion.model.damping`, which checks."""
 
 from __future__ import annotations
 
@@ -22,82 +20,43 @@ from .key_rules import check_rules
 from .schema import keys, read_inline, read_source, read_table, write_fields
 from .tables import Table, call, plain_table
 
-#: The damping keys a ``[[shaft]]`` may hold (for naming unknown keys first).
-SHAFT_DAMPING_KEYS = keys(SHAFT_DAMPING)
-#: The damping keys an ``[[inertia]]`` may hold.
-INERTIA_DAMPING_KEYS = keys(INERTIA_DAMPING)
 _INERTIA_RULE = (Rule("one_of", tuple(f.key for f in INERTIA_DAMPING)),)
+#: Every key the ``[damping]`` table may hold (of any type).
+_DAMPING_KEYS = frozenset().union(*map(keys, DAMPING_SCHEMA.values()))
 
 
-def shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
-    """The relative damping keys of a ``[[shaft]]`` (:data:`~torsion.model.schema.damping.
-    SHAFT_DAMPING`) read into :meth:`ShaftDamping.from_keys`.
-
-    Parameters
-    ----------
-    t : Table
-        The ``[[shaft]]`` table being read.
-    stiffness : float
-        Its nominal stiffness, N*m/rad.
-    """
+def _shaft_damping(t: Table, stiffness: float) -> ShaftDamping:
+    """A ``[[shaft]]``'s damping keys by :meth:`ShaftDamping.from_keys` (stiffness N*m/rad)."""
     check_rules(t, SHAFT_DAMPING_RULES)
     return call(t, ShaftDamping.from_keys, stiffness, t.name or "shaft",
                 **read_source(t, SHAFT_DAMPING, None))
 
 
-def station_damping(t: Table) -> dict:
-    """The damping keys of an ``[[inertia]]`` as keyword arguments of its class:
-    ``damping`` (also made by ``cylinder_damping``) or ``damping_law`` (made by
-    ``propeller_damping``), as given.
-
-    Parameters
-    ----------
-    t : Table
-        The ``[[inertia]]`` table being read.
-    """
+def _station_damping(t: Table) -> dict:
+    """An ``[[inertia]]``'s damping keys as keyword arguments of its class: ``damping``
+    (also made by ``cylinder_damping``) or ``damping_law`` (by ``propeller_damping``)."""
     check_rules(t, _INERTIA_RULE)       # the nested tables name their unknown keys first:
     return {**read_source(t, INERTIA_DAMPING[:1], None), **{
         f.name: read_inline(t, f.key, f.fields, f.make) for f in INERTIA_DAMPING[1:]
         if t.has(f.key)}}
 
 
-#: Every key the ``[damping]`` table may hold (of any type).
-DAMPING_TABLE_KEYS = frozenset().union(*map(keys, DAMPING_SCHEMA.values()))
-
-
-def read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDamping | None:
-    """The ``[damping]`` table (system-level damping), or None.
-
-    Parameters
-    ----------
-    data : dict
-        The parsed model file.
-    source : str
-        File name for messages.
-    lines : dict
-        Header line numbers (from :func:`torsion.io.tables.header_lines`).
-    """
+def _read_damping(data: dict, source: str, lines) -> RayleighDamping | ModalDamping | None:
+    """The ``[damping]`` table (system-level damping), or None."""
     if "damping" not in data:
         return None
     if isinstance(data["damping"], list):
         raise ModelFileError(f"{source}: 'damping' must be a single table: write "
                              "[damping], not [[damping]]")
-    t = plain_table(data, "damping", source, lines, DAMPING_TABLE_KEYS)
+    t = plain_table(data, "damping", source, lines, _DAMPING_KEYS)
     kind = "damping." + t.string("type", choices=("rayleigh", "modal"))
     cls = RayleighDamping if kind == "damping.rayleigh" else ModalDamping
     skip = ("ratios",) if cls is ModalDamping and t.raw("ratios", None) == [] else ()  # ok: 'ratio'
     return read_table(t, DAMPING_SCHEMA[kind], cls, DAMPING_RULES[kind], skip=skip)
 
 
-def write_shaft_damping(shaft) -> dict:
-    """The damping keys of a Shaft (those :meth:`ShaftDamping.from_keys` reads back), to
-    merge into its ``[[shaft]]`` table.
-
-    Parameters
-    ----------
-    shaft : Shaft
-        The part.
-    """
+def _write_shaft_damping(shaft) -> dict:
+    """A Shaft's damping keys (those :meth:`ShaftDamping.from_keys` reads back)."""
     law, tab = getattr(shaft, "damping_law", None), getattr(shaft, "dynamic_table", None)
     kw = ({"damping": shaft.damping or None} if law is None else
           {law.kind: law.value, "damping_frequency": law.frequency})

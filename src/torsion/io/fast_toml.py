@@ -1,13 +1,7 @@
-"""A fast reader for the plain subset of TOML that large model files are written in.
-
-A 100,000-station model file is 700,000 lines of ``[[inertia]]`` / ``[[shaft]]``
-headers and ``key = number`` or ``key = "string"`` pairs.  :func:`parse` reads that
-subset line by line and returns ``None`` at the first line outside it (arrays, inline
-tables, dotted or quoted keys, escapes, other strings, dates, ``inf``/``nan``, hex or
-underscored numbers, a redefined table or key): :mod:`tomllib` then reads the text and
-gives the standard messages.  On the subset the result is :func:`tomllib.loads`'s
-(``tests/unit/test_fast_toml.py`` checks it on every model file shipped).
-"""
+"""A fast reader for the plain TOML that large model files are written in: table headers
+and ``key = number`` / ``key = "string"`` lines.  Any other line (arrays, inline tables,
+dotted or quoted keys, escapes, dates, ``inf``, hex, a redefined table or key) gives None,
+and :mod:`tomllib` reads the text; on the subset the result is :func:`tomllib.loads`'s."""
 
 from __future__ import annotations
 
@@ -29,20 +23,13 @@ _BAD_CHARS = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
 
 
 def parse(text: str) -> tuple[dict, dict[str, list[int]]] | None:
-    """Parse ``text`` if it is in the plain subset, else None.
+    """``(document, header lines)`` of ``text`` as :func:`tomllib.loads` and
+    :func:`torsion.io.tables.header_lines` give them, or None if a line is outside the subset.
 
     Parameters
     ----------
     text : str
         TOML text.
-
-    Returns
-    -------
-    (dict, dict) or None
-        The parsed document (as :func:`tomllib.loads` gives it) and, for each table
-        name, the line numbers of its headers (as
-        :func:`torsion.io.tables.header_lines` gives them); None if any line is
-        outside the subset.
     """
     if _BAD_CHARS.search(text):
         return None

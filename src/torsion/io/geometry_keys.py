@@ -1,13 +1,8 @@
-"""Model-file keys for geometry and components (``docs/model-format.md``, last section):
-each table read by its declarations (:data:`torsion.model.schema.SCHEMA`, ``RULES``) into
-its model object (a :class:`~torsion.model.geometry.GeometricShaft`, a
-:class:`~torsion.model.components.BodyInertia`, a component of
-:data:`~torsion.model.components.COMPONENTS`, which checks it) and written back from it.
-"""
+"""Geometry and component tables (``docs/model-format.md``, last section), read by their
+declarations (:data:`torsion.model.schema.SCHEMA`, ``RULES``) into the model objects that
+check them, and written back from them."""
 
 from __future__ import annotations
-
-from functools import partial
 
 from ..model import components as comp
 from ..model.geometry import GeometricShaft, Material, Piece
@@ -21,22 +16,15 @@ from ..model.schema import (
     STUB_FIELDS,
 )
 from ..model.schema.train import MATERIAL_FIELDS
+from .damping_keys import _shaft_damping, _station_damping, _write_shaft_damping
 from .key_rules import check_rules
-from .schema import keys, read_fields, read_table, write_fields, write_material
+from .schema import read_fields, read_table, write_fields, write_material
 from .tables import Table, call
 
-#: Component tables this module reads (in reading order), with what they are (their
-#: classes' summaries).
-COMPONENT_TABLES = {k: " ".join(comp.COMPONENTS[k].__doc__.split("\n\n")[0].split())
-                    for k in ("crank", "coupling", "damper", "rotor", "pendulum_absorber",
-                              "dmf", "clutch", "broadband_damper")}
-
-#: The geometry keys a ``[[shaft]]`` may hold besides the plain ones.
-SHAFT_GEOMETRY_KEYS = keys("shaft_geometry")
-#: The geometry keys an ``[[inertia]]`` may hold.
-INERTIA_GEOMETRY_KEYS = frozenset(("geometry", "material", "density"))
-#: Every key each component table may hold (for naming unknown keys first).
-COMPONENT_KEYS: dict[str, frozenset] = {k: keys(k) for k in COMPONENT_TABLES}
+#: Component tables (in reading order), with their classes' summaries.
+_COMPONENT_TABLES = {k: " ".join(comp.COMPONENTS[k].__doc__.split("\n\n")[0].split())
+                     for k in ("crank", "coupling", "damper", "rotor", "pendulum_absorber",
+                               "dmf", "clutch", "broadband_damper")}
 #: An ``[[inertia]]`` given by ``geometry``: its keys besides the material and damping.
 _BODY_INERTIA = (SCHEMA["inertia"][0], GEOMETRY, SCHEMA["inertia"][-1])
 
@@ -46,17 +34,9 @@ def _material(t: Table):
     return call(t, Material.from_keys, **read_fields(t, MATERIAL_FIELDS, None))
 
 
-def read_shaft(t: Table) -> GeometricShaft | None:
+def _read_shaft(t: Table) -> GeometricShaft | None:
     """A [[shaft]] given by geometry (a geometry key, or ``diameter`` without
-    ``stiffness``), else None.
-
-    Parameters
-    ----------
-    t : Table
-        The table.
-    """
-    from .damping_keys import shaft_damping
-
+    ``stiffness``), else None."""
     if not any(k in t.data for k in GEOMETRY_KEYS) and (
             "stiffness" in t.data or "diameter" not in t.data):
         return None
@@ -65,21 +45,13 @@ def read_shaft(t: Table) -> GeometricShaft | None:
           **read_fields(t, (SECTIONS,), None), "material": _material(t)}
     if "sections" not in kw:
         kw["sections"] = (call(t, Piece, **read_fields(t, PIECE_FIELDS, Piece)),)
-    d = shaft_damping(t, call(t, GeometricShaft, **kw).geometry().stiffness())
+    d = _shaft_damping(t, call(t, GeometricShaft, **kw).geometry().stiffness())
     t.finish()
     return call(t, GeometricShaft, **kw, **call(t, d.shared))
 
 
-def write_shaft(s: GeometricShaft) -> dict:
-    """A :class:`GeometricShaft` as its ``[[shaft]]`` table (SI values).
-
-    Parameters
-    ----------
-    s : GeometricShaft
-        The shaft.
-    """
-    from .damping_keys import write_shaft_damping
-
+def _write_shaft(s: GeometricShaft) -> dict:
+    """A :class:`GeometricShaft` as its ``[[shaft]]`` table (SI values)."""
     fields = SCHEMA["shaft_geometry"]
     out = {**write_fields(s, fields[:3]), **write_material(s.material)}
     p, rest = s.sections[0], write_fields(s, fields[3:])
@@ -89,22 +61,14 @@ def write_shaft(s: GeometricShaft) -> dict:
         rest = {k: v for k, v in rest.items() if k not in ("diameter", "inner_diameter")}
     else:
         out.update(write_fields(s, (SECTIONS,)))
-    return {**out, **rest, **write_shaft_damping(s)}
+    return {**out, **rest, **_write_shaft_damping(s)}
 
 
-def read_inertia_geometry(t: Table) -> comp.BodyInertia:
-    """An ``[[inertia]]`` given by ``geometry = ...`` (rigid bodies, summed).
-
-    Parameters
-    ----------
-    t : Table
-        The table being read.
-    """
-    from .damping_keys import station_damping
-
+def _read_inertia(t: Table) -> comp.BodyInertia:
+    """An ``[[inertia]]`` given by ``geometry = ...`` (rigid bodies, summed)."""
     check_rules(t, RULES["inertia_geometry"])
     return read_table(t, _BODY_INERTIA, comp.BodyInertia, material=_material(t),
-                      **station_damping(t))
+                      **_station_damping(t))
 
 
 def _write_body(b: comp.Body, parent: Material | None) -> dict:
@@ -114,14 +78,8 @@ def _write_body(b: comp.Body, parent: Material | None) -> dict:
     return out
 
 
-def write_inertia_geometry(p: comp.BodyInertia) -> dict:
-    """A :class:`~torsion.model.components.BodyInertia` as its ``[[inertia]]`` keys.
-
-    Parameters
-    ----------
-    p : BodyInertia
-        The station.
-    """
+def _write_inertia(p: comp.BodyInertia) -> dict:
+    """A :class:`~torsion.model.components.BodyInertia` as its ``[[inertia]]`` keys."""
     mat = p.material
     out: dict = {"name": p.name, "geometry": [_write_body(b, mat) for b in p.bodies]}
     if mat is not None:
@@ -141,18 +99,8 @@ def _read_component(table: str, t: Table):
                       **extra)
 
 
-#: The reader of each component table.
-READERS = {k: partial(_read_component, k) for k in COMPONENT_TABLES}
-
-
-def write_component(c) -> tuple[str, dict]:
-    """A component as ``(table name, its keys)`` (SI values, defaults left out).
-
-    Parameters
-    ----------
-    c : object
-        A component of :data:`torsion.model.components.COMPONENTS`.
-    """
+def _write_component(c) -> tuple[str, dict]:
+    """A component as ``(table name, its keys)`` (SI values, defaults left out)."""
     table = c.table
     out = write_fields(c, SCHEMA[table])
     if table in ("crank", "rotor"):

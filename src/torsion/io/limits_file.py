@@ -1,12 +1,7 @@
-"""Reading and writing the ``[[limit]]`` tables of a model file.
-
-Each ``[[limit]]`` names a criterion by ``type`` (see :data:`torsion.criteria.CRITERIA`)
-and the part it applies to; the keys of each type are declared in
-:data:`torsion.criteria.schema.LIMIT_SCHEMA` (with the rules between them and the train
-parts they name) and described in ``docs/model-format-limits.md``.  Unknown types and
-keys are errors with a did-you-mean, names of stations, shafts and gears are checked
-against the train, and the checks between values are the criteria's own.
-"""
+"""``[[limit]]`` tables (docs/model-format-limits.md): a criterion of
+:data:`torsion.criteria.CRITERIA` by ``type``, its keys and the parts they name declared in
+:data:`torsion.criteria.schema.LIMIT_SCHEMA`; the names are checked against the train here,
+the values by the criteria."""
 
 from __future__ import annotations
 
@@ -26,21 +21,8 @@ def _fields(kind: str) -> tuple:
     return LIMIT_SCHEMA[f"limit.{kind}"] + LIMIT_SCHEMA["limit"]
 
 
-def read_limits(tables: list[Table], train: Train) -> tuple:
-    """Build the criteria of the ``[[limit]]`` tables.
-
-    Parameters
-    ----------
-    tables : list of Table
-        One per ``[[limit]]`` entry.
-    train : Train
-        The model's train, to check the names the limits refer to.
-
-    Returns
-    -------
-    tuple
-        Criteria objects (:mod:`torsion.criteria`), in file order.
-    """
+def _read_limits(tables: list[Table], train: Train) -> tuple:
+    """The criteria of the ``[[limit]]`` tables, in file order (names checked in ``train``)."""
     return tuple(_read_one(t, train) for t in tables)
 
 
@@ -84,14 +66,8 @@ def _check_parts(t: Table, train: Train, kind: str, kw: dict) -> None:
                           "its [[shaft]]", key)
 
 
-def limits_to_tables(limits) -> list[dict]:
-    """The ``[[limit]]`` tables (SI numbers) that :func:`read_limits` reads back.
-
-    Parameters
-    ----------
-    limits : sequence
-        Criteria objects.
-    """
+def _write_limits(limits) -> list[dict]:
+    """The ``[[limit]]`` tables (SI numbers) of criteria; a TypeError for another object."""
     out = []
     for lim in limits:
         if not isinstance(lim, CRITERIA.get(getattr(lim, "type", None), ())):

@@ -1,32 +1,17 @@
-"""``[[measurement]]`` tables: measured records the report compares with the model.
-
-The keys are declared in :data:`torsion.model.measurement.MEASUREMENT_FIELDS` (an example
-table in docs/measurements.md); the record itself is read when the report is made, not
-when the model is loaded: the checks here are the keys, their types, the station and
-the orders.
-"""
+"""``[[measurement]]`` tables (docs/measurements.md), declared in
+:data:`torsion.model.measurement.MEASUREMENT_FIELDS`; the record itself is read when the
+report is made, not here."""
 
 from __future__ import annotations
 
 from ..errors import did_you_mean
-from ..model.measurement import MEASUREMENT_FIELDS, Measurement  # noqa: F401  (re-exported)
-from .schema import keys, read_table, write_fields
+from ..model.measurement import MEASUREMENT_FIELDS, Measurement
+from .schema import read_table, write_fields
 from .tables import Table
 
-#: Every key of a ``[[measurement]]`` table.
-MEASUREMENT_KEYS = keys(MEASUREMENT_FIELDS)
 
-
-def read_measurements(tables: list[Table], train) -> tuple:
-    """The ``[[measurement]]`` tables of a model file.
-
-    Parameters
-    ----------
-    tables : list of Table
-        The tables.
-    train : Train
-        The model's train (its stations are checked).
-    """
+def _read_measurements(tables: list[Table], train) -> tuple:
+    """The ``[[measurement]]`` tables as Measurements (their stations checked in ``train``)."""
     out = []
     for t in tables:
         m = read_table(t, MEASUREMENT_FIELDS, Measurement)
@@ -37,14 +22,8 @@ def read_measurements(tables: list[Table], train) -> tuple:
     return tuple(out)
 
 
-def write_measurements(measurements) -> list[dict]:
-    """``[[measurement]]`` tables of the model writer.
-
-    Parameters
-    ----------
-    measurements : sequence of Measurement
-        The measurements.
-    """
+def _write_measurements(measurements) -> list[dict]:
+    """The ``[[measurement]]`` tables of Measurements."""
     return [{**write_fields(m, MEASUREMENT_FIELDS),    # whole orders as integers
              "orders": [int(o) if float(o).is_integer() else o for o in m.orders]}
             for m in measurements]

@@ -1,9 +1,7 @@
-"""Model files (TOML): load, save, and the bundled examples.
+"""Model files (TOML, ``docs/model-format.md``): load, save, and the bundled examples.
 
-The format is described in ``docs/model-format.md``.  Files are data: they are parsed
-with the standard :mod:`tomllib` and nothing in them is executed.  Every problem is a
-:class:`~torsion.errors.ModelFileError` that names the file, the line of the table, the
-part and the key.
+Files are data, parsed by :mod:`tomllib`; every problem is a
+:class:`~torsion.errors.ModelFileError` naming the file, the table's line, the part and the key.
 """
 
 from __future__ import annotations
@@ -18,17 +16,17 @@ import numpy as np
 
 from ..criteria.schema import LIMIT_SCHEMA
 from ..errors import ModelError, ModelFileError, UnitError, did_you_mean
+from ..model.measurement import MEASUREMENT_FIELDS
 from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Gear, Inertia, Shaft
 from ..model.schema import RULES
+from ..model.schema.damping import INERTIA_DAMPING, SHAFT_DAMPING
 from ..model.train import Train
+from ..rotor.schema import ROTOR_SCHEMA, ROTOR_TABLES
 from ..units import _RATE_KINDS, LIMITS
-from . import damping_keys as dk
 from . import geometry_keys as geo
-from .damping_keys import read_damping, shaft_damping, station_damping
-from .measurement_file import MEASUREMENT_KEYS
+from .damping_keys import _read_damping, _shaft_damping, _station_damping
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
-from .rotor_file import ROTOR_KEYS, ROTOR_TABLES
 from .schema import SCHEMA, Field, _default, keys, read_fields, read_table
 from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, call, header_lines, plain_table
 
@@ -44,22 +42,22 @@ TOP_LEVEL = {
     "damping": "system-level damping: Rayleigh or modal ratios",
     "limit": "acceptance criteria (docs/model-format-limits.md)",
     "scenario": "transient scenarios (docs/model-format-scenario.md)",
+    **geo._COMPONENT_TABLES,  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
+    "measurement": "measured records compared in the report (docs/measurements.md)",
+    **ROTOR_TABLES,  # [[disk]], [[beam]], [[bearing]]
 }
-TOP_LEVEL.update(geo.COMPONENT_TABLES)  # [[crank]], [[coupling]], [[damper]], [[rotor]] ...
-TOP_LEVEL["measurement"] = "measured records compared in the report (docs/measurements.md)"
-TOP_LEVEL.update(ROTOR_TABLES)  # [[disk]], [[beam]], [[bearing]]: io/rotor_file.py
 
 #: Every key each table may hold, over all its variants: a key outside these is named
 #: before any other error of its table (:class:`~torsion.io.tables.Table`).
 TABLE_KEYS: dict[str, frozenset] = {
     "model": keys("model"),
-    "inertia": keys("inertia") | dk.INERTIA_DAMPING_KEYS | geo.INERTIA_GEOMETRY_KEYS,
-    "shaft": keys("shaft") | dk.SHAFT_DAMPING_KEYS | geo.SHAFT_GEOMETRY_KEYS,
+    "inertia": keys("inertia") | keys(INERTIA_DAMPING) | {"geometry", "material", "density"},
+    "shaft": keys("shaft") | keys(SHAFT_DAMPING) | keys("shaft_geometry"),
     "gear": keys("gear"),
-    **geo.COMPONENT_KEYS,
+    **{k: keys(k) for k in geo._COMPONENT_TABLES},
     "limit": frozenset().union(*map(keys, LIMIT_SCHEMA.values())),  # over all the types
-    "measurement": MEASUREMENT_KEYS,
-    **ROTOR_KEYS,
+    "measurement": keys(MEASUREMENT_FIELDS),
+    **{k: keys(fields) for k, fields in ROTOR_SCHEMA.items()},
 }
 
 
@@ -87,19 +85,9 @@ def example_path(name: str) -> Path:
     return Path(str(p))
 
 
-def resolve(path_or_name: str | Path) -> Path:
-    """A model path, or ``example:NAME`` / a bare bundled name, as a file path.
-
-    Parameters
-    ----------
-    path_or_name : str or pathlib.Path
-        What the user gave.
-
-    Raises
-    ------
-    ModelFileError
-        If there is no such file or example.
-    """
+def _resolve(path_or_name: str | Path) -> Path:
+    """A model path, or ``example:NAME`` / a bare bundled name, as a file path (else a
+    ModelFileError)."""
     s = str(path_or_name)
     if not s.startswith("example:") and Path(s).exists():
         return Path(s)
@@ -111,17 +99,12 @@ def resolve(path_or_name: str | Path) -> Path:
 
 
 def load_model(path: str | Path) -> Model:
-    """Read a model file.
+    """Read a model file into a validated :class:`~torsion.model.model.Model`.
 
     Parameters
     ----------
     path : str or pathlib.Path
         A TOML file, or ``example:NAME`` for a bundled example.
-
-    Returns
-    -------
-    Model
-        The validated model.
 
     Raises
     ------
@@ -130,7 +113,7 @@ def load_model(path: str | Path) -> Model:
     ModelError
         For a bad train (unknown connection end, loop, disconnected part).
     """
-    p = resolve(path)
+    p = _resolve(path)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -159,7 +142,7 @@ def loads(text: str, source: str = "<model>") -> Model:
     return _build(fast[0], source, fast[1])
 
 
-_TRAIN_TABLES = ("inertia", "shaft", "gear", *geo.COMPONENT_TABLES)
+_TRAIN_TABLES = ("inertia", "shaft", "gear", *geo._COMPONENT_TABLES)
 
 
 class _Tables(dict):
@@ -176,10 +159,11 @@ class _Tables(dict):
 
 
 def _build(data: dict, source: str, lines) -> Model:
+    from ..rotor.assembly import torsional_parts
     from .excitation_file import check_stations, read_excitations, read_loads, read_operating
-    from .limits_file import read_limits
-    from .measurement_file import read_measurements
-    from .rotor_file import read_rotor, torsional_parts
+    from .limits_file import _read_limits
+    from .measurement_file import _read_measurements
+    from .rotor_file import _read_rotor
     from .scenario_file import read_scenarios
 
     for key in data:
@@ -196,8 +180,8 @@ def _build(data: dict, source: str, lines) -> Model:
     inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
     shafts = _quick(data, "shaft") or [_shaft(t) for t in tabs["shaft"]]
     gears = [_gear(t) for t in tabs["gear"]]
-    components = [geo.READERS[k](t) for k in geo.COMPONENT_TABLES for t in tabs[k]]
-    rotor = read_rotor(tabs, source) if any(k in data for k in ROTOR_TABLES) else None
+    components = [geo._read_component(k, t) for k in geo._COMPONENT_TABLES for t in tabs[k]]
+    rotor = _read_rotor(tabs, source) if any(k in data for k in ROTOR_TABLES) else None
     # a rotor's own torsional train; broadband dampers attached to its disks join it
     if rotor is not None and not inertias and all(getattr(c, "table", "") == "broadband_damper"
                                                   and getattr(c, "attach", None)
@@ -214,10 +198,10 @@ def _build(data: dict, source: str, lines) -> Model:
     operating, excitations = read_operating(*args), read_excitations(*args)
     check_stations(excitations, train, source, lines)
     model = Model(train=train, operating=operating, excitations=excitations,
-                  loads=read_loads(*args, train), damping=read_damping(*args),
-                  limits=read_limits(tabs["limit"], train), source=source, rotor=rotor)
+                  loads=read_loads(*args, train), damping=_read_damping(*args),
+                  limits=_read_limits(tabs["limit"], train), source=source, rotor=rotor)
     model = dataclasses.replace(model, scenarios=read_scenarios(*args, model))
-    return dataclasses.replace(model, measurements=read_measurements(tabs["measurement"], train))
+    return dataclasses.replace(model, measurements=_read_measurements(tabs["measurement"], train))
 
 
 def _train_error(exc: ModelError, tabs, data: dict, source: str, lines) -> Exception:
@@ -300,23 +284,19 @@ def _shafts_ok(c: dict, n: int) -> bool:
 
 def _inertia(t: Table) -> Inertia:
     if t.has("geometry"):
-        from .geometry_keys import read_inertia_geometry
-
-        return read_inertia_geometry(t)
-    return read_table(t, SCHEMA["inertia"], Inertia, **station_damping(t))
+        return geo._read_inertia(t)
+    return read_table(t, SCHEMA["inertia"], Inertia, **_station_damping(t))
 
 
 def _shaft(t: Table) -> Shaft:
-    from .geometry_keys import read_shaft
-
-    if (geometric := read_shaft(t)) is not None:
+    if (geometric := geo._read_shaft(t)) is not None:
         return geometric
     kw = read_fields(t, SCHEMA["shaft"], Shaft,
                      skip=("stiffness",) if "characteristic" in t.data else ())
     if (char := kw.get("characteristic")) is not None:
         kw["stiffness"] = call(t, char.stiffness, t.quantity("stiffness", "stiffness", None,
                                                              minimum=0.0))
-    damping = shaft_damping(t, kw["stiffness"])
+    damping = _shaft_damping(t, kw["stiffness"])
     t.finish()
     if (kw["stiffness"] == 0 and damping.is_zero and not kw.get("friction_torque")
             and char is None):

@@ -11,57 +11,52 @@ from ..model.model import FORMAT_VERSION, Model
 from ..model.parts import Inertia, Shaft
 from ..model.schema.damping import DAMPING_SCHEMA, INERTIA_DAMPING
 from ..model.train import Train
-from .damping_keys import write_shaft_damping
-from .geometry_keys import write_component, write_inertia_geometry, write_shaft
+from . import geometry_keys as geo
+from .damping_keys import _write_shaft_damping
 from .schema import SCHEMA, write_fields, write_source
 
 
 def dumps(model: Model | Train) -> str:
     """A model as TOML text (SI numbers) that :func:`~torsion.io.model_file.loads` reads
-    back to an equal model.
+    back to an equal model (a lateral rotor as its ``[[disk]]``, ``[[beam]]`` and
+    ``[[bearing]]`` tables, without the torsional train that reading makes of them).
 
     Parameters
     ----------
     model : Model or Train
         What to write.
-
-    A lateral rotor is written as its ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]``
-    tables (:func:`torsion.io.rotor_file.write_rotor`); a torsional train that those
-    tables make is then left out (reading makes it again).
     """
     train = model.train if isinstance(model, Model) else model
     rotor_tables, derived = {}, False
     if isinstance(model, Model) and getattr(model, "rotor", None) is not None:
-        from .rotor_file import write_rotor
+        from .rotor_file import _write_rotor
 
-        rotor_tables, derived = write_rotor(model.rotor, train)
+        rotor_tables, derived = _write_rotor(model.rotor, train)
     meta = {"format_version": FORMAT_VERSION, **write_fields(train, SCHEMA["model"])}
     # of a rotor's own train only the dampers on its disks are written
     doc: dict = {"model": meta, **_train_tables(train, parts=not derived)}
     doc.update(rotor_tables)
     if isinstance(model, Model):
         from .excitation_file import write_sections
-        from .limits_file import limits_to_tables
-        from .measurement_file import write_measurements
+        from .limits_file import _write_limits
+        from .measurement_file import _write_measurements
         from .scenario_file import write_scenarios
 
         doc.update(write_sections(model))
         if (d := model.damping) is not None:    # with 'ratios' alpha and beta follow
             doc["damping"] = {"type": d.type, **write_source(d, DAMPING_SCHEMA[
                 f"damping.{d.type}"], skip=("alpha", "beta") if d.ratios else ())}
-        for key, items, write in (("limit", model.limits, limits_to_tables),
+        for key, items, write in (("limit", model.limits, _write_limits),
                                   ("scenario", model.scenarios, write_scenarios),
-                                  ("measurement", model.measurements, write_measurements)):
+                                  ("measurement", model.measurements, _write_measurements)):
             if items:
                 doc[key] = write(items)
     return _toml_text(doc)
 
 
 def _toml_text(doc: dict) -> str:
-    """TOML text of a document: every array of tables as ``[[name]]`` blocks of
-    ``key = value`` lines (the layout of the format's docs, and the plain subset that
-    :mod:`torsion.io.fast_toml` reads quickly; a scenario's arrays of tables as
-    ``[[scenario.load]]`` ... blocks after it), other tables by tomli-w."""
+    """TOML text: arrays of tables as ``[[name]]`` blocks of ``key = value`` lines (what
+    :mod:`.fast_toml` reads; a scenario's as ``[[scenario.load]]`` ... after it), else tomli-w."""
     import tomli_w
 
     out = []
@@ -114,14 +109,14 @@ def _train_tables(train: Train, parts: bool = True) -> dict:
            "gear": [write_fields(g, SCHEMA["gear"]) for g in train.gears]} if parts else {}
     doc = {k: v for k, v in doc.items() if v or k == "inertia"}
     for c in train.components:
-        table, data = write_component(c)
+        table, data = geo._write_component(c)
         doc.setdefault(table, []).append(data)
     return doc
 
 
 def _write_inertia(p) -> dict:
     out = write_fields(p, SCHEMA["inertia"]) if isinstance(p, Inertia) else (
-        write_inertia_geometry(p))
+        geo._write_inertia(p))
     if p.damping or p.damping_law is not None:      # (most stations have none: quicker)
         out |= {**write_fields(p, INERTIA_DAMPING[:1]), **write_source(p, INERTIA_DAMPING[2:])}
     return out
@@ -129,11 +124,11 @@ def _write_inertia(p) -> dict:
 
 def _write_shaft(s) -> dict:
     if not isinstance(s, Shaft):
-        return write_shaft(s)
+        return geo._write_shaft(s)
     out = write_fields(s, SCHEMA["shaft"])
     if s.characteristic is not None:
         out.pop("stiffness", None)      # the characteristic's slope at zero twist
-    return {**out, **write_shaft_damping(s)}
+    return {**out, **_write_shaft_damping(s)}
 
 
 def save_model(model: Model | Train, path: str | Path) -> None:

@@ -1,43 +1,25 @@
-"""``[[disk]]``, ``[[beam]]`` and ``[[bearing]]`` tables: the lateral rotor (issue 14).
-
-The keys are declared in :data:`torsion.rotor.schema.ROTOR_SCHEMA` (docs/rotor.md), the
-parts and their checks are :mod:`torsion.rotor.parts`; a file with only these tables gets
-the rotor's own torsional train (:func:`torsion.rotor.assembly.torsional_parts`).
-"""
+"""``[[disk]]``, ``[[beam]]`` and ``[[bearing]]`` tables: the lateral rotor (docs/rotor.md),
+declared in :data:`torsion.rotor.schema.ROTOR_SCHEMA`, checked by :mod:`torsion.rotor.parts`."""
 
 from __future__ import annotations
 
 from ..errors import ModelError, ModelFileError
-from ..rotor.assembly import torsional_parts  # noqa: F401  (re-exported)
+from ..rotor.assembly import _chain, torsional_parts
 from ..rotor.parts import Beam, Bearing, Disk, LateralRotor
-from ..rotor.schema import ROTOR_SCHEMA, ROTOR_TABLES  # noqa: F401  (re-exported)
-from .schema import keys, read_table, write_fields
-
-#: Every key of each lateral table.
-ROTOR_KEYS = {k: keys(fields) for k, fields in ROTOR_SCHEMA.items()}
+from ..rotor.schema import ROTOR_SCHEMA
+from .schema import read_table, write_fields
 
 _MAKE = {"disk": Disk, "beam": Beam.build, "bearing": Bearing.build}
 
 
-def read_rotor(tables: dict, source: str) -> LateralRotor | None:
-    """The lateral rotor of a model file, or None if it has no lateral table.
-
-    Parameters
-    ----------
-    tables : dict
-        Table name -> list of :class:`~torsion.io.tables.Table` (``disk``, ``beam``,
-        ``bearing``).
-    source : str
-        The file, for messages.
-    """
+def _read_rotor(tables: dict, source: str) -> LateralRotor | None:
+    """The lateral rotor of the tables (name -> list of Table), or None if there are none."""
     made = {k: tuple(read_table(t, ROTOR_SCHEMA[k], make) for t in tables[k])
             for k, make in _MAKE.items()}
     if not any(made.values()):
         return None
     try:
         rotor = LateralRotor(made["disk"], made["beam"], made["bearing"])
-        from ..rotor.assembly import _chain
-
         _chain(rotor)
     except ModelError as exc:
         if getattr(exc, "part_kind", None) is not None:
@@ -56,25 +38,9 @@ def _table(part, fields) -> dict:
     return out
 
 
-def write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
-    """The ``[[disk]]``, ``[[beam]]`` and ``[[bearing]]`` tables of a lateral rotor.
-
-    Parameters
-    ----------
-    rotor : LateralRotor
-        The rotor.
-    train : Train, optional
-        The model's torsional train.
-
-    Returns
-    -------
-    tables : dict
-        ``{"disk": [...], "beam": [...], "bearing": [...]}`` (the empty ones left out).
-    derived : bool
-        True when ``train`` is the one the rotor's tables make (with the
-        ``[[broadband_damper]]`` s on its disks): its ``[[inertia]]``/``[[shaft]]``
-        tables are then left out, as reading makes them again.
-    """
+def _write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
+    """A rotor's non-empty ``disk``/``beam``/``bearing`` tables, and whether ``train`` is the
+    one they make (with the ``[[broadband_damper]]`` s on its disks), so reading makes it."""
     tables = {k: [_table(p, ROTOR_SCHEMA[k]) for p in parts] for k, parts in
               (("disk", rotor.disks), ("beam", rotor.beams), ("bearing", rotor.bearings))}
     comps, derived = getattr(train, "components", ()), False
