@@ -2,8 +2,7 @@
 
 ``python -m torsion.io.docs_tables [FILE ...]`` rewrites, in place, every block between
 ``<!-- schema:TABLE ... -->`` and ``<!-- /schema:TABLE -->`` of the pages (default
-:data:`PAGES`) from the declarations of that table (``tests/unit/test_schema.py`` checks).
-"""
+:data:`PAGES`) from that table's declarations (``tests/unit/test_schema.py`` checks)."""
 
 from __future__ import annotations
 
@@ -147,8 +146,7 @@ def main(argv=None) -> int:
     argv : list of str, optional
         Page paths (default ``sys.argv[1:]``, else :data:`PAGES`).
     """
-    args = sys.argv[1:] if argv is None else argv
-    for page in args or PAGES:
+    for page in (sys.argv[1:] if argv is None else argv) or PAGES:
         path = Path(page)
         text = path.read_text(encoding="utf-8")
         new = render_docs(text)

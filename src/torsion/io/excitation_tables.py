@@ -60,17 +60,12 @@ def _numbers(t: Table, key: str, *, integer=False, positive=False, maximum=None,
 
 def read_csv_card(path: Path, units=("deg", "bar"), where: str = "card") -> tuple:
     """A two-column CSV pressure card (crank angle, pressure) as ``(angles, pressures)``,
-    tuples in radians and pascals; ``#`` lines and a first non-numeric (header) line are
-    skipped.
+    tuples in radians and pascals; ``#`` lines and a first non-numeric (header) line skipped.
 
     Parameters
     ----------
-    path : pathlib.Path
-        The CSV file.
-    units : tuple of str
-        Units of the two columns (default degrees and bar).
-    where : str
-        Location for messages.
+    path, units, where : pathlib.Path, tuple of str, str
+        The CSV file; the units of its two columns; the location for messages.
     """
     import csv
 

@@ -35,8 +35,7 @@ def _material(t: Table):
 
 
 def _read_shaft(t: Table) -> GeometricShaft | None:
-    """A [[shaft]] given by geometry (a geometry key, or ``diameter`` without
-    ``stiffness``), else None."""
+    """A [[shaft]] given by geometry (a geometry key, or a diameter and no stiffness), else None."""
     if not any(k in t.data for k in GEOMETRY_KEYS) and (
             "stiffness" in t.data or "diameter" not in t.data):
         return None

@@ -5,8 +5,7 @@ from __future__ import annotations
 
 
 def one_of(t, keys, message: str = "", at: str | None = None) -> list:
-    """The keys of ``keys`` that ``t`` holds (a list of one or none): at most one, else
-    an error at the second.
+    """The keys of ``keys`` that ``t`` holds: a list of one or none (two: an error at the second).
 
     Parameters
     ----------

@@ -1,7 +1,6 @@
-"""``[[limit]]`` tables (docs/model-format-limits.md): a criterion of
-:data:`torsion.criteria.CRITERIA` by ``type``, its keys and the parts they name declared in
-:data:`torsion.criteria.schema.LIMIT_SCHEMA`; the names are checked against the train here,
-the values by the criteria."""
+"""``[[limit]]`` tables (docs/model-format-limits.md): a criterion of ``type``, declared in
+:data:`torsion.criteria.schema.LIMIT_SCHEMA`; the part names are checked against the train
+here, the values by the criteria (:data:`torsion.criteria.CRITERIA`)."""
 
 from __future__ import annotations
 
@@ -21,12 +20,8 @@ def _fields(kind: str) -> tuple:
     return LIMIT_SCHEMA[f"limit.{kind}"] + LIMIT_SCHEMA["limit"]
 
 
-def _read_limits(tables: list[Table], train: Train) -> tuple:
-    """The criteria of the ``[[limit]]`` tables, in file order (names checked in ``train``)."""
-    return tuple(_read_one(t, train) for t in tables)
-
-
-def _read_one(t: Table, train: Train):
+def _read_limit(t: Table, train: Train):
+    """The criterion of a ``[[limit]]`` table (the parts it names checked in ``train``)."""
     kind = t.string("type", choices=list(CRITERIA))
     check_rules(t, LIMIT_RULES.get(kind, ()))
     ends = kind == "twist" and t.has("from")

@@ -1,6 +1,5 @@
-"""``[[measurement]]`` tables (docs/measurements.md), declared in
-:data:`torsion.model.measurement.MEASUREMENT_FIELDS`; the record itself is read when the
-report is made, not here."""
+"""``[[measurement]]`` tables (docs/measurements.md), declared in ``MEASUREMENT_FIELDS`` of
+:mod:`torsion.model.measurement`; the record itself is read when the report is made."""
 
 from __future__ import annotations
 
@@ -10,16 +9,13 @@ from .schema import read_table, write_fields
 from .tables import Table
 
 
-def _read_measurements(tables: list[Table], train) -> tuple:
-    """The ``[[measurement]]`` tables as Measurements (their stations checked in ``train``)."""
-    out = []
-    for t in tables:
-        m = read_table(t, MEASUREMENT_FIELDS, Measurement)
-        if m.station not in train.station_names:
-            raise t.error(f"no station {m.station!r}"
-                          f"{did_you_mean(m.station, train.station_names)}", "station")
-        out.append(m)
-    return tuple(out)
+def _read_measurement(t: Table, train) -> Measurement:
+    """A ``[[measurement]]`` table (its station checked in ``train``)."""
+    m = read_table(t, MEASUREMENT_FIELDS, Measurement)
+    if m.station not in train.station_names:
+        raise t.error(f"no station {m.station!r}"
+                      f"{did_you_mean(m.station, train.station_names)}", "station")
+    return m
 
 
 def _write_measurements(measurements) -> list[dict]:

@@ -26,6 +26,7 @@ from ..rotor.schema import ROTOR_SCHEMA, ROTOR_TABLES
 from ..units import _RATE_KINDS, LIMITS
 from . import geometry_keys as geo
 from .damping_keys import _read_damping, _shaft_damping, _station_damping
+from .fast_toml import parse
 from .model_writer import dumps, save_model  # noqa: F401  (re-exported)
 from .schema import SCHEMA, Field, _default, keys, read_fields, read_table
 from .tables import MAX_COUNT, MAX_NUMBER, Table, array_tables, call, header_lines, plain_table
@@ -86,8 +87,7 @@ def example_path(name: str) -> Path:
 
 
 def _resolve(path_or_name: str | Path) -> Path:
-    """A model path, or ``example:NAME`` / a bare bundled name, as a file path (else a
-    ModelFileError)."""
+    """A path, ``example:NAME`` or bare bundled name as a file path (else a ModelFileError)."""
     s = str(path_or_name)
     if not s.startswith("example:") and Path(s).exists():
         return Path(s)
@@ -131,8 +131,6 @@ def loads(text: str, source: str = "<model>") -> Model:
     source : str, optional
         A file name for messages.
     """
-    from .fast_toml import parse
-
     fast = parse(text)  # the plain subset large files are written in, else None
     if fast is None:
         try:
@@ -140,9 +138,6 @@ def loads(text: str, source: str = "<model>") -> Model:
         except tomllib.TOMLDecodeError as exc:
             raise ModelFileError(f"{source}: not valid TOML: {exc}") from None
     return _build(fast[0], source, fast[1])
-
-
-_TRAIN_TABLES = ("inertia", "shaft", "gear", *geo._COMPONENT_TABLES)
 
 
 class _Tables(dict):
@@ -161,8 +156,8 @@ class _Tables(dict):
 def _build(data: dict, source: str, lines) -> Model:
     from ..rotor.assembly import torsional_parts
     from .excitation_file import check_stations, read_excitations, read_loads, read_operating
-    from .limits_file import _read_limits
-    from .measurement_file import _read_measurements
+    from .limits_file import _read_limit
+    from .measurement_file import _read_measurement
     from .rotor_file import _read_rotor
     from .scenario_file import read_scenarios
 
@@ -179,7 +174,8 @@ def _build(data: dict, source: str, lines) -> Model:
     tabs, args = _Tables(data, source, lines), (data, source, lines)
     inertias = _quick(data, "inertia") or [_inertia(t) for t in tabs["inertia"]]
     shafts = _quick(data, "shaft") or [_shaft(t) for t in tabs["shaft"]]
-    gears = [_gear(t) for t in tabs["gear"]]
+    gears = [read_table(t, SCHEMA["gear"], Gear.from_linear_mesh, RULES["gear"])
+             for t in tabs["gear"]]
     components = [geo._read_component(k, t) for k in geo._COMPONENT_TABLES for t in tabs[k]]
     rotor = _read_rotor(tabs, source) if any(k in data for k in ROTOR_TABLES) else None
     # a rotor's own torsional train; broadband dampers attached to its disks join it
@@ -198,16 +194,18 @@ def _build(data: dict, source: str, lines) -> Model:
     operating, excitations = read_operating(*args), read_excitations(*args)
     check_stations(excitations, train, source, lines)
     model = Model(train=train, operating=operating, excitations=excitations,
-                  loads=read_loads(*args, train), damping=_read_damping(*args),
-                  limits=_read_limits(tabs["limit"], train), source=source, rotor=rotor)
+                  loads=read_loads(*args, train), damping=_read_damping(*args), source=source,
+                  limits=tuple(_read_limit(t, train) for t in tabs["limit"]), rotor=rotor)
     model = dataclasses.replace(model, scenarios=read_scenarios(*args, model))
-    return dataclasses.replace(model, measurements=_read_measurements(tabs["measurement"], train))
+    return dataclasses.replace(model, measurements=tuple(
+        _read_measurement(t, train) for t in tabs["measurement"]))
 
 
 def _train_error(exc: ModelError, tabs, data: dict, source: str, lines) -> Exception:
     """A Train error at the table of the part it names (by index, else by name)."""
     kind, index = getattr(exc, "part_kind", None), getattr(exc, "part_index", None)
-    if getattr(exc, "key", None) is not None and kind in _TRAIN_TABLES and index is not None:
+    if index is not None and getattr(exc, "key", None) is not None and kind in (
+            "inertia", "shaft", "gear", *geo._COMPONENT_TABLES):
         return tabs[kind][index].error(getattr(exc, "bare", str(exc)), exc.key)
     if index is None and kind is not None:
         names = [d.get("name") if isinstance(d, dict) else None for d in data.get(kind, [])]
@@ -304,7 +302,3 @@ def _shaft(t: Table) -> Shaft:
                       "stiffness")
     return call(t, Shaft, **kw, damping=damping.coefficient, damping_law=damping.law,
                 dynamic_table=damping.table)
-
-
-def _gear(t: Table) -> Gear:
-    return read_table(t, SCHEMA["gear"], Gear.from_linear_mesh, RULES["gear"])

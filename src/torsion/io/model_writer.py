@@ -34,8 +34,7 @@ def dumps(model: Model | Train) -> str:
         rotor_tables, derived = _write_rotor(model.rotor, train)
     meta = {"format_version": FORMAT_VERSION, **write_fields(train, SCHEMA["model"])}
     # of a rotor's own train only the dampers on its disks are written
-    doc: dict = {"model": meta, **_train_tables(train, parts=not derived)}
-    doc.update(rotor_tables)
+    doc: dict = {"model": meta, **_train_tables(train, parts=not derived), **rotor_tables}
     if isinstance(model, Model):
         from .excitation_file import write_sections
         from .limits_file import _write_limits

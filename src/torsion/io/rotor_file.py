@@ -4,6 +4,7 @@ declared in :data:`torsion.rotor.schema.ROTOR_SCHEMA`, checked by :mod:`torsion.
 from __future__ import annotations
 
 from ..errors import ModelError, ModelFileError
+from ..model.train import Train
 from ..rotor.assembly import _chain, torsional_parts
 from ..rotor.parts import Beam, Bearing, Disk, LateralRotor
 from ..rotor.schema import ROTOR_SCHEMA
@@ -29,8 +30,7 @@ def _read_rotor(tables: dict, source: str) -> LateralRotor | None:
 
 
 def _table(part, fields) -> dict:
-    """A part's table: its fields (the build-only keys left out), one value for equal
-    x and y."""
+    """A part's table (the build-only keys left out; one value for equal x and y)."""
     out = write_fields(part, [f for f in fields if hasattr(part, f.name)])
     for one, x, y in (("stiffness", "kxx", "kyy"), ("damping", "cxx", "cyy")):
         if x in out and out.get(y) == out[x]:
@@ -47,8 +47,6 @@ def _write_rotor(rotor: LateralRotor, train=None) -> tuple[dict, bool]:
     if train is not None and not train.gears and all(
             getattr(c, "table", None) == "broadband_damper" and getattr(c, "attach", None)
             for c in comps):
-        from ..model.train import Train
-
         try:
             made = torsional_parts(rotor, keep={c.attach for c in comps})
             if comps:
