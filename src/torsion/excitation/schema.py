@@ -7,6 +7,7 @@ writes them and :mod:`torsion.io.docs_tables` makes the key tables of
 from __future__ import annotations
 
 from ..model.schema.field import Rule, SourceField
+from .compressor import Throw
 from .load import LAWS
 
 F = SourceField
@@ -183,6 +184,34 @@ def _card_keys(prefix: str, what: str) -> tuple[SourceField, ...]:
               type_doc="two strings", default_doc='`["deg", "bar"]`'))
 
 
+_THROW = (
+    F("at", "string", "inertia of the throw"),
+    F("crank_angle", "angle", "crank angle of this throw's head-end TDC",
+      default_doc="`0`"),
+    F("bore", "length", "cylinder bore", positive=True),
+    F("stroke", "length", "piston stroke", positive=True),
+    F("rod", "length", "connecting rod", positive=True),
+    F("piston_rod", "length", "piston-rod diameter (crank-end area)", minimum=0.0),
+    F("action", "string", "`\"double\"`, `\"head\"` or `\"crank\"` (single-acting)"),
+    F("clearance_head", "number", "clearance, fraction of the end's swept volume "
+      "(pockets = load steps)", positive=True),
+    F("clearance_crank", "number", "the same at the crank end", positive=True),
+    F("unloaded", "names", "ends held at suction: `[\"head\"]` (unloader, failed "
+      "valve)", default_doc="none"),
+    F("reciprocating_mass", "mass", "piston, rod, crosshead", minimum=0.0),
+    F("suction_pressure", "pressure", "suction pressure (here or in the "
+      "`[[excitation]]` table)", positive=True, default_doc="the table's", shared=True,
+      always=True),
+    F("discharge_pressure", "pressure", "discharge pressure (here or in the table)",
+      positive=True, default_doc="the table's", shared=True, always=True),
+    F("exponent", "number", "polytropic exponent (here or in the table)",
+      default_doc="the table's", shared=True, always=True),
+    *_card_keys("head_card", "a measured P-theta card of the head end (CSV, 360 deg "
+                "from head-end TDC)"),
+    *_card_keys("crank_card", "the same for the crank end"),
+)
+
+
 SOURCE_SCHEMA.update({
     "excitation.engine": (
         F("at", "names", "inertia of cylinder 1, 2, ... (repeat a name for two cylinders "
@@ -259,61 +288,37 @@ SOURCE_SCHEMA.update({
           default_doc="none"),
         F("exponent", "special", "default of the throws", type_doc="number",
           default_doc="none"),
-        F("throw", "special", "the throws, each an `[[excitation.throw]]` (below)",
-          attr="throws", type_doc="array of tables", required=True),
         F("crankcase_pressure", "pressure", "pressure under the pistons", minimum=0.0,
           default_doc="1 atm"),
         F("max_order", "number", "highest order kept", positive=True),
         _NAME,
+        F("throw", "table[]", "the throws, each an `[[excitation.throw]]` (below)",
+          attr="throws", type_doc="array of tables", fields=_THROW, make=Throw, header=True),
     ),
-    "excitation.throw": (
-        F("at", "string", "inertia of the throw"),
-        F("crank_angle", "angle", "crank angle of this throw's head-end TDC",
-          default_doc="`0`"),
-        F("bore", "length", "cylinder bore", positive=True),
-        F("stroke", "length", "piston stroke", positive=True),
-        F("rod", "length", "connecting rod", positive=True),
-        F("piston_rod", "length", "piston-rod diameter (crank-end area)", minimum=0.0),
-        F("action", "string", "`\"double\"`, `\"head\"` or `\"crank\"` (single-acting)"),
-        F("suction_pressure", "pressure", "suction pressure (here or in the "
-          "`[[excitation]]` table)", positive=True, default_doc="the table's"),
-        F("discharge_pressure", "pressure", "discharge pressure (here or in the table)",
-          positive=True, default_doc="the table's"),
-        F("exponent", "number", "polytropic exponent (here or in the table)",
-          default_doc="the table's"),
-        F("clearance_head", "number", "clearance, fraction of the end's swept volume "
-          "(pockets = load steps)", positive=True),
-        F("clearance_crank", "number", "the same at the crank end", positive=True),
-        F("unloaded", "names", "ends held at suction: `[\"head\"]` (unloader, failed "
-          "valve)", default_doc="none"),
-        F("reciprocating_mass", "mass", "piston, rod, crosshead", minimum=0.0),
-        *_card_keys("head_card", "a measured P-theta card of the head end (CSV, 360 deg "
-                    "from head-end TDC)"),
-        *_card_keys("crank_card", "the same for the crank end"),
-    ),
+    "excitation.throw": _THROW,
 })
 
-#: The keys of ``[excitation.tangential_effort]`` read from the schema (``coefficients``,
-#: whose unit depends on ``relative`` and ``imep_points``, is read by the engine reader);
-#: no class field each (:meth:`~torsion.excitation.engine.TangentialEffort.from_table`'s
-#: arguments), so not in :data:`SOURCE_SCHEMA` (the docs describe the sub-table in prose).
+#: The keys of ``[excitation.tangential_effort]`` (``coefficients``, whose unit depends on
+#: ``relative`` and ``imep_points``, read by the engine reader): the arguments of
+#: :meth:`~torsion.excitation.engine.TangentialEffort.from_table`, so not in
+#: :data:`SOURCE_SCHEMA` (the docs describe the sub-table in prose).
 TANGENTIAL_EFFORT_SCHEMA: tuple[SourceField, ...] = (
     F("orders", "numbers", "orders of the coefficients", positive=True, required=True),
     F("imep", "pressure", "the IMEP of the coefficients", positive=True),
     F("imep_points", "pressure[]", "IMEP points of the coefficient lists"),
     F("relative", "bool", "coefficients as fractions of the mean tangential pressure"),
-    F("coefficients", "special", "tangential pressure (or fraction) per order"),
     F("phases", "angle[]", "phase of each order", length_of="orders"),
+    F("coefficients", "pressure[]", "tangential pressure (or fraction) per order"),
 )
 
 
 SOURCE_SCHEMA["load"] = (
-    F("at", "special", "the inertia the load acts on", type_doc="string", required=True),
+    F("at", "string", "the inertia the load acts on", type_doc="string"),
     F("law", "string", "`\"constant\"`, `\"quadratic\"`, `\"table\"` or `\"balance\"`",
       choices=LAWS),
-    F("torque", "special", "absorbed torque, >= 0 (a list for `\"table\"`)",
+    F("torque", "torque", "absorbed torque, >= 0 (a list for `\"table\"`)",
       type_doc="N\\*m, or a list", default_doc="required, not for `\"balance\"`"),
-    F("speed", "special", "the speed at which `torque` holds (`\"quadratic\"`), the "
+    F("speed", "speed", "the speed at which `torque` holds (`\"quadratic\"`), the "
       "table's speeds (`\"table\"`, a list)", type_doc="rad/s, or a list",
       default_doc="required for those two"),
     F("name", "string", "label"),

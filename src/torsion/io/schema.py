@@ -9,12 +9,14 @@ default being the model class's own.  This module only translates: :func:`read_k
 reads a table's keys into the class's keyword arguments (absent optional keys left out)
 with the file:line / table / key messages of :class:`~.tables.Table`; :func:`write_keys`
 writes an object's fields back, defaults left out (a key with ``same_as`` too when it
-equals that attribute); :func:`keys` is the set of keys a table may hold.
+equals that attribute); :func:`keys` is the set of keys a table may hold.  A reader's
+``specials`` read the keys that need its context.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 from ..model.schema import SCHEMA, Field, SourceField  # noqa: F401  (re-exported)
 from ..units import _RATE_KINDS, KINDS, short, si_text
@@ -33,6 +35,7 @@ def _is_list_kind(kind: str) -> bool:
     return kind in _LISTS or kind.endswith("[]") or kind.startswith("(")
 
 
+@functools.cache
 def _fields_of(cls) -> dict:
     """``name -> default`` (MISSING: none) of a dataclass or NamedTuple class, else {}."""
     if not isinstance(cls, type):
@@ -56,7 +59,7 @@ def _required(f, cls) -> bool:
     return _default(cls, f.name) is _MISSING
 
 
-def read_keys(t, fields, cls, skip=(), rated=None, given=None) -> dict:
+def read_keys(t, fields, cls, skip=(), rated=None, given=None, specials=None) -> dict:
     """The declared keys of a table as keyword arguments of ``cls``: ``attr -> SI
     value`` (lists as tuples; absent optional keys left out: they keep the default).
 
@@ -71,24 +74,29 @@ def read_keys(t, fields, cls, skip=(), rated=None, given=None) -> dict:
         Keys the caller reads itself; the table's ``rated_torque`` (N*m) for
         ``"torques"`` given as fractions; values read before (``attr -> value``), for
         a list as long as one of them.
+    specials : dict, optional
+        ``key -> fn(t, kw)``, called in the key's place with the keywords read so far:
+        the keywords it gives (their keys are not read again); of a nested table's key,
+        that table's own such dict.
     """
     out: dict = {}
     for f in fields:
-        if f.kind == "special" or f.key in skip:
-            continue
-        if not _required(f, cls) and not t.has(f.key):
-            continue
-        if f.key not in t.data and getattr(f, "missing", ""):
-            raise t.error(f"is missing ({f.missing})", f.key)
-        out[f.name] = _read_value(t, f, out, given, rated)
+        hook = (specials or {}).get(f.key)
+        if callable(hook):
+            out |= hook(t, out)
+        elif not (f.kind == "special" or f.key in skip or f.name in out
+                  or (not _required(f, cls) and not t.has(f.key))):
+            if f.key not in t.data and getattr(f, "missing", ""):
+                raise t.error(f"is missing ({f.missing})", f.key)
+            out[f.name] = _read_value(t, f, out, given, rated, hook)
     return out
 
 
-def _read_value(t, f, out: dict, given, rated):
+def _read_value(t, f, out: dict, given, rated, specials=None):
     """The value of one key ``f`` of ``t`` (``out``, ``given``: the keys read before)."""
     kind, key = f.kind, f.key
     if kind in _NESTED:
-        return _read_nested(t, f)
+        return _read_nested(t, f, specials)
     if kind == "string":
         return t.string(key, choices=f.choices or None)
     if kind == "bool":
@@ -130,11 +138,13 @@ def _shape(f) -> str:
     return "{" + ", ".join(shown) + "}"
 
 
-def _read_nested(t, f):
+def _read_nested(t, f, specials=None):
     """A nested table (``kind = "table"``) or list of tables (``"table[]"``) of ``t``."""
     raw = t.raw(f.key)
+    if f.header:
+        return _read_headers(t, f, raw, specials)
     if f.kind == "table" or (f.single and isinstance(raw, dict)):
-        one = _read_one_table(t, f, raw)
+        one = _read_one_table(t, f, raw, None, specials)
         return one if f.kind == "table" else (one,)
     if (not isinstance(raw, list) or len(raw) < f.least
             or (f.most is not None and len(raw) > f.most)):
@@ -143,10 +153,10 @@ def _read_nested(t, f):
                 f"a list of at least {f.least}")
         raise t.error(f"expected {'a table or ' if f.single else ''}{many} tables "
                       f"{_shape(f)}", f.key)
-    return tuple(_read_one_table(t, f, item, i) for i, item in enumerate(raw))
+    return tuple(_read_one_table(t, f, item, i, specials) for i, item in enumerate(raw))
 
 
-def _read_one_table(t, f, raw, index=None):
+def _read_one_table(t, f, raw, index=None, specials=None):
     """One nested table: its unknown keys named first, then its rules, keys, ``make``."""
     from .tables import SubTable
 
@@ -154,7 +164,40 @@ def _read_one_table(t, f, raw, index=None):
         raise t.error(f"expected a table {_shape(f)}, got {short(raw)}",
                       f.key if index is None else f"{f.key}[{index}]")
     sub = SubTable(raw, t, f.key, index, keys=keys(f.fields))
-    return read_table(sub, f.fields, f.make or dict, f.rules)    # dict: the keywords
+    return read_table(sub, f.fields, f.make or dict, f.rules, specials=specials)
+
+
+def _read_headers(t, f, raw, specials):
+    """The ``[[SECTION.key]]`` tables of ``t``, each at its own header line and named after
+    ``t``, a missing ``shared`` key taken from ``t``; ``t.subs[key]``: the table of each
+    object made (a ``make`` giving a tuple makes several)."""
+    from .tables import Table
+
+    section, lines = f"{t.section}.{f.key}", t.lines or {}
+    if not isinstance(raw, list) or len(raw) < f.least:
+        least = f"at least {f.least} " if f.least else ""
+        raise t.error(f"write [[{section}]] (an array of tables), not [{section}]"
+                      if isinstance(raw, dict) else
+                      f"expected {least}[[{section}]] tables, got {short(raw)}", f.key)
+    shared = [g for g in f.fields if g.shared]
+    common, out, t.subs[f.key] = read_keys(t, shared, None), [], []
+    end = min((n for n in lines.get(t.section, ()) if t.line and n > t.line), default=None)
+    at = [n for n in lines.get(section, ()) if (not t.line or n > t.line)
+          and (end is None or n < end)]
+    for j, d in enumerate(raw):
+        if not isinstance(d, dict):
+            raise t.error(f"entry {j + 1}: expected a table, got {short(d)}", f.key)
+        s = Table(d, section, j, t.file, at[j] if j < len(at) else t.line, keys(f.fields),
+                  t, lines)
+        kw = common | read_keys(s, shared, None)
+        for g in (g for g in shared if g.name not in kw):
+            raise s.error(f"is missing (here or in the [[{t.section}]] table)", g.key)
+        made = read_table(s, f.fields, f.make or dict, f.rules, [g.key for g in shared],
+                          specials, **kw)
+        made = made if type(made) is tuple else (made,)
+        out += made
+        t.subs[f.key] += [s] * len(made)
+    return tuple(out)
 
 
 def _kinds(kind: str) -> list:
@@ -190,7 +233,7 @@ def write_keys(obj, fields, text: bool = False, skip=()) -> dict:
         v = getattr(obj, f.name, None)   # None: an input the object does not keep
         d = _default(type(obj), f.name)
         if (f.kind == "special" or f.key in skip or v is None
-                or (d is not _MISSING and _same(v, d))
+                or (d is not _MISSING and not f.always and _same(v, d))
                 or (f.same_as and _same(v, getattr(obj, f.same_as)))):
             continue
         if f.kind == "table":
@@ -227,41 +270,17 @@ def _same(v, d) -> bool:
         return False
 
 
-def read_fields(t, fields, cls, skip=()) -> dict:
-    """The keys of a train table (:func:`read_keys`).
-
-    Parameters
-    ----------
-    t, fields, cls, skip : as for :func:`read_keys`
-    """
-    return read_keys(t, fields, cls, skip)
-
-
+#: The keys of a train table (:func:`read_keys`).
+read_fields = read_keys
 #: The keys of an excitation table.
 read_source = read_keys
+#: The fields of a train object, quantities as SI numbers (:func:`write_keys`).
+write_fields = write_keys
+#: The fields of a source, quantities as SI text (:func:`write_keys`).
+write_source = functools.partial(write_keys, text=True)
 
 
-def write_fields(obj, fields) -> dict:
-    """The fields of a train object, quantities as SI numbers (:func:`write_keys`).
-
-    Parameters
-    ----------
-    obj, fields : as for :func:`write_keys`
-    """
-    return write_keys(obj, fields)
-
-
-def write_source(obj, fields, skip=()) -> dict:
-    """The fields of a source, quantities as SI text (:func:`write_keys`).
-
-    Parameters
-    ----------
-    obj, fields, skip : as for :func:`write_keys`
-    """
-    return write_keys(obj, fields, True, skip)
-
-
-def read_inline(t, key: str, fields, cls=None):
+def read_inline(t, key: str, fields, cls=None, specials=None):
     """The inline table ``key = {...}`` of ``t`` (unknown keys named first, located as
     ``key 'key.sub'``), read by its fields into ``cls`` (None: the keyword arguments).
 
@@ -269,17 +288,19 @@ def read_inline(t, key: str, fields, cls=None):
     ----------
     t, key, fields, cls : Table, str, sequence of Field, callable
         The table that holds it, its key, its keys and what they make.
+    specials : dict, optional
+        As for :func:`read_keys`.
     """
-    return _read_nested(t, Field(key, "table", "", fields=tuple(fields), make=cls))
+    return _read_nested(t, Field(key, "table", "", fields=tuple(fields), make=cls), specials)
 
 
-def read_table(t, fields, cls, rules=(), skip=(), **extra):
+def read_table(t, fields, cls, rules=(), skip=(), specials=None, **extra):
     """A whole table read by its declarations: rules, keys, unknown keys refused, and
     ``cls`` called (a ModelError of it placed at the table).
 
     Parameters
     ----------
-    t, fields, skip : as for :func:`read_keys`
+    t, fields, skip, specials : as for :func:`read_keys`
     cls : callable
         What they make (a dataclass: its fields without default are required keys).
     rules : sequence of Rule, optional
@@ -290,7 +311,8 @@ def read_table(t, fields, cls, rules=(), skip=(), **extra):
     from .tables import call
 
     check_rules(t, rules)
-    kw = read_keys(t, fields, cls if isinstance(cls, type) else None, skip)
+    kw = read_keys(t, fields, cls if isinstance(cls, type) else None, skip,
+                   specials=specials)
     t.finish()
     return call(t, cls, **kw, **extra)
 

@@ -77,17 +77,22 @@ class Table:
     outer : Table, optional
         The table this one belongs to (``[[scenario]]`` of a ``[[scenario.load]]``),
         named before it in messages.
+    lines : dict, optional
+        The file's header lines (:func:`header_lines`), for its ``[[section.sub]]``
+        tables; :attr:`subs` holds those read (by key), for placing a later error.
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
-                 file: str = "<model>", line: int | None = None, keys=None, outer=None):
+                 file: str = "<model>", line: int | None = None, keys=None, outer=None,
+                 lines=None):
         if not isinstance(data, dict):
             loc = f"{file}: " + (f"[[{section}]] #{index + 1}" if index is not None
                                  else f"[{section}]")
             raise ModelFileError(f"{loc}: expected a table, got {type(data).__name__}")
         self.data, self.section, self.index = data, section, index
-        self.file, self.line, self.outer = file, line, outer
+        self.file, self.line, self.outer, self.lines = file, line, outer, lines
         self._used: set[str] = set()
+        self.subs: dict = {}
         self.keys = None if keys is None else frozenset(keys)
 
     # ------------------------------------------------------------- location
@@ -320,7 +325,8 @@ class SubTable(Table):
 
 
 def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
-    """A model error as a ModelFileError at ``t`` (at the key it names, else ``key``).
+    """A model error as a ModelFileError at ``t`` (at the key it names, else ``key``; at
+    the sub-table its ``index`` ``(key, i)`` names, of :attr:`Table.subs`).
 
     Parameters
     ----------
@@ -328,6 +334,8 @@ def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
         The table being read; the error (its ``bare`` message and ``key`` are used
         when it has them); the key if the error names none.
     """
+    sub, i = getattr(exc, "index", None) or (None, None)
+    t = t.subs[sub][i] if sub in t.subs else t
     return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
 
 
@@ -371,7 +379,7 @@ def array_tables(data: dict, key: str, source: str, lines, keys=None,
         raise ModelFileError(f"{source}: '{key}' must be an array of tables"
                              + (f" [[{key}]]" if hint else ""))
     at = lines.get(key, [])
-    return [Table(item, key, i, source, at[i] if i < len(at) else None, keys=keys)
+    return [Table(item, key, i, source, at[i] if i < len(at) else None, keys, lines=lines)
             for i, item in enumerate(v)]
 
 

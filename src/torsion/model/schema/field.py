@@ -52,6 +52,13 @@ class Field:
         A ``"table[]"`` may also be one table.
     same_as : str, optional
         The attribute an absent key takes (not written when equal to it).
+    header : bool, optional
+        A ``"table[]"`` written as ``[[table.key]]`` tables: each read at its header line.
+    shared : bool, optional
+        A key of such a table that the table holding them may give for all (the file
+        holds it here or there).
+    always : bool, optional
+        Written even at the class default.
     """
 
     key: str
@@ -73,6 +80,9 @@ class Field:
     most: int | None = None
     single: bool = False
     same_as: str | None = None
+    header: bool = False
+    shared: bool = False
+    always: bool = False
 
     @property
     def name(self) -> str:
@@ -87,7 +97,8 @@ class SourceField(Field):
     Parameters
     ----------
     key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
-    type_doc, default_doc, fields, make, rules, least, most, single, same_as
+    type_doc, default_doc, fields, make, rules, least, most, single, same_as, header,
+    shared, always
         As for :class:`Field`; ``kind`` may also be ``"names"`` (station names; one
         string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
         plain numbers), ``"KIND[]"`` (quantities, of a fixed ``length`` or as many as

@@ -33,6 +33,51 @@ _DRIVE = (
 )
 
 
+def _load(**kw):
+    from ...excitation.load import Load
+
+    return Load(**kw)
+
+
+def _events(**kw):
+    from ..scenario import ScenarioEvent
+
+    return ScenarioEvent.each(**kw)
+
+
+_LOAD = (
+    Field("name", "string", "a label"),
+    Field("at", "string", "the loaded station", required=True),
+    Field("law", "string", "`constant`, `quadratic` (`torque * (speed_now / "
+          "speed)^2`) or `table`", choices=("constant", "quadratic", "table"),
+          required=True),
+    Field("torque", "special", "absorbed torque (>= 0): the value, the value at "
+          "`speed`, or the table's values", required=True,
+          type_doc="N\\*m, or a list (table)"),
+    Field("speed", "special", "where `torque` holds (quadratic, > 0) or the table's "
+          "speeds (strictly increasing)", type_doc="rad/s, or a list (table)",
+          default_doc="none"),
+)
+_EVENT = (
+    Field("kind", "string", "`misfire`, `short_circuit`, `trip`, `clutch` or "
+          "`load_step`", choices=("misfire", "short_circuit", "trip", "clutch",
+                                  "load_step"), required=True),
+    Field("time", "time", "when it happens, within the duration", minimum=0.0,
+          required=True),
+    Field("at", "string", "misfire: a station of the engine (when there are "
+          "several); short_circuit: the source's station; trip: where (empty: "
+          "everywhere); load_step: the station, required"),
+    Field("element", "string", "clutch: the clutch's shaft, required"),
+    Field("duration", "time", "clutch: engagement ramp 0 to 1 (0: a step)",
+          minimum=0.0),
+    Field("torque", "torque", "load_step: added resisting torque (negative sheds "
+          "load), required"),
+    Field("name", "string", "a label"),
+    Field("cylinder", "integer", "misfire: the cylinder number(s), 1-based, required",
+          type_doc="integer or list of integers", default_doc="none"),
+)
+
+
 def _ring(**kw):
     from ..clutch import DamperRing
 
@@ -58,10 +103,12 @@ SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
         Field("drive", "table", "`{ at, time = [...], speed = [...] }`: the station "
               "`at` follows the piecewise-linear speed profile (`[scenario.drive]` "
               "below)", type_doc="table", default_doc="none", fields=_DRIVE, make=_drive),
-        Field("load", "special", "`[[scenario.load]]`: resisting loads (below)",
-              type_doc="array of tables", default_doc="none"),
-        Field("event", "special", "`[[scenario.event]]`: events (below)",
-              type_doc="array of tables", default_doc="none"),
+        Field("load", "table[]", "`[[scenario.load]]`: resisting loads (below)",
+              type_doc="array of tables", default_doc="none", attr="loads", fields=_LOAD,
+              make=_load, header=True, least=0),
+        Field("event", "table[]", "`[[scenario.event]]`: events (below)",
+              type_doc="array of tables", default_doc="none", attr="events",
+              fields=_EVENT, make=_events, header=True, least=0),
         SourceField("damping_frequency", "hz", "reference frequency at which "
               "frequency-dependent element damping (dynamic magnifier, loss factor, psi "
               "without a fixed frequency; dynamic tables) becomes an equivalent viscous "
@@ -76,35 +123,8 @@ SCENARIO_SCHEMA: dict[str, tuple[Field, ...]] = {
               type_doc="rad/s (with its unit)", default_doc="the rigid one"),
     ),
     "scenario.drive": _DRIVE,
-    "scenario.load": (
-        Field("name", "string", "a label"),
-        Field("at", "string", "the loaded station"),
-        Field("law", "string", "`constant`, `quadratic` (`torque * (speed_now / "
-              "speed)^2`) or `table`", choices=("constant", "quadratic", "table")),
-        Field("torque", "special", "absorbed torque (>= 0): the value, the value at "
-              "`speed`, or the table's values", required=True,
-              type_doc="N\\*m, or a list (table)"),
-        Field("speed", "special", "where `torque` holds (quadratic, > 0) or the table's "
-              "speeds (strictly increasing)", type_doc="rad/s, or a list (table)",
-              default_doc="none"),
-    ),
-    "scenario.event": (
-        Field("kind", "string", "`misfire`, `short_circuit`, `trip`, `clutch` or "
-              "`load_step`", choices=("misfire", "short_circuit", "trip", "clutch",
-                                      "load_step")),
-        Field("time", "time", "when it happens, within the duration", minimum=0.0),
-        Field("at", "string", "misfire: a station of the engine (when there are "
-              "several); short_circuit: the source's station; trip: where (empty: "
-              "everywhere); load_step: the station, required"),
-        Field("cylinder", "special", "misfire: the cylinder number(s), 1-based, required",
-              type_doc="integer or list of integers", default_doc="none"),
-        Field("element", "string", "clutch: the clutch's shaft, required"),
-        Field("duration", "time", "clutch: engagement ramp 0 to 1 (0: a step)",
-              minimum=0.0),
-        Field("torque", "torque", "load_step: added resisting torque (negative sheds "
-              "load), required"),
-        Field("name", "string", "a label"),
-    ),
+    "scenario.load": _LOAD,
+    "scenario.event": _EVENT,
 }
 
 #: The fields of the nonlinear component tables.
