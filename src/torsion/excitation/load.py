@@ -87,11 +87,11 @@ class Load:
 
     def __post_init__(self):
         if not isinstance(self.at, str) or not self.at:
-            raise ModelError(f"a load needs 'at' (a station name), got {self.at!r}")
+            raise invalid("at", f"a load needs 'at' (a station name), got {self.at!r}")
         if self.law not in LAWS:
             more = did_you_mean(self.law, LAWS)
-            raise ModelError(f"unknown load law {self.law!r}{more}; laws: "
-                             + ", ".join(LAWS))
+            raise invalid("law", f"unknown load law {self.law!r}{more}; laws: "
+                          + ", ".join(LAWS))
         if self.law == "balance":
             if self.torque is not None or self.speed is not None:
                 raise invalid("torque" if self.torque is not None else "speed",
@@ -109,7 +109,7 @@ class Load:
                 raise invalid("torque", f"law 'table' needs 'torque' and 'speed' lists of "
                               f"the same length >= 2, got {t.size} and {s.size}")
             if not (np.all(np.isfinite(t)) and np.all(np.isfinite(s))):
-                raise ModelError("the table's values must be finite")
+                raise invalid("torque", "the table's values must be finite")
             if np.any(np.diff(s) <= 0):
                 raise invalid("speed", "the speeds must be strictly increasing")
             if np.any(s < 0):
@@ -122,17 +122,17 @@ class Load:
             return
         tq = float(self.torque)
         if not np.isfinite(tq) or tq < 0:
-            raise ModelError(f"'torque' must be finite and not negative (a load torque "
-                             f"resists the rotation), got {tq:g}")
+            raise invalid("torque", f"'torque' must be finite and not negative (a load "
+                          f"torque resists the rotation), got {tq:g}")
         object.__setattr__(self, "torque", tq)
         if self.law == "quadratic":
             if self.speed is None or not float(self.speed) > 0 or \
                     not np.isfinite(float(self.speed)):
-                raise ModelError("law 'quadratic' needs 'speed' > 0 (where 'torque' "
-                                 "holds)")
+                raise invalid("speed", "law 'quadratic' needs 'speed' > 0 (where 'torque' "
+                              "holds)")
             object.__setattr__(self, "speed", float(self.speed))
         elif self.speed is not None:
-            raise ModelError("law 'constant' takes no 'speed'")
+            raise invalid("speed", "law 'constant' takes no 'speed'")
 
     def station_names(self) -> tuple[str, ...]:
         """Stations this load acts on."""

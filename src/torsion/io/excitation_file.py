@@ -17,7 +17,7 @@ from ..units import short, si_text
 from .excitation_tables import _card, _coef, _write_card, read_csv_card  # noqa: F401
 from .key_rules import check_rules
 from .schema import keys, read_inline, read_source, read_table, write_source
-from .tables import SubTable, Table, array_tables, call, plain_table
+from .tables import Table, array_tables, call, plain_table
 
 #: Most speeds of a sweep (``points``).
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
@@ -194,7 +194,7 @@ def _pressure(t: Table, kw: dict, base: Path, period: float) -> dict:
     crank = call(t, SliderCrank, kw["stroke"] / 2, kw["rod"], kw.get("pin_offset", 0.0))
     p = _card(t, base, period)
     if p is None and t.has("synthetic"):
-        s = SubTable(t.raw("synthetic"), t, "synthetic")
+        s = t.sub(t.raw("synthetic"), "synthetic")
         p = _read(s, "excitation.synthetic", SyntheticPressure, crank=crank, bore=kw["bore"],
                   period=period, **({"cylinders": len(kw["at"])} if "rated_power" in s.data
                                     else {}))

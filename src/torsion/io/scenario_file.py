@@ -11,7 +11,7 @@ from ..excitation.schema import SOURCE_SCHEMA
 from ..model.scenario import SCENARIO_LAWS, InitialState, Scenario, check_scenario
 from ..units import short
 from .schema import SCHEMA, keys, read_table, write_fields, write_source
-from .tables import SubTable, Table, array_tables, call
+from .tables import Table, array_tables, call
 
 
 def read_scenarios(data: dict, source: str, lines, model) -> tuple:
@@ -44,8 +44,8 @@ def _initial(t: Table, kw) -> dict:
     if not isinstance(raw, dict):
         raise t.error("expected a table { STATION = { angle = ..., speed = ... } }, "
                       f"got {short(raw)}", "initial")
-    return {"initial": {st: read_table(SubTable(v, t, f"initial.{st}"), SCHEMA[
-        "scenario.initial"], InitialState) for st, v in raw.items()}}
+    return {"initial": {st: read_table(t.sub(v, f"initial.{st}"), SCHEMA["scenario.initial"],
+                                       InitialState) for st, v in raw.items()}}
 
 
 def _law(t: Table, kw) -> dict:

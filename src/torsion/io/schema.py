@@ -59,7 +59,7 @@ def _required(f, cls) -> bool:
     return _default(cls, f.name) is _MISSING
 
 
-def read_keys(t, fields, cls, skip=(), rated=None, given=None, specials=None) -> dict:
+def read_keys(t, fields, cls, skip=(), rated=None, specials=None) -> dict:
     """The declared keys of a table as keyword arguments of ``cls``: ``attr -> SI
     value`` (lists as tuples; absent optional keys left out: they keep the default).
 
@@ -70,10 +70,9 @@ def read_keys(t, fields, cls, skip=(), rated=None, given=None, specials=None) ->
     cls : type or None
         The model class: its fields without default are the required keys (None: the
         fields' own ``required``).
-    skip, rated, given : iterable of str, float, dict, optional
+    skip, rated : iterable of str, float, optional
         Keys the caller reads itself; the table's ``rated_torque`` (N*m) for
-        ``"torques"`` given as fractions; values read before (``attr -> value``), for
-        a list as long as one of them.
+        ``"torques"`` given as fractions.
     specials : dict, optional
         ``key -> fn(t, kw)``, called in the key's place with the keywords read so far:
         the keywords it gives (their keys are not read again); of a nested table's key,
@@ -88,12 +87,12 @@ def read_keys(t, fields, cls, skip=(), rated=None, given=None, specials=None) ->
                   or (not _required(f, cls) and not t.has(f.key))):
             if f.key not in t.data and getattr(f, "missing", ""):
                 raise t.error(f"is missing ({f.missing})", f.key)
-            out[f.name] = _read_value(t, f, out, given, rated, hook)
+            out[f.name] = _read_value(t, f, out, rated, hook)
     return out
 
 
-def _read_value(t, f, out: dict, given, rated, specials=None):
-    """The value of one key ``f`` of ``t`` (``out``, ``given``: the keys read before)."""
+def _read_value(t, f, out: dict, rated, specials=None):
+    """The value of one key ``f`` of ``t`` (``out``: the keys read before)."""
     kind, key = f.kind, f.key
     if kind in _NESTED:
         return _read_nested(t, f, specials)
@@ -121,8 +120,7 @@ def _read_value(t, f, out: dict, given, rated, specials=None):
     if kind == "torques":
         return tuple(_amplitudes(t, key, rated))
     if kind.endswith("[]"):
-        n = f.length if f.length_of is None else len(
-            out[f.length_of] if f.length_of in out else given[f.length_of])
+        n = f.length if f.length_of is None else len(out[f.length_of])
         return tuple(t.quantity_list(key, kind[:-2], length=n))
     if f.per_throw and isinstance(t.data.get(key), list):
         n, throws = len(t.data[key]), out.get("throws")
@@ -158,13 +156,11 @@ def _read_nested(t, f, specials=None):
 
 def _read_one_table(t, f, raw, index=None, specials=None):
     """One nested table: its unknown keys named first, then its rules, keys, ``make``."""
-    from .tables import SubTable
-
     if not isinstance(raw, dict):
         raise t.error(f"expected a table {_shape(f)}, got {short(raw)}",
                       f.key if index is None else f"{f.key}[{index}]")
-    sub = SubTable(raw, t, f.key, index, keys=keys(f.fields))
-    return read_table(sub, f.fields, f.make or dict, f.rules, specials=specials)
+    return read_table(t.sub(raw, f.key, index, keys(f.fields)), f.fields, f.make or dict,
+                      f.rules, specials=specials)
 
 
 def _read_headers(t, f, raw, specials):

@@ -94,6 +94,7 @@ class Table:
         self._used: set[str] = set()
         self.subs: dict = {}
         self.keys = None if keys is None else frozenset(keys)
+        self._in: tuple | None = None   # (table, key path) of a nested table
 
     # ------------------------------------------------------------- location
     @property
@@ -103,12 +104,27 @@ class Table:
         return n if isinstance(n, str) else None
 
     def unknown_key_error(self) -> ModelFileError | None:
-        """The error for the first key outside :attr:`keys` (None: none, or no ``keys``)."""
-        for key in self.data if self.keys is not None else ():
-            if key not in self.keys and key not in self._used:
-                return ModelFileError(f"{self.where(key)}: "
-                                      + unknown_key_message(key, self.keys))
-        return None
+        """The error for the first key outside :attr:`keys` (None: none, or no ``keys``),
+        that of the table this one is nested in first."""
+        bad = next((k for k in self.data if self.keys is not None and k not in self.keys
+                    and k not in self._used), None)
+        return (self._in and self._in[0].unknown_key_error()) or (None if bad is None else (
+            ModelFileError(f"{self.where(bad)}: " + unknown_key_message(bad, self.keys))))
+
+    def sub(self, data, key: str, index: int | None = None, keys=None) -> Table:
+        """The table ``key = {...}`` (``key[index]`` of a list) nested in this one, located
+        through it (``key 'key.sub'``; an unknown key of this one is named first).
+
+        Parameters
+        ----------
+        data, key, index, keys : dict, str, int or None, iterable of str
+            The nested table, its key here, its place in a list; every key it may hold.
+        """
+        if not isinstance(data, dict):
+            raise self.error(f"expected a table {{...}}, got {short(data)}", key)
+        t = Table(data, self.section, self.index, self.file, self.line, keys)
+        t._in = self, key if index is None else f"{key}[{index}]"
+        return t
 
     def where(self, key: str | None = None) -> str:
         """A location string: file, line, table, part name and key.
@@ -118,6 +134,8 @@ class Table:
         key : str, optional
             The key, if the location is one key.
         """
+        if self._in is not None:
+            return self._in[0].where(self._in[1] + (f".{key}" if key is not None else ""))
         loc = self.file + (f":{self.line}" if self.line else "")
         return f"{loc}: {self._label()}" + (f", key {short(key)}" if key is not None else "")
 
@@ -287,41 +305,6 @@ class Table:
         if key is not None:     # an unknown key of :attr:`keys` is named first
             raise self.unknown_key_error() or ModelFileError(
                 f"{self.where(key)}: " + unknown_key_message(key, self._used))
-
-
-class SubTable(Table):
-    """A table nested in another (``sections = [...]``), located through its parent.
-
-    Parameters
-    ----------
-    data, parent, key : dict, Table, str
-        The nested table; the table it sits in; its key there.
-    index, keys : int, iterable of str, optional
-        Its position in a list of tables; every key it may hold (an unknown one is
-        named first, after the parent's).
-    """
-
-    def __init__(self, data, parent: Table, key: str, index: int | None = None,
-                 keys=None):
-        if not isinstance(data, dict):
-            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
-        super().__init__(data, parent.section, parent.index, parent.file, parent.line, keys)
-        self._parent = parent
-        self._key = key if index is None else f"{key}[{index}]"
-
-    def where(self, key: str | None = None) -> str:
-        """Location: the parent's, then this key path.
-
-        Parameters
-        ----------
-        key : str, optional
-            The key within this nested table.
-        """
-        return self._parent.where(self._key + (f".{key}" if key is not None else ""))
-
-    def unknown_key_error(self) -> ModelFileError | None:
-        """The parent table's unknown-key error (named first), else this table's."""
-        return self._parent.unknown_key_error() or super().unknown_key_error()
 
 
 def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
