@@ -247,7 +247,7 @@ def _write(tmp_path, load_table: str):
 @pytest.mark.parametrize("table, pattern", [
     ('at = "P1"\nlaw = "quadratc"\ntorque = "1 N*m"\nspeed = "1 rpm"\n',
      r"key 'law': expected one of .* got 'quadratc' \(did you mean 'quadratic'\?\)"),
-    ('at = "P1"\nlaw = "constant"\n', r"key 'torque': is missing"),
+    ('at = "P1"\nlaw = "constant"\n', r"key 'torque': law 'constant' needs 'torque'"),
     ('at = "P1"\nlaw = "table"\ntorque = ["1 N*m", "2 N*m"]\nspeed = ["5 rpm", "4 rpm"]\n',
      r"key 'speed': the speeds must be strictly increasing"),
     ('at = "P1"\nlaw = "constant"\ntorque = "5 rpm"\n',

@@ -120,6 +120,10 @@ class Load:
             object.__setattr__(self, "torque", tuple(float(x) for x in t))
             object.__setattr__(self, "speed", tuple(float(x) for x in s))
             return
+        for k in ("torque", "speed"):
+            if isinstance(getattr(self, k), tuple | list):
+                raise invalid(k, f"law {self.law!r} takes one {k}, not a list (a list: "
+                              "law 'table')")
         tq = float(self.torque)
         if not np.isfinite(tq) or tq < 0:
             raise invalid("torque", f"'torque' must be finite and not negative (a load "

@@ -316,10 +316,10 @@ SOURCE_SCHEMA["load"] = (
     F("at", "string", "the inertia the load acts on", type_doc="string"),
     F("law", "string", "`\"constant\"`, `\"quadratic\"`, `\"table\"` or `\"balance\"`",
       choices=LAWS),
-    F("torque", "torque", "absorbed torque, >= 0 (a list for `\"table\"`)",
-      type_doc="N\\*m, or a list", default_doc="required, not for `\"balance\"`"),
+    F("torque", "torque", "absorbed torque, >= 0 (a list for `\"table\"`)", minimum=0.0,
+      listed=True, type_doc="N\\*m, or a list", default_doc="required, not for `\"balance\"`"),
     F("speed", "speed", "the speed at which `torque` holds (`\"quadratic\"`), the "
-      "table's speeds (`\"table\"`, a list)", type_doc="rad/s, or a list",
-      default_doc="required for those two"),
+      "table's speeds (`\"table\"`, a list)", positive=True, listed=True,
+      type_doc="rad/s, or a list", default_doc="required for those two"),
     F("name", "string", "label"),
 )

@@ -82,38 +82,16 @@ def read_loads(data: dict, source: str, lines, train) -> tuple:
 
     names, out = sorted(train.station_names), []
     for t in array_tables(data, "load", source, lines, LOAD_KEYS):
-        out.append(read_table(t, SOURCE_SCHEMA["load"], Load, specials={
-            "torque": partial(_law, names=names, before=tuple(out))}))
+        ld = read_table(t, SOURCE_SCHEMA["load"], Load, where=t.where())
+        first = next((i for i, x in enumerate(out) if x.law == "balance"), None)
+        if ld.at not in names:
+            raise t.error(f"no inertia is called {ld.at!r}{did_you_mean(ld.at, names)}", "at")
+        if ld.law == "balance" and first is not None:
+            raise t.error(f"a second 'balance' load (the first is [[load]] #{first + 1}): "
+                          "the split of the drivers' torque between them is not defined; "
+                          "keep one", "law")
+        out.append(ld)
     return tuple(out)
-
-
-def _law(t: Table, kw: dict, names, before) -> dict:
-    """A ``[[load]]``'s station checked, its torque and speed read by its law."""
-    if kw["at"] not in names:
-        raise t.error(f"no inertia is called {kw['at']!r}{did_you_mean(kw['at'], names)}",
-                      "at")
-    first = next((i for i, ld in enumerate(before) if ld.law == "balance"), None)
-    if kw["law"] == "balance" and first is not None:
-        raise t.error(f"a second 'balance' load (the first is [[load]] #{first + 1}): the "
-                      "split of the drivers' torque between them is not defined; keep one",
-                      "law")
-    return _load_law(t, kw["law"]) | {"where": t.where()}
-
-
-def _load_law(t: Table, law: str) -> dict:
-    """``torque`` and ``speed`` of a load table by its law (lists as tuples, None if the
-    law reads no such key; those of ``"balance"`` read if given: Load refuses them)."""
-    if law == "balance":
-        return {k: t.quantity(k, k, None) for k in ("torque", "speed")}
-    if law != "table":
-        return {"torque": t.quantity("torque", "torque", minimum=0.0), "speed": t.quantity(
-            "speed", "speed", positive=True) if law == "quadratic" else None}
-    out: dict = {}
-    for key, eg in (("torque", '"0 N*m", "5 kN*m"'), ("speed", '"0 rpm", "1500 rpm"')):
-        if not isinstance(t.raw(key), list):
-            raise t.error(f"expected a list of {key}s, e.g. [{eg}]", key)
-        out[key] = tuple(t.quantity_list(key, key, length=len(out["torque"]) if out else None))
-    return out
 
 
 def check_stations(excitations, train, source: str, lines) -> None:

@@ -10,7 +10,7 @@ from dataclasses import replace
 from ..excitation.schema import SOURCE_SCHEMA
 from ..model.scenario import SCENARIO_LAWS, InitialState, Scenario, check_scenario
 from ..units import short
-from .schema import SCHEMA, keys, read_table, write_fields, write_source
+from .schema import SCHEMA, keys, read_keys, read_table, write_fields, write_source
 from .tables import Table, array_tables, call
 
 
@@ -49,14 +49,12 @@ def _initial(t: Table, kw) -> dict:
 
 
 def _law(t: Table, kw) -> dict:
-    """A scenario load's law (not 'balance'), and its torque and speed by that law."""
-    from .excitation_file import _load_law
-
+    """A scenario load's law (not 'balance'), torque and speed."""
     if t.raw("law") == "balance":
         raise t.error("law 'balance' has no meaning in a transient (a kinematic 'drive' "
                       "holds the speed); laws: " + ", ".join(SCENARIO_LAWS), "law")
-    law = t.string("law", choices=SCENARIO_LAWS)
-    return {"law": law, **_load_law(t, law), "where": t.where()}
+    return {"law": t.string("law", choices=SCENARIO_LAWS), "where": t.where(),
+            **read_keys(t, SOURCE_SCHEMA["load"][2:4], None)}
 
 
 _SPECIALS = {"initial": _initial, "load": {"law": _law},

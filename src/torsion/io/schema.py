@@ -122,7 +122,7 @@ def _read_value(t, f, out: dict, rated, specials=None):
     if kind.endswith("[]"):
         n = f.length if f.length_of is None else len(out[f.length_of])
         return tuple(t.quantity_list(key, kind[:-2], length=n))
-    if f.per_throw and isinstance(t.data.get(key), list):
+    if (f.per_throw or f.listed) and isinstance(t.data.get(key), list):
         n, throws = len(t.data[key]), out.get("throws")
         if throws is not None and n != throws:
             raise t.error(f"expected one value per throw ({throws}), got {n}", key)

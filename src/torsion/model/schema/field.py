@@ -32,6 +32,8 @@ class Field:
         Allowed strings (of a quantity key: words it may hold instead of a value).
     per_throw : bool, optional
         A value or a list of one value per throw.
+    listed : bool, optional
+        A value or a list of values (which of them: the model's check).
     required : bool, optional
         For the docs of a special key the reader requires.
     type_doc : str, optional
@@ -70,6 +72,7 @@ class Field:
     maximum: float | None = None
     choices: tuple = ()
     per_throw: bool = False
+    listed: bool = False
     required: bool = False
     type_doc: str = ""
     default_doc: str = ""
@@ -96,7 +99,7 @@ class SourceField(Field):
 
     Parameters
     ----------
-    key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
+    key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, listed, required,
     type_doc, default_doc, fields, make, rules, least, most, single, same_as, header,
     shared, always
         As for :class:`Field`; ``kind`` may also be ``"names"`` (station names; one
