@@ -138,18 +138,15 @@ def write_sections(model) -> dict:
 
 
 def _read(t: Table, name: str, cls=None, specials=None, **extra):
-    """A table of declared keys (``SOURCE_SCHEMA[name]``; torque lists as fractions of a
-    special ``rated_torque``): its rules, its keys, and its class (that of the type by
-    default) or the class's constructor of a key that derives a field (``SOURCE_MAKERS``)."""
+    """A table of declared keys (``SOURCE_SCHEMA[name]``): its rules, its keys, and its
+    class (that of the type by default) or the class's constructor of a key that derives
+    a field (``SOURCE_MAKERS``)."""
     fields, makers = SOURCE_SCHEMA[name], SOURCE_MAKERS.get(name, {})
     cls = cls or source_entry(name.removeprefix("excitation.")).cls
     check_rules(t, SOURCE_RULES.get(name, ()))
-    rated = any(f.key == "rated_torque" and f.kind == "special" for f in fields)
     given = next((k for k in makers if k in t.data), None)
-    kw = read_source(t, fields, cls, rated=t.quantity("rated_torque", "torque", None,
-                                                      positive=True) if rated else None,
-                     skip=[f.key for f in fields if given and f.alternative == given],
-                     specials=specials)
+    kw = read_source(t, fields, cls, [f.key for f in fields if given and f.alternative ==
+                                      given], specials)
     t.finish()
     return call(t, getattr(cls, makers[given]) if given else cls, **kw, **extra)
 

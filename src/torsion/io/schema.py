@@ -59,7 +59,7 @@ def _required(f, cls) -> bool:
     return _default(cls, f.name) is _MISSING
 
 
-def read_keys(t, fields, cls, skip=(), rated=None, specials=None) -> dict:
+def read_keys(t, fields, cls, skip=(), specials=None) -> dict:
     """The declared keys of a table as keyword arguments of ``cls``: ``attr -> SI
     value`` (lists as tuples; absent optional keys left out: they keep the default).
 
@@ -70,9 +70,8 @@ def read_keys(t, fields, cls, skip=(), rated=None, specials=None) -> dict:
     cls : type or None
         The model class: its fields without default are the required keys (None: the
         fields' own ``required``).
-    skip, rated : iterable of str, float, optional
-        Keys the caller reads itself; the table's ``rated_torque`` (N*m) for
-        ``"torques"`` given as fractions.
+    skip : iterable of str, optional
+        Keys the caller reads itself.
     specials : dict, optional
         ``key -> fn(t, kw)``, called in the key's place with the keywords read so far:
         the keywords it gives (their keys are not read again); of a nested table's key,
@@ -87,11 +86,11 @@ def read_keys(t, fields, cls, skip=(), rated=None, specials=None) -> dict:
                   or (not _required(f, cls) and not t.has(f.key))):
             if f.key not in t.data and getattr(f, "missing", ""):
                 raise t.error(f"is missing ({f.missing})", f.key)
-            out[f.name] = _read_value(t, f, out, rated, hook)
+            out[f.name] = _read_value(t, f, out, hook)
     return out
 
 
-def _read_value(t, f, out: dict, rated, specials=None):
+def _read_value(t, f, out: dict, specials=None):
     """The value of one key ``f`` of ``t`` (``out``: the keys read before)."""
     kind, key = f.kind, f.key
     if kind in _NESTED:
@@ -118,7 +117,8 @@ def _read_value(t, f, out: dict, rated, specials=None):
         return tuple(_numbers(t, key, integer=kind == "integers", positive=f.positive,
                               maximum=f.maximum, most=f.length))
     if kind == "torques":
-        return tuple(_amplitudes(t, key, rated))
+        return tuple(_amplitudes(t, key, t.quantity("rated_torque", "torque", None,
+                                                    positive=True)))
     if kind.endswith("[]"):
         n = f.length if f.length_of is None else len(out[f.length_of])
         return tuple(t.quantity_list(key, kind[:-2], length=n))
