@@ -58,7 +58,7 @@ def read_excitations(data: dict, source: str, lines) -> tuple:
     """
     base = Path(source).parent if source and not source.startswith("<") else Path.cwd()
     out = []
-    for t in array_tables(data, "excitation", source, lines, EXCITATION_KEYS, hint=False):
+    for t in array_tables(data, "excitation", source, lines, EXCITATION_KEYS):
         kind = t.string("type")
         read = call(t, source_entry, kind, at_key="type").read
         if read is None:

@@ -307,23 +307,10 @@ class Table:
                 f"{self.where(key)}: " + unknown_key_message(key, self._used))
 
 
-def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
-    """A model error as a ModelFileError at ``t`` (at the key it names, else ``key``; at
-    the sub-table its ``index`` ``(key, i)`` names, of :attr:`Table.subs`).
-
-    Parameters
-    ----------
-    t, exc, key : Table, Exception, str or None
-        The table being read; the error (its ``bare`` message and ``key`` are used
-        when it has them); the key if the error names none.
-    """
-    sub, i = getattr(exc, "index", None) or (None, None)
-    t = t.subs[sub][i] if sub in t.subs else t
-    return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
-
-
 def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw):
-    """``fn(*args, **kw)``, a ModelError (or ``catch``) from it placed by :func:`located`.
+    """``fn(*args, **kw)``, a ModelError (or ``catch``) from it as a ModelFileError at
+    ``t``: at the key it names (its ``bare`` message), else at ``at_key``; at the table
+    of :attr:`Table.subs` its ``index`` ``(key, i)`` names.
 
     Parameters
     ----------
@@ -338,11 +325,13 @@ def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw)
     except ModelFileError:
         raise
     except catch as exc:
-        raise located(t, exc, at_key) from None
+        sub, i = getattr(exc, "index", None) or (None, None)
+        raise (t.subs[sub][i] if sub in t.subs else t).error(
+            getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or at_key
+        ) from None
 
 
-def array_tables(data: dict, key: str, source: str, lines, keys=None,
-                 hint: bool = True) -> list[Table]:
+def array_tables(data: dict, key: str, source: str, lines, keys=None) -> list[Table]:
     """The ``[[key]]`` tables of a parsed file, each a :class:`Table` at its header line.
 
     Parameters
@@ -350,17 +339,15 @@ def array_tables(data: dict, key: str, source: str, lines, keys=None,
     data, key, source, lines : dict, str, str, dict
         The parsed file, the array's name, the file name for messages and the header
         lines (:func:`header_lines`).
-    keys, hint : iterable of str, bool, optional
-        Every key each table may hold (see :class:`Table`); end the not-an-array
-        message with `` [[key]]``.
+    keys : iterable of str, optional
+        Every key each table may hold (see :class:`Table`).
     """
     v = data.get(key, [])
     if isinstance(v, dict):
         raise ModelFileError(f"{source}: '{key}' must be an array of tables: write "
                              f"[[{key}]], not [{key}]")
     if not isinstance(v, list):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables"
-                             + (f" [[{key}]]" if hint else ""))
+        raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
     at = lines.get(key, [])
     return [Table(item, key, i, source, at[i] if i < len(at) else None, keys, lines=lines)
             for i, item in enumerate(v)]
