@@ -23,11 +23,11 @@ from .tables import Table, array_tables, call, plain_table
 MAX_POINTS = int(next(f.maximum for f in SOURCE_SCHEMA["operating"] if f.key == "points"))
 #: Every key ``[operating]`` may hold.
 OPERATING_KEYS = keys(SOURCE_SCHEMA["operating"])
-#: Every key an ``[[excitation]]`` table may hold, over all the types and the throws (a
-#: key outside these is named before any other error).
+#: Every key an ``[[excitation]]`` table may hold, over all the types (a key outside
+#: these is named before any other error; the sub-tables have their own).
 EXCITATION_KEYS = frozenset({"type"}).union(*(keys(v) for k, v in SOURCE_SCHEMA.items()
-                                              if k.startswith("excitation.")
-                                              and k != "excitation.synthetic"))
+                                              if k.startswith("excitation.") and k not in (
+                                                  "excitation.synthetic", "excitation.throw")))
 #: Every key a ``[[load]]`` table may hold.
 LOAD_KEYS = keys(SOURCE_SCHEMA["load"])
 

@@ -2,15 +2,13 @@
 
 The keys are declared once, next to the model (:data:`torsion.model.schema.SCHEMA`,
 :data:`torsion.excitation.schema.SOURCE_SCHEMA`, :data:`torsion.criteria.schema.LIMIT_SCHEMA`,
-:data:`torsion.model.schema.DAMPING_SCHEMA`): each a :class:`Field` with its key, kind (a
-unit dimension, a list kind of :class:`SourceField`, a nested ``"table"`` / ``"table[]"``,
-or ``"special"``: read by the table's own reader), bounds, choices and doc string, the
-default being the model class's own.  This module only translates: :func:`read_keys`
-reads a table's keys into the class's keyword arguments (absent optional keys left out)
-with the file:line / table / key messages of :class:`~.tables.Table`; :func:`write_keys`
-writes an object's fields back, defaults left out (a key with ``same_as`` too when it
-equals that attribute); :func:`keys` is the set of keys a table may hold.  A reader's
-``specials`` read the keys that need its context.
+:data:`torsion.model.schema.DAMPING_SCHEMA`): each a :class:`Field` (key, kind, bounds,
+choices, doc; the default is the model class's own).  This module only translates:
+:func:`read_keys` reads a table's keys into the class's keyword arguments (nested tables,
+``[[table.key]]`` tables too; a reader's ``specials`` read the keys that need its
+context) with the file:line / table / key messages of :class:`~.tables.Table`;
+:func:`write_keys` writes an object's fields back, defaults left out; :func:`keys` is
+the set of keys a table may hold.
 """
 
 from __future__ import annotations
