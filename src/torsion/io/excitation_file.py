@@ -41,10 +41,8 @@ def read_operating(data: dict, source: str, lines) -> Operating | None:
         The parsed file, its name for messages and its header lines
         (:func:`torsion.io.tables.header_lines`).
     """
-    if "operating" not in data:
-        return None
-    t = plain_table(data, "operating", source, lines, OPERATING_KEYS)
-    return read_table(t, SOURCE_SCHEMA["operating"], Operating)
+    return read_table(plain_table(data, "operating", source, lines, OPERATING_KEYS),
+                      SOURCE_SCHEMA["operating"], Operating) if "operating" in data else None
 
 
 def read_excitations(data: dict, source: str, lines) -> tuple:
