@@ -77,18 +77,24 @@ class Table:
     outer : Table, optional
         The table this one belongs to (``[[scenario]]`` of a ``[[scenario.load]]``),
         named before it in messages.
+    lines : dict, optional
+        The file's header lines (:func:`header_lines`), for its ``[[section.sub]]``
+        tables; :attr:`subs` holds those read (by key), for placing a later error.
     """
 
     def __init__(self, data: dict, section: str, index: int | None = None,
-                 file: str = "<model>", line: int | None = None, keys=None, outer=None):
+                 file: str = "<model>", line: int | None = None, keys=None, outer=None,
+                 lines=None):
         if not isinstance(data, dict):
             loc = f"{file}: " + (f"[[{section}]] #{index + 1}" if index is not None
                                  else f"[{section}]")
             raise ModelFileError(f"{loc}: expected a table, got {type(data).__name__}")
         self.data, self.section, self.index = data, section, index
-        self.file, self.line, self.outer = file, line, outer
+        self.file, self.line, self.outer, self.lines = file, line, outer, lines
         self._used: set[str] = set()
+        self.subs: dict = {}
         self.keys = None if keys is None else frozenset(keys)
+        self._in: tuple | None = None   # (table, key path) of a nested table
 
     # ------------------------------------------------------------- location
     @property
@@ -98,12 +104,27 @@ class Table:
         return n if isinstance(n, str) else None
 
     def unknown_key_error(self) -> ModelFileError | None:
-        """The error for the first key outside :attr:`keys` (None: none, or no ``keys``)."""
-        for key in self.data if self.keys is not None else ():
-            if key not in self.keys and key not in self._used:
-                return ModelFileError(f"{self.where(key)}: "
-                                      + unknown_key_message(key, self.keys))
-        return None
+        """The error for the first key outside :attr:`keys` (None: none, or no ``keys``),
+        that of the table this one is nested in first."""
+        bad = next((k for k in self.data if self.keys is not None and k not in self.keys
+                    and k not in self._used), None)
+        return (self._in and self._in[0].unknown_key_error()) or (None if bad is None else (
+            ModelFileError(f"{self.where(bad)}: " + unknown_key_message(bad, self.keys))))
+
+    def sub(self, data, key: str, index: int | None = None, keys=None) -> Table:
+        """The table ``key = {...}`` (``key[index]`` of a list) nested in this one, located
+        through it (``key 'key.sub'``; an unknown key of this one is named first).
+
+        Parameters
+        ----------
+        data, key, index, keys : dict, str, int or None, iterable of str
+            The nested table, its key here, its place in a list; every key it may hold.
+        """
+        if not isinstance(data, dict):
+            raise self.error(f"expected a table {{...}}, got {short(data)}", key)
+        t = Table(data, self.section, self.index, self.file, self.line, keys)
+        t._in = self, key if index is None else f"{key}[{index}]"
+        return t
 
     def where(self, key: str | None = None) -> str:
         """A location string: file, line, table, part name and key.
@@ -113,6 +134,8 @@ class Table:
         key : str, optional
             The key, if the location is one key.
         """
+        if self._in is not None:
+            return self._in[0].where(self._in[1] + (f".{key}" if key is not None else ""))
         loc = self.file + (f":{self.line}" if self.line else "")
         return f"{loc}: {self._label()}" + (f", key {short(key)}" if key is not None else "")
 
@@ -284,55 +307,10 @@ class Table:
                 f"{self.where(key)}: " + unknown_key_message(key, self._used))
 
 
-class SubTable(Table):
-    """A table nested in another (``sections = [...]``), located through its parent.
-
-    Parameters
-    ----------
-    data, parent, key : dict, Table, str
-        The nested table; the table it sits in; its key there.
-    index, keys : int, iterable of str, optional
-        Its position in a list of tables; every key it may hold (an unknown one is
-        named first, after the parent's).
-    """
-
-    def __init__(self, data, parent: Table, key: str, index: int | None = None,
-                 keys=None):
-        if not isinstance(data, dict):
-            raise parent.error(f"expected a table {{...}}, got {short(data)}", key)
-        super().__init__(data, parent.section, parent.index, parent.file, parent.line, keys)
-        self._parent = parent
-        self._key = key if index is None else f"{key}[{index}]"
-
-    def where(self, key: str | None = None) -> str:
-        """Location: the parent's, then this key path.
-
-        Parameters
-        ----------
-        key : str, optional
-            The key within this nested table.
-        """
-        return self._parent.where(self._key + (f".{key}" if key is not None else ""))
-
-    def unknown_key_error(self) -> ModelFileError | None:
-        """The parent table's unknown-key error (named first), else this table's."""
-        return self._parent.unknown_key_error() or super().unknown_key_error()
-
-
-def located(t: Table, exc: Exception, key: str | None = None) -> ModelFileError:
-    """A model error as a ModelFileError at ``t`` (at the key it names, else ``key``).
-
-    Parameters
-    ----------
-    t, exc, key : Table, Exception, str or None
-        The table being read; the error (its ``bare`` message and ``key`` are used
-        when it has them); the key if the error names none.
-    """
-    return t.error(getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or key)
-
-
 def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw):
-    """``fn(*args, **kw)``, a ModelError (or ``catch``) from it placed by :func:`located`.
+    """``fn(*args, **kw)``, a ModelError (or ``catch``) from it as a ModelFileError at
+    ``t``: at the key it names (its ``bare`` message), else at ``at_key``; at the table
+    of :attr:`Table.subs` its ``index`` ``(key, i)`` names.
 
     Parameters
     ----------
@@ -347,11 +325,13 @@ def call(t: Table, fn, *args, at_key: str | None = None, catch=ModelError, **kw)
     except ModelFileError:
         raise
     except catch as exc:
-        raise located(t, exc, at_key) from None
+        sub, i = getattr(exc, "index", None) or (None, None)
+        raise (t.subs[sub][i] if sub in t.subs else t).error(
+            getattr(exc, "bare", None) or str(exc), getattr(exc, "key", None) or at_key
+        ) from None
 
 
-def array_tables(data: dict, key: str, source: str, lines, keys=None,
-                 hint: bool = True) -> list[Table]:
+def array_tables(data: dict, key: str, source: str, lines, keys=None) -> list[Table]:
     """The ``[[key]]`` tables of a parsed file, each a :class:`Table` at its header line.
 
     Parameters
@@ -359,19 +339,17 @@ def array_tables(data: dict, key: str, source: str, lines, keys=None,
     data, key, source, lines : dict, str, str, dict
         The parsed file, the array's name, the file name for messages and the header
         lines (:func:`header_lines`).
-    keys, hint : iterable of str, bool, optional
-        Every key each table may hold (see :class:`Table`); end the not-an-array
-        message with `` [[key]]``.
+    keys : iterable of str, optional
+        Every key each table may hold (see :class:`Table`).
     """
     v = data.get(key, [])
     if isinstance(v, dict):
         raise ModelFileError(f"{source}: '{key}' must be an array of tables: write "
                              f"[[{key}]], not [{key}]")
     if not isinstance(v, list):
-        raise ModelFileError(f"{source}: '{key}' must be an array of tables"
-                             + (f" [[{key}]]" if hint else ""))
+        raise ModelFileError(f"{source}: '{key}' must be an array of tables [[{key}]]")
     at = lines.get(key, [])
-    return [Table(item, key, i, source, at[i] if i < len(at) else None, keys=keys)
+    return [Table(item, key, i, source, at[i] if i < len(at) else None, keys, lines=lines)
             for i, item in enumerate(v)]
 
 

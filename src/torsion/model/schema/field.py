@@ -32,6 +32,8 @@ class Field:
         Allowed strings (of a quantity key: words it may hold instead of a value).
     per_throw : bool, optional
         A value or a list of one value per throw.
+    listed : bool, optional
+        A value or a list of values (which of them: the model's check).
     required : bool, optional
         For the docs of a special key the reader requires.
     type_doc : str, optional
@@ -52,6 +54,13 @@ class Field:
         A ``"table[]"`` may also be one table.
     same_as : str, optional
         The attribute an absent key takes (not written when equal to it).
+    header : bool, optional
+        A ``"table[]"`` written as ``[[table.key]]`` tables: each read at its header line.
+    shared : bool, optional
+        A key of such a table that the table holding them may give for all (the file
+        holds it here or there).
+    always : bool, optional
+        Written even at the class default.
     """
 
     key: str
@@ -63,6 +72,7 @@ class Field:
     maximum: float | None = None
     choices: tuple = ()
     per_throw: bool = False
+    listed: bool = False
     required: bool = False
     type_doc: str = ""
     default_doc: str = ""
@@ -73,6 +83,9 @@ class Field:
     most: int | None = None
     single: bool = False
     same_as: str | None = None
+    header: bool = False
+    shared: bool = False
+    always: bool = False
 
     @property
     def name(self) -> str:
@@ -86,8 +99,9 @@ class SourceField(Field):
 
     Parameters
     ----------
-    key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, required,
-    type_doc, default_doc, fields, make, rules, least, most, single, same_as
+    key, kind, doc, attr, positive, minimum, maximum, choices, per_throw, listed, required,
+    type_doc, default_doc, fields, make, rules, least, most, single, same_as, header,
+    shared, always
         As for :class:`Field`; ``kind`` may also be ``"names"`` (station names; one
         string is a list of one), ``"numbers"`` / ``"integers"`` (a non-empty list of
         plain numbers), ``"KIND[]"`` (quantities, of a fixed ``length`` or as many as
