@@ -11,6 +11,9 @@ References
   by Cramer's rule.  Tolerance 1e-10 relative: a banded LU of a 2x2 matrix against the
   formula, both to round-off (~1e-15) times the condition number (the grid stays off the
   exact resonances, where the relative error of either would grow).
+* The swing ``phi = kappa (theta_p - theta_hub)``, ``kappa = (R + r) / r``
+  (:mod:`torsion.model.pendulum`), of the same closed form: the response's per-order
+  swing and its peak over the orders (``result.pendulum_swing``) within 1e-8.
 * The anti-resonance: at the tuned order ``n = sqrt(R / r)``, ``z - w^2 J_a = i w c``,
   so the hub angle is ``i w c / det``: it vanishes with the damping (proportional to it
   to first order: halving ``c`` halves it within 1e-3).
@@ -172,3 +175,47 @@ def test_rigid_arm_pendulum_is_the_lagrangian_of_hub_and_swing(given):
             x = np.linalg.solve(Kq - w * w * Mq + 1j * w * Cq, np.array([1.0, 0.0]))
             assert res.angle[i, j, 0] == pytest.approx(x[0], rel=1e-10)
             assert res.angle[i, j, 1] == pytest.approx(x[0] + lam * x[1], rel=1e-10)
+
+
+@pytest.mark.parametrize("tuned", [1.5, 2.0])
+def test_swing_is_the_swing_ratio_times_the_closed_form_relative_angle(tuned):
+    """The response's swing (``result.swing`` per order, ``result.pendulum_swing`` over
+    the orders) is ``kappa = (R + r) / r`` times the closed-form relative angle
+    ``theta_p - theta_hub`` of the 2x2 receptance, 1e-8 over a speed grid: one order
+    (the peak is ``|phi|``), and orders 1 and 2 (the peak of the waveform ``Re(sum_k
+    phi_k exp(i n_k t))``, found here by bounded minimisation from the best of 4,000
+    samples of the closed form)."""
+    p = PendulumAbsorber("P", "HUB", mass=2.0, radius=0.1, order=tuned, damping=0.01,
+                         count=3)
+    s = assemble(train(order=tuned, count=3))
+    speeds = np.linspace(5.0, 320.0, 23)
+    for orders in (np.array([2.0]), np.array([1.0, 2.0])):
+        tq = np.zeros((speeds.size, orders.size, 2), complex)
+        tq[:, :, 0] = 3.0
+        r = harmonic_response(s, HarmonicLoad(speeds, orders, tq, s.stations))
+        hub, pend = closed_form(speeds, orders, p.absorber_inertia, p.speed_stiffness, 0.01)
+        phi = p.swing_ratio * 3.0 * (pend - hub)
+        assert p.swing_ratio == pytest.approx((0.1 + p.path_length) / p.path_length)
+        assert r.pendulums == ("P",)
+        assert np.max(np.abs(r.swing[:, :, 0] / phi - 1)) < 1e-8
+        got = r.pendulum_swing["P"]
+        if orders.size == 1:
+            want = np.abs(phi[:, 0])
+        else:
+            want = np.array([_waveform_peak(ph, orders) for ph in phi])
+        assert np.max(np.abs(got / want - 1)) < 1e-8
+
+
+def _waveform_peak(phasors, orders):
+    """``max |Re(sum_k X_k exp(i n_k t))|`` over one revolution: the best of 4,000
+    samples, refined by bounded minimisation."""
+    from scipy.optimize import minimize_scalar
+
+    def neg(x):
+        return -np.abs(np.real(phasors @ np.exp(1j * np.outer(orders, x))))
+
+    t = np.linspace(0.0, 2 * np.pi, 4000, endpoint=False)
+    j = int(np.argmin(neg(t)))
+    best = minimize_scalar(lambda x: neg(np.array([x]))[0], bounds=(t[j] - 0.002,
+                           t[j] + 0.002), method="bounded", options={"xatol": 1e-12})
+    return -best.fun

@@ -63,6 +63,7 @@ from .forced_post import (  # noqa: F401  (re-exported)
     _mean_torque_stiffness,
     _mean_tree,
     _net_mean,
+    _pendulum_pairs,
     _rigid_mesh_weights,
     _station_indices,
     _stress_factor,
@@ -148,6 +149,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
     gear_names = tuple(g.name for g in system.train.gears)
     W_rigid, rigid_cols, flex_cols, flex_el = _rigid_mesh_weights(system)
     gtq = np.empty((N, len(gear_names)), complex)
+    pend, p_hub, p_st, kappa = _pendulum_pairs(system)
+    swing = np.empty((N, len(pend)), complex)
     if method == "modal":
         solver = _ModalSolver(op, modes)
         kind = "modal"
@@ -192,6 +195,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
              else op.solve(w, Fq, k, d, cq_x))
         theta = q if op.identity_T else q[:, op.col] * op.fac
         tw = op.twist(q, out=work("tw", r, ne, complex))
+        if pend:
+            swing[sl] = kappa * (theta[:, p_st] - theta[:, p_hub])
         tq = torque[sl]
         tq.real[...] = k        # z = k + 1j d, then z tw, in the output itself
         tq.imag[...] = d
@@ -263,7 +268,8 @@ def harmonic_response(system: System, load: HarmonicLoad, *, damping=None,
         gear_torque=gtq.reshape(shape + (len(gear_names),)), gear_mean_torque=gmean,
         modal_heat=mheat.reshape(shape), input_power=pin.reshape(shape),
         element_kinds=system.element_kinds, method=kind, labels=labels,
-        net_mean_torque=_net_mean(system, load))
+        net_mean_torque=_net_mean(system, load), pendulums=pend,
+        swing=swing.reshape(shape + (len(pend),)))
 
 
 _SCRATCH = threading.local()

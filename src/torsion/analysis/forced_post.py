@@ -290,3 +290,16 @@ def _mean_torque_stiffness(system: System, op: _Operator, tau, W, rigid_cols, fl
     if flex_cols:
         gmean[:, flex_cols] = tq[:, flex_el]
     return mean, gmean
+
+
+def _pendulum_pairs(system: System):
+    """Names, hub and pendulum station indices and swing ratios of the train's
+    ``[[pendulum_absorber]]`` components (the swing is ``kappa (theta_p - theta_hub)``)."""
+    from ..model.pendulum import PendulumAbsorber
+
+    ps = [p for p in getattr(system.train, "components", ())
+          if isinstance(p, PendulumAbsorber)]
+    return (tuple(p.name for p in ps),
+            np.array([system.station_index(p.attach) for p in ps], dtype=int),
+            np.array([system.station_index(f"{p.name}.pendulum") for p in ps], dtype=int),
+            np.array([p.swing_ratio for p in ps], dtype=float))

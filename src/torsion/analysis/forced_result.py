@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..units import RPM
+from .swing import pendulum_swing, swing_json, swing_notes
 from .synthesis import common_cycle, extremes
 
 
@@ -193,6 +194,11 @@ class ResponseResult:
         with ``law = "balance"``).  Nonzero means drivers and loads do not balance:
         the train then accelerates and ``mean_torque`` is the d'Alembert distribution
         of that acceleration, not the transmitted torque of steady running.
+    pendulums : tuple of str
+        The ``[[pendulum_absorber]]`` names (last axis of ``swing``).
+    swing : numpy.ndarray of complex, shape (n_s, n_o, n_pendulums)
+        Swing ``phi = swing_ratio (theta_pendulum - theta_hub)`` of each absorber, rad
+        (the ``"swing"`` quantity; :attr:`pendulum_swing` and :attr:`notes`).
     """
 
     model: str
@@ -215,6 +221,8 @@ class ResponseResult:
     labels: tuple[str, ...] = ()
     stress_factor: np.ndarray | None = field(default=None, repr=False)
     net_mean_torque: np.ndarray | None = field(default=None, repr=False)
+    pendulums: tuple[str, ...] = ()
+    swing: np.ndarray | None = field(default=None, repr=False)
     _memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @cached_property
@@ -253,8 +261,20 @@ class ResponseResult:
             return self.stress, self.elements
         if quantity == "gear_torque":
             return self.gear_torque, self.gears
-        raise ValueError(f"quantity must be 'angle', 'torque', 'stress' or 'gear_torque', "
-                         f"got {quantity!r}")
+        if quantity == "swing":
+            return self.swing, self.pendulums
+        raise ValueError(f"quantity must be 'angle', 'torque', 'stress', 'gear_torque' or "
+                         f"'swing', got {quantity!r}")
+
+    @property
+    def pendulum_swing(self) -> dict:
+        """{absorber: swing amplitude by speed, rad}: :func:`.swing.pendulum_swing`."""
+        return pendulum_swing(self)
+
+    @property
+    def notes(self) -> tuple[str, ...]:
+        """Remarks on the model's range (a large swing): :func:`.swing.swing_notes`."""
+        return swing_notes(self)
 
     def cycle_revolutions(self) -> int | None:
         """Revolutions of the reference shaft in the common cycle of the orders.
@@ -351,7 +371,8 @@ class ResponseResult:
             ``net_mean_torque`` (N*m per speed, see the attribute), ``method``,
             ``synthesis`` (``cycle_revolutions``: the common cycle of the orders, and
             ``bounded``: true when the orders have no common cycle short enough and the
-            synthesised amplitudes are the upper bound ``sum_k |X_k|``).
+            synthesised amplitudes are the upper bound ``sum_k |X_k|``),
+            ``pendulum_swing_rad`` and ``notes`` (:func:`torsion.analysis.swing.swing_json`).
         """
         syn_a = self.synthesis("angle")
         a = syn_a.amplitude
@@ -360,7 +381,7 @@ class ResponseResult:
         g = self.synthesis("gear_torque").amplitude if self.gears else None
         heat = np.nansum(self.heat, axis=1)
         sheat = np.nansum(self.station_heat, axis=1)
-        d = {
+        return {
             "model": self.model,
             "method": self.method,
             "speeds_rpm": _list(self.speeds_rpm),
@@ -381,8 +402,7 @@ class ResponseResult:
             "synthesis": {"cycle_revolutions": (None if syn_a.bounded
                                                 else round(syn_a.cycle_deg / 360.0)),
                           "bounded": bool(syn_a.bounded)},
-        }
-        return d
+        } | swing_json(self)
 
     def to_csv(self, directory) -> list:
         """Write CSV files: synthesised amplitudes and per-order amplitudes.

@@ -207,6 +207,8 @@ def response_text(result: ResponseResult, from_rpm: float | None = None,
     Returns
     -------
     str
+        The tables, then a ``note:`` line for each of the result's ``notes`` (a pendulum
+        absorber swinging beyond the small-swing model's range).
     """
     rpm = result.speeds_rpm
     counted = np.ones(rpm.shape, dtype=bool)
@@ -282,6 +284,7 @@ def response_text(result: ResponseResult, from_rpm: float | None = None,
                      f"reference shaft at {rpm[i]:g} rpm): the loads do not absorb the "
                      "drivers' torque (add a [[load]], e.g. law = \"balance\"), so "
                      "mean_torque is that of an accelerating train")
+    lines += [f"note: {n}" for n in getattr(result, "notes", ())]
     if np.isnan(result.angle[0]).all() and result.speeds[0] == 0:
         lines.append(f"(at {0:g} rpm the free train has no bounded response: shown as NaN)")
     _ = RPM

@@ -138,6 +138,7 @@ def response_section(model: Model | Analysis, response, all_speeds: bool = False
                   f"{len(response.orders)} orders; synthesised = half the peak-to-peak of "
                   "the waveform summed over all orders with their phases." + below
                   + rolling)
+            + "".join(_note(f"Note: {n}.") for n in getattr(response, "notes", ()))
             + "".join(parts))
     return Section("response", title, body)
 
