@@ -177,8 +177,9 @@ def test_rigid_arm_pendulum_is_the_lagrangian_of_hub_and_swing(given):
             assert res.angle[i, j, 1] == pytest.approx(x[0] + lam * x[1], rel=1e-10)
 
 
+@pytest.mark.parametrize("method", ["direct", "modal"])
 @pytest.mark.parametrize("tuned", [1.5, 2.0])
-def test_swing_is_the_swing_ratio_times_the_closed_form_relative_angle(tuned):
+def test_swing_is_the_swing_ratio_times_the_closed_form_relative_angle(tuned, method):
     """The response's swing (``result.swing`` per order, ``result.pendulum_swing`` over
     the orders) is ``kappa = (R + r) / r`` times the closed-form relative angle
     ``theta_p - theta_hub`` of the 2x2 receptance, 1e-8 over a speed grid: one order
@@ -192,7 +193,8 @@ def test_swing_is_the_swing_ratio_times_the_closed_form_relative_angle(tuned):
     for orders in (np.array([2.0]), np.array([1.0, 2.0])):
         tq = np.zeros((speeds.size, orders.size, 2), complex)
         tq[:, :, 0] = 3.0
-        r = harmonic_response(s, HarmonicLoad(speeds, orders, tq, s.stations))
+        r = harmonic_response(s, HarmonicLoad(speeds, orders, tq, s.stations),
+                              method=method)
         hub, pend = closed_form(speeds, orders, p.absorber_inertia, p.speed_stiffness, 0.01)
         phi = p.swing_ratio * 3.0 * (pend - hub)
         assert p.swing_ratio == pytest.approx((0.1 + p.path_length) / p.path_length)
