@@ -186,6 +186,39 @@ def test_skew_drives_a_forward_conical_whirl():
     assert np.max(r.lateral.radius_m[:, j]) < 1e-3 * closed * 0.5
 
 
+def test_unbalance_phase_matches_the_steady_response():
+    """The Jeffcott rotor at 0.8 wn with its unbalance at ``unbalance_phase = 1.1 rad``:
+    the orbit seen from the disk's own angle, ``(x + i y) e^{-i theta_D}``, is the
+    steady response's forward amplitude ``P`` (unbalance_response of the same rotor):
+    radius within 0.5 % (the test above's tolerance) and its angle within 1e-3 rad
+    (measured 5.6e-7 and 2.6e-6 rad); the same run at phase 0 is 1.1 rad behind."""
+    from torsion.rotor.unbalance import unbalance_response
+
+    _, wn, _ = _k_zeta()
+    w, p = 0.8 * wn, 1.1
+    text = jeffcott(w=w, T=2.0).replace('"10 kg"]', f'"10 kg"]\nunbalance_phase = "{p} rad"')
+    model = loads(text)
+    assert model.rotor.disks[1].unbalance_phase == p
+    ref = unbalance_response(model.rotor, [w], critical_speeds=False)
+    i = ref.station("D")
+    P = (ref.x[i, 0] + 1j * ref.y[i, 0]) / 2
+    mc = []
+    for phase, text_p in ((p, text), (0.0, jeffcott(w=w, T=2.0))):
+        r = simulate_coupled(loads(text_p), "steady")
+        lat = r.lateral
+        j = lat.stations.index("D")
+        th = r.angle_rad[-200:, list(r.stations).index("D")]
+        z = (lat.x_m[-200:, j] + 1j * lat.y_m[-200:, j]) * np.exp(-1j * th)
+        assert abs(np.abs(z).mean() / abs(P) - 1) < 5e-3
+        lag = np.angle(z * np.exp(1j * (p - phase)) / P)
+        assert np.max(np.abs(lag)) < 1e-3
+        mc.append(lat.mass_centre_radius_m["D"][-200:].mean())
+    # the mass centre turns with the unbalance: the same distance from the axis
+    # |P + e e^{ip}| (phase 0 in its own frame) in both runs
+    closed = abs(P + E * np.exp(1j * p))
+    assert mc == pytest.approx([closed, closed], rel=5e-3)
+
+
 def test_progressive_shaft_whirl():
     """``cubic_stiffness`` k3 on both beams: each adds ``k3 |d|^2 d`` on its end
     stations' relative deflection, here the disk's (the bearings are stiff), so a

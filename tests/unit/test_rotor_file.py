@@ -7,9 +7,10 @@ import pytest
 
 import torsion
 from torsion.cli import main
-from torsion.errors import ModelFileError
+from torsion.errors import ModelError, ModelFileError
 from torsion.io.model_file import loads
 from torsion.rotor.modes import lateral_modes
+from torsion.rotor.parts import Disk
 
 ROTOR = """
 [model]
@@ -122,6 +123,10 @@ def test_disks_and_beams_make_the_torsional_train():
     (('material = "steel"', 'material = "steel"\ndensity = 1'), "key 'density'"),
     (('inner_diameter = "10 mm"', 'inner_diameter = "50 mm"'), "key 'inner_diameter'"),
     (('unbalance = ["0.1 mm", "20 kg"]', 'unbalance = 3'), "key 'unbalance'"),
+    (('skew = ["0.001 rad", "0.5 rad"]', 'skew = ["0.001 rad", "0.5 rad"]\n'
+      'unbalance_phase = "3 m"'), "[[disk]] #4 'D', key 'unbalance_phase'"),
+    (('name = "M"', 'name = "M"\nunbalance_phase = "1 rad"'),
+     "[[disk]] #2 'M', key 'unbalance_phase': needs an 'unbalance'"),
     (('from = "B2"', 'from = "B1"'), "[[beam]] #3, key 'from': station 'B1' starts two beams"),
     (('elements = 4', 'elements = 0'), "key 'elements'"),
     (('name = "B2"', 'name = "D"'), "[[disk]] #4 'D', key 'name': a second [[disk]]"),
@@ -212,6 +217,25 @@ stiffness = "1e4 N*m/rad"
     out = torsion.dumps(plain)
     assert "unbalance" not in out and 'stiffness = 1000000000.0' in out
     assert torsion.loads(out).rotor == plain.rotor
+
+
+def test_unbalance_phase_round_trip_and_default():
+    model = loads(ROTOR)
+    assert model.rotor.disks[3].unbalance_phase == 0.0
+    assert "unbalance_phase" not in torsion.dumps(model)  # the default is left out
+    text = ROTOR.replace('skew = ["0.001 rad", "0.5 rad"]',
+                         'skew = ["0.001 rad", "0.5 rad"]\nunbalance_phase = "180 deg"')
+    model = loads(text)
+    d = model.rotor.disks[3]
+    assert d.unbalance_phase == pytest.approx(math.pi, rel=1e-15)
+    out = torsion.dumps(model)
+    assert "unbalance_phase" in out
+    again = torsion.loads(out)
+    assert again.rotor == model.rotor and torsion.dumps(again) == out
+    # the Python API gets the same check, at its key
+    with pytest.raises(ModelError) as exc:
+        Disk("D", 1.0, unbalance=(1e-4, 1.0), unbalance_phase=math.inf)
+    assert exc.value.key == "unbalance_phase" and "finite angle" in str(exc.value)
 
 
 @pytest.mark.parametrize("edit, words", [

@@ -12,6 +12,7 @@ same equations and the orbit sampled over a revolution.
 """
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -101,15 +102,18 @@ def test_supercritical_self_centring_of_mass_and_skew():
 
 def _forces(rotor, sys, w):
     """The synchronous forces, from the rotating vectors written out term by term:
-    x = e cos(w t), y = e sin(w t) -> F = m e w^2 (1, -i); the skew's moments from the
-    disk's axis a + gamma cos(w t + beta), b + gamma sin(w t + beta)."""
+    x = e cos(w t + p), y = e sin(w t + p) -> F = m e w^2 e^{ip} (1, -i) (p: the
+    unbalance_phase); the skew's moments from the disk's axis a + gamma cos(w t + beta),
+    b + gamma sin(w t + beta)."""
     F = np.zeros(sys.M.shape[0], dtype=complex)
     for d in rotor.disks:
         j = 4 * sys.station_nodes[d.name]
         if d.unbalance:
             e, m = d.unbalance
-            F[j] += m * e * w**2          # Re(F e^{iwt}) = m e w^2 cos(w t)
-            F[j + 1] += -1j * m * e * w**2  # Re(-i e^{iwt}) = sin(w t)
+            u = m * e * w**2 * complex(math.cos(d.unbalance_phase),
+                                       math.sin(d.unbalance_phase))
+            F[j] += u          # Re(F e^{iwt}) = m e w^2 cos(w t + p)
+            F[j + 1] += -1j * u  # Re(-i e^{i(wt + p)}) = sin(w t + p)
         if d.skew:
             g, b = d.skew
             amp = (d.transverse_inertia - d.polar_inertia) * g * w**2
@@ -129,8 +133,12 @@ def _two_disk():
          Bearing("B2", 8e6, 8e6, 200.0, 200.0)))
 
 
-def test_two_disk_rotor_matches_a_real_valued_solve_and_the_sampled_orbit():
+@pytest.mark.parametrize("phase", [0.0, 2.4])
+def test_two_disk_rotor_matches_a_real_valued_solve_and_the_sampled_orbit(phase):
+    # phase: D2's unbalance_phase (D1's stays at 0, so the two unbalances are apart)
     rotor = _two_disk()
+    rotor = replace(rotor, disks=tuple(
+        replace(d, unbalance_phase=phase) if d.name == "D2" else d for d in rotor.disks))
     sys = assemble(rotor)
     speeds = np.linspace(50.0, 4000.0, 9)
     res = unbalance_response(rotor, speeds, critical_speeds=False)

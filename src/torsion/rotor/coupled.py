@@ -12,8 +12,9 @@ Lagrangian ``L = T - V`` with
         + sum_disks theta_j' (c_x x' + c_y y' + c_a a' + c_b b') + 1/2 m eps^2 theta_j'^2
 
 where a disk's static unbalance ``(e, m_u)`` puts its mass centre at
-``eps = e m_u / m`` from the geometric centre at the angle ``psi = theta_j`` (the
-mass centre moves at ``(x - eps theta' sin psi, y + eps theta' cos psi)``):
+``eps = e m_u / m`` from the geometric centre at the angle ``psi = theta_j + p``
+(``p`` its ``unbalance_phase``; the mass centre moves at
+``(x - eps theta' sin psi, y + eps theta' cos psi)``):
 ``c_x = -m eps sin psi``, ``c_y = m eps cos psi``; and its skew ``(gamma, beta)`` tilts
 the principal axis by gamma in the plane at ``psi = theta_j + beta``, which adds
 ``(J_p - J_t) gamma theta' (theta_x' cos psi + theta_y' sin psi)`` with
@@ -272,7 +273,7 @@ def build_coupled(model, damping_frequency=None) -> CoupledModel:
             cj += [j, j]
             cp += [0.0, U]
             cs += [-U, 0.0]
-            cb += [0.0, 0.0]
+            cb += [d.unbalance_phase, d.unbalance_phase]
         if d.skew is not None and d.skew[0] != 0:
             gam, beta = d.skew
             if d.name not in sidx:

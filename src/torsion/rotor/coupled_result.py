@@ -166,7 +166,7 @@ def lateral_history(cm, t, Q, TH, W, R, drive_w, run, U=None) -> LateralHistory:
             continue
         eps = cm.disk_eps.get(n, 0.0)
         if eps:
-            th = TH[:, sidx[n]]
+            th = TH[:, sidx[n]] + disks[n].unbalance_phase
             mc[n] = np.hypot(X[:, i] + eps * np.cos(th), Yy[:, i] + eps * np.sin(th))
         else:
             mc[n] = rad[:, i].copy()

@@ -46,11 +46,16 @@ class Disk:
         Diametral (transverse) moment of inertia, kg m^2.
     unbalance : tuple of float or None
         Static unbalance ``(e, m)``: eccentricity in m and its mass in kg (the mass
-        centre lies ``e m / mass`` from the geometric centre; used by the coupled
-        transients, :mod:`torsion.rotor.coupled`, not by the modes).
+        centre lies ``e m / mass`` from the geometric centre; used by the unbalance
+        response and the coupled transients, :mod:`torsion.rotor.coupled`, not by the
+        modes).
     skew : tuple of float or None
         Dynamic unbalance ``(gamma, angle)``: skew angle and its phase, rad (coupled
         transients).
+    unbalance_phase : float, optional
+        Angle, rad, by which the static unbalance's mass centre leads the rotor's
+        angle-0 mark (the skew's ``angle`` convention); 0: at the mark. Needs an
+        ``unbalance``.
     """
 
     name: str
@@ -59,10 +64,19 @@ class Disk:
     transverse_inertia: float = 0.0
     unbalance: tuple | None = None
     skew: tuple | None = None
+    unbalance_phase: float = 0.0
 
     def __post_init__(self):
         for k in ("mass", "polar_inertia", "transverse_inertia"):
             object.__setattr__(self, k, _positive(getattr(self, k), f"disk {self.name!r}", k))
+        p = float(self.unbalance_phase)
+        if not math.isfinite(p):
+            raise _bad(f"disk {self.name!r}", "unbalance_phase",
+                       f"must be a finite angle, got {self.unbalance_phase!r}")
+        if p and self.unbalance is None:
+            raise _bad(f"disk {self.name!r}", "unbalance_phase",
+                       "needs an 'unbalance' (it is that unbalance's angle)")
+        object.__setattr__(self, "unbalance_phase", p)
 
 
 @dataclass(frozen=True)

@@ -27,10 +27,13 @@ ROTOR_SCHEMA: dict[str, tuple[F, ...]] = {
           "(gyroscopic terms; with it the disk is a torsional station)", minimum=0.0),
         F("transverse_inertia", "inertia", "diametral moment of inertia", minimum=0.0),
         F("unbalance", "(length, mass)", "static unbalance `[e, m]`: mass m with its "
-          "centre e off the shaft, at the rotor's angle 0 (unbalance response, coupled "
-          "transients)", type_doc="list `[m, kg]`", default_doc="none"),
+          "centre e off the shaft, at the angle `unbalance_phase` of the rotor (unbalance "
+          "response, coupled transients)", type_doc="list `[m, kg]`", default_doc="none"),
         F("skew", "angle[]", "dynamic unbalance `[gamma, angle]`: the principal axis "
           "tilted by gamma towards angle", length=2, default_doc="none"),
+        F("unbalance_phase", "angle", "the angle by which the `unbalance`'s mass centre "
+          "leads the rotor's angle-0 mark (as the skew's angle; two disks at 0 and "
+          "`pi rad`: a couple unbalance; needs `unbalance`)", default_doc="`0` (at the mark)"),
     ),
     "beam": (
         F("from", "string", "the station at the start (beams run from -> to along +z "

@@ -8,9 +8,9 @@ At each spin speed ``Omega`` the harmonic solution ``q = Re(Q e^{i Omega t})`` o
 one dense LU per speed (the speeds are solved as a stack, in batches).  The forcing is
 synchronous and forward, with the rotor's angle 0 along +x at t = 0:
 
-- static unbalance ``(e, m)`` of a disk (its mass centre ``e`` off the shaft, at angle 0
-  of the rotor): ``F_x = m e Omega^2``, ``F_y = -i m e Omega^2`` (``x = e cos(Omega t)``,
-  ``y = e sin(Omega t)``);
+- static unbalance ``(e, m)`` of a disk (its mass centre ``e`` off the shaft, leading
+  the rotor's angle 0 by ``unbalance_phase`` p): ``F_x = m e Omega^2 e^{i p}``,
+  ``F_y = -i F_x`` (``x = e cos(Omega t + p)``, ``y = e sin(Omega t + p)``);
 - skew ``(gamma, angle)`` (the disk's principal axis tilted by ``gamma`` towards
   ``angle``): on the slopes ``a``, ``b`` the moments ``F_a = -(Jp - Jt) gamma Omega^2
   e^{i angle}``, ``F_b = -i F_a`` (the disk's kinetic energy written in the angles of its
@@ -66,8 +66,9 @@ def unbalance_forces(rotor: LateralRotor, system, speeds) -> np.ndarray:
         i = 4 * system.station_nodes[d.name]
         if d.unbalance is not None:
             e, m = d.unbalance[0], d.unbalance[1]
-            unit[i] += m * e
-            unit[i + 1] += -1j * m * e
+            fx = m * e * np.exp(1j * d.unbalance_phase)
+            unit[i] += fx
+            unit[i + 1] += -1j * fx
         if d.skew is not None:
             gamma, angle = d.skew
             fa = -(d.polar_inertia - d.transverse_inertia) * gamma * np.exp(1j * angle)
