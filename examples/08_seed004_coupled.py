@@ -47,6 +47,7 @@ import numpy as np
 import torsion
 from torsion.plot._mpl import pyplot
 from torsion.rotor.modes import lateral_modes
+from torsion.rotor.parts import lateral_rotor
 
 if len(sys.argv) > 1:
     out = Path(sys.argv[1])
@@ -90,24 +91,6 @@ def linear_shaft(model):
     return dataclasses.replace(model, rotor=dataclasses.replace(rotor, beams=beams))
 
 
-def lateral_with_rings(model):
-    """The lateral rotor with the damper rings' masses on the hub (they move with it)."""
-    rotor = model.rotor
-    extra = {}
-    for c in model.train.components:
-        if getattr(c, "table", "") == "broadband_damper":
-            m = sum(r.mass for r in c.rings)
-            jt = sum(r.transverse_inertia for r in c.rings)
-            jp = sum(r.inertia for r in c.rings)  # the rings spin with the hub
-            extra[c.attach] = (m, jt, jp)
-    disks = tuple(dataclasses.replace(d, mass=d.mass + extra[d.name][0],
-                                      transverse_inertia=d.transverse_inertia
-                                      + extra[d.name][1],
-                                      polar_inertia=d.polar_inertia + extra[d.name][2])
-                  if d.name in extra else d for d in rotor.disks)
-    return dataclasses.replace(rotor, disks=disks)
-
-
 def forward(rotor, speed):
     """Forward-whirl frequencies, rad/s, of the lightly damped modes (zeta < 0.3)."""
     return [2 * math.pi * m["frequency_hz"] for m in lateral_modes(rotor, speed, 14)
@@ -128,7 +111,7 @@ def linear_critical(rotor, lo=300.0, hi=700.0):
 # 1. linear Campbell diagram and critical speeds ---------------------------------------
 cases = {"none": none.rotor}
 for n in (1, 2, 3, 4):
-    cases[f"x{n}"] = lateral_with_rings(variant(n))
+    cases[f"x{n}"] = lateral_rotor(variant(n))  # the rings move with the hub
 crit_lin = {k: linear_critical(r) for k, r in cases.items()}
 print("linear critical speed (1x crossing of the first forward whirl), rad/s")
 for k, w in crit_lin.items():

@@ -31,6 +31,7 @@ import pytest
 
 import torsion
 from torsion.rotor.modes import lateral_modes
+from torsion.rotor.parts import lateral_rotor
 
 # Table 1: omega_kr rad/s, A_kr mm of rotor 1
 TABLE1 = {"none": (520.8, 5.96), "x1": (469.3, 4.82), "x2": (458.7, 4.49),
@@ -50,17 +51,23 @@ def _variant(damped, n):
 
 def _lateral(model):
     """The lateral rotor with the damper rings on the hub (mass, both inertias)."""
-    rotor = model.rotor
-    extra = {c.attach: c.rings for c in model.train.components}
-    disks = []
-    for d in rotor.disks:
-        rings = extra.get(d.name, ())
-        disks.append(dataclasses.replace(
-            d, mass=d.mass + sum(r.mass for r in rings),
-            transverse_inertia=d.transverse_inertia + sum(r.transverse_inertia
-                                                          for r in rings),
-            polar_inertia=d.polar_inertia + sum(r.inertia for r in rings)))
-    return dataclasses.replace(rotor, disks=tuple(disks))
+    return lateral_rotor(model)
+
+
+def test_lateral_rotor_puts_the_rings_on_the_hub(models):
+    _, damped = models
+    rotor = lateral_rotor(damped)
+    (c,) = damped.train.components
+    hub0 = next(d for d in damped.rotor.disks if d.name == c.attach)
+    hub = next(d for d in rotor.disks if d.name == c.attach)
+    assert hub.mass == pytest.approx(hub0.mass + sum(r.mass for r in c.rings), rel=1e-15)
+    assert hub.polar_inertia == pytest.approx(
+        hub0.polar_inertia + sum(r.inertia for r in c.rings), rel=1e-15)
+    assert hub.transverse_inertia == pytest.approx(
+        hub0.transverse_inertia + sum(r.transverse_inertia for r in c.rings), rel=1e-15)
+    others = [d for d in rotor.disks if d.name != c.attach]
+    assert others == [d for d in damped.rotor.disks if d.name != c.attach]
+    assert lateral_rotor(models[0]) is models[0].rotor
 
 
 def _critical(rotor):
@@ -122,3 +129,25 @@ def test_coupled_run_up_critical_zone(models):
     (w0, a0), (w1, a1) = crit["none"], crit["x1"]
     assert w1 < w0 and a1 < a0
     assert 0.04 < (w0 - w1) / w0 < 0.12
+
+
+def test_lateral_campbell_finds_the_critical(models):
+    # The damped housings give six roots with zeta 0.987-1 and imaginary parts of
+    # 1.8-51 Hz: left out (zeta >= 1/sqrt(2), no resonance peak), the Campbell
+    # diagram's forward 1x crossing is the bisection's linear critical (1e-6: both
+    # refined far below that), with and without the damper (its rings on the hub), and
+    # the damper lowers it.
+    from torsion.rotor.campbell import lateral_campbell_diagram
+
+    none, damped = models
+    assert sum(m["damping_ratio"] >= 1 / math.sqrt(2)
+               for m in lateral_modes(none.rotor, 500.0, heavily_damped=True)) == 6
+    speeds = np.linspace(10.0, 1000.0, 31)
+    fwd = [c["speed_rad_s"] for c in lateral_campbell_diagram(none.rotor, speeds)
+           .critical_speeds if c["whirl"] == "forward"]
+    assert fwd[0] == pytest.approx(_critical(none.rotor), rel=1e-6)
+    rotor = lateral_rotor(damped)  # what `torsion campbell --lateral` draws
+    fwd_d = [c["speed_rad_s"] for c in lateral_campbell_diagram(rotor, speeds)
+             .critical_speeds if c["whirl"] == "forward"]
+    assert fwd_d[0] == pytest.approx(_critical(rotor), rel=1e-6)
+    assert fwd_d[0] < fwd[0]

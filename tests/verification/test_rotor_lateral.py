@@ -212,3 +212,27 @@ def test_campbell_follows_the_overhung_closed_form():
     first_fw = [min(f for f, w in zip(row, wl, strict=True) if w == "forward")
                 for row, wl in zip(c["frequency_hz"], c["whirl"], strict=True)]
     assert np.all(np.diff(first_fw) > 0)
+
+
+@pytest.mark.parametrize("zeta", [0.5, 0.9])
+def test_heavily_damped_roots_are_left_out(zeta):
+    # Jeffcott rotor with a damper at the disk: one root per plane with
+    # zeta = c / (2 sqrt(k m)), k with the shear term (shaft mass 4e-7 of the disk, so
+    # 1e-6 holds). A root with zeta >= 1/sqrt(2) has no resonance peak: it is listed
+    # only with heavily_damped=True.
+    d, L, m = 0.01, 1.0, 50.0
+    b = Beam("A", "D", d, L / 2, E, G, RHO)
+    k = 1 / (L**3 / (48 * E * b.second_moment) + L / (4 * b.shear_coefficient * G * b.area))
+    c = 2 * zeta * math.sqrt(k * m)
+    base = _jeffcott(d, m)
+    rotor = LateralRotor(base.disks, base.beams,
+                         base.bearings + (Bearing("D", 1e-9 * k, 1e-9 * k, c, c),))
+    every = lateral_modes(rotor, 0.0, 2, heavily_damped=True)
+    assert [x["damping_ratio"] for x in every] == pytest.approx([zeta, zeta], rel=1e-6)
+    fd = math.sqrt(k / m) * math.sqrt(1 - zeta**2) / (2 * math.pi)
+    assert [x["frequency_hz"] for x in every] == pytest.approx([fd, fd], rel=1e-6)
+    kept = lateral_modes(rotor, 0.0, 2)
+    if zeta < 1 / math.sqrt(2):
+        assert kept == every
+    else:  # only the shaft's own bending modes (far above) remain
+        assert all(x["frequency_hz"] > 100 * fd for x in kept)

@@ -77,8 +77,10 @@ def example_path(name: str) -> Path:
     Parameters
     ----------
     name : str
-        Example name (see :func:`bundled_examples`), without ``example:``.
+        Example name (see :func:`bundled_examples`), with or without the
+        ``example:`` prefix that ``torsion examples`` prints.
     """
+    name = name.removeprefix("example:")
     p, names = _data() / f"{name}.toml", bundled_examples()
     if not p.is_file():
         raise ModelFileError(f"no bundled example called {name!r}{did_you_mean(name, names)}; "

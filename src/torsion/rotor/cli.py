@@ -27,16 +27,21 @@ def cmd_lateral_modes(args) -> int:
     """
     from ..cli_commands import _emit_json, _load
     from ..units import to_si
-    from .modes import lateral_modes
+    from .modes import RESONANT_ZETA, lateral_modes
+    from .parts import lateral_rotor
 
     model = _load(args.model)
     if model.rotor is None:
         raise AnalysisError(f"{args.model}: --lateral needs a lateral rotor "
                             "([[disk]], [[beam]], [[bearing]]; docs/rotor.md)")
     speed = to_si(args.speed, "speed", "--speed") if args.speed is not None else 0.0
-    modes = lateral_modes(model.rotor, speed, args.count)
+    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
+    modes = lateral_modes(rotor, speed, args.count)
+    damped = (len(lateral_modes(rotor, speed, heavily_damped=True))
+              - len(lateral_modes(rotor, speed)))
     if args.json:
-        _emit_json({"model": model.name, "speed_rad_s": speed, "lateral_modes": modes})
+        _emit_json({"model": model.name, "speed_rad_s": speed, "lateral_modes": modes,
+                    "heavily_damped_roots": damped})
         return 0
     shown = modes if args.count is not None else modes[:TEXT_COUNT]
     print(f"lateral modes of {model.name} at {speed:g} rad/s ({speed * 30 / pi:g} rpm)")
@@ -46,6 +51,9 @@ def cmd_lateral_modes(args) -> int:
               f"{m['damping_ratio']:.4g}")
     if len(shown) < len(modes):
         print(f"lowest {len(shown)} of {len(modes)} lateral modes (--count N for more)")
+    if damped:
+        print(f"left out: {damped} heavily damped root(s), damping ratio >= "
+              f"{RESONANT_ZETA:.3f}, which have no resonance peak (docs/rotor.md)")
     return 0
 
 

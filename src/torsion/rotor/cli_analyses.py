@@ -15,6 +15,7 @@ import re
 import numpy as np
 
 from ..errors import AnalysisError, ModelError
+from .parts import lateral_rotor
 
 #: Speeds of the default grid: Campbell diagram and unbalance response.
 CAMPBELL_POINTS, RESPONSE_POINTS = 61, 201
@@ -93,7 +94,7 @@ def _speeds(args, model, points: int, mode: int) -> np.ndarray:
         return np.linspace(lo, hi, points)
     from .modes import lateral_modes
 
-    modes = lateral_modes(model.rotor, 0.0, mode)
+    modes = lateral_modes(lateral_rotor(model), 0.0, mode)
     return np.linspace(0.0, 1.5 * 2 * math.pi * modes[-1]["frequency_hz"], points)
 
 
@@ -123,8 +124,9 @@ def cmd_lateral_campbell(args) -> int:
     _refuse_torsional_options(args, "campbell")
     model = _rotor(args)
     count = args.count or 6
-    result = lateral_campbell_diagram(model.rotor, _speeds(args, model, CAMPBELL_POINTS,
-                                                           count), count)
+    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
+    result = lateral_campbell_diagram(rotor, _speeds(args, model, CAMPBELL_POINTS, count),
+                                      count)
     if args.plot:
         from ..plot._mpl import save
 
@@ -174,7 +176,8 @@ def cmd_lateral_response(args) -> int:
 
     _refuse_torsional_options(args, "response")
     model = _rotor(args)
-    result = unbalance_response(model.rotor, _speeds(args, model, RESPONSE_POINTS, 4))
+    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
+    result = unbalance_response(rotor, _speeds(args, model, RESPONSE_POINTS, 4))
     if args.plot:
         from ..plot._mpl import save
 

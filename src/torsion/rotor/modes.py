@@ -16,6 +16,15 @@ eigenspace that holds any mix of the two whirls: it is resolved into its backwar
 its forward circular mode (the smallest singular vectors of the forward and the
 backward parts), listed in that order.  Very stiff bearings on a nearly massless shaft
 (stiffness ratios above ~1e9) cost digits in the lowest frequencies (QZ rounding).
+
+Roots with a damping ratio of ``1/sqrt(2)`` or more are left out by default
+(``heavily_damped=True`` keeps them): such a root has no resonance peak (a single mode's
+receptance ``1/sqrt((1 - r^2)^2 + (2 zeta r)^2)`` falls monotonically with ``r`` once
+``zeta >= 1/sqrt(2)``), so it is no natural frequency an engineer separates from, and
+no critical speed.  Damped bearing housings and the rings of a broadband damper give
+several of them, often with a damped frequency (the imaginary part) of a fraction of a
+hertz, which would otherwise be the "lowest modes" of the table and of the Campbell
+diagram.
 """
 
 from __future__ import annotations
@@ -28,14 +37,21 @@ import scipy.linalg
 from .assembly import LateralSystem, assemble
 from .parts import LateralRotor
 
+#: Damping ratio from which a root has no resonance peak (left out of modes and Campbell).
+RESONANT_ZETA = 1 / math.sqrt(2)
 
-def _eig(sys: LateralSystem, speed: float):
+
+def _eig(sys: LateralSystem, speed: float, heavily_damped: bool = False):
+    """Eigenvalues with a positive imaginary part (and their ``q`` parts), by damped
+    frequency; without ``heavily_damped``, only those with ``zeta < 1/sqrt(2)``."""
     n = sys.M.shape[0]
     Z, eye = np.zeros((n, n)), np.eye(n)
     A = np.block([[Z, eye], [-sys.K, -(sys.C + speed * sys.G)]])
     B = np.block([[eye, Z], [Z, sys.M]])
     lam, vec = scipy.linalg.eig(A, B)
     keep = np.isfinite(lam) & (lam.imag > 1e-9 * np.abs(lam))
+    if not heavily_damped:
+        keep &= -lam.real < RESONANT_ZETA * np.abs(lam)
     lam, vec = lam[keep], vec[:n, keep]
     order = np.argsort(lam.imag)
     return lam[order], vec[:, order]
@@ -71,7 +87,8 @@ def _whirl(vec: np.ndarray, nodes) -> list:
             for x, t in zip(s, f2 + b2, strict=True)]
 
 
-def lateral_modes(rotor: LateralRotor, speed: float = 0.0, count: int | None = None):
+def lateral_modes(rotor: LateralRotor, speed: float = 0.0, count: int | None = None,
+                  heavily_damped: bool = False):
     """Lateral natural frequencies and whirl of a rotor at a speed.
 
     Parameters
@@ -82,6 +99,9 @@ def lateral_modes(rotor: LateralRotor, speed: float = 0.0, count: int | None = N
         Spin speed Omega, rad/s (about +z).
     count : int, optional
         Number of lowest modes (default all).
+    heavily_damped : bool, optional
+        Also list the roots with a damping ratio of ``1/sqrt(2)`` or more, which have
+        no resonance peak (left out by default; see the module's text).
 
     Returns
     -------
@@ -90,7 +110,7 @@ def lateral_modes(rotor: LateralRotor, speed: float = 0.0, count: int | None = N
         is ``"forward"``, ``"backward"`` or ``"planar"``.
     """
     sys = assemble(rotor)
-    lam, vec = _eig(sys, speed)
+    lam, vec = _eig(sys, speed, heavily_damped)
     if count is not None:
         lam, vec = lam[:count], vec[:, :count]
     nodes = np.arange(len(sys.node_z))

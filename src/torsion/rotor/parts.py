@@ -314,3 +314,45 @@ class LateralRotor:
             if b.at not in known:
                 raise _bad(f"bearing at {b.at!r}", "at", f"no [[disk]] named {b.at!r}",
                            "bearing", i)
+
+
+def lateral_rotor(model) -> LateralRotor | None:
+    """The model's lateral rotor with the rings of its broadband dampers on their hubs.
+
+    A ``[[broadband_damper]]`` attached to a ``[[disk]]`` (its hub) has rings that
+    move laterally and tilt with the hub and spin with it (seed 004 eq. 2): their
+    masses, transverse inertias and polar inertias are added to the hub disk's, which
+    is what the linear lateral analyses (modes, Campbell diagram, unbalance response)
+    must see; the coupled transient carries the same masses
+    (:func:`torsion.rotor.coupled.build_coupled`).
+
+    Parameters
+    ----------
+    model : torsion.Model
+        A model; its ``rotor`` may be None.
+
+    Returns
+    -------
+    LateralRotor or None
+        The rotor (unchanged if no damper is attached to a disk), or None.
+    """
+    from dataclasses import replace
+
+    rotor = getattr(model, "rotor", None)
+    if rotor is None:
+        return None
+    extra: dict = {}
+    train = getattr(model, "train", None)
+    for c in getattr(train, "components", ()) or ():
+        if getattr(c, "table", "") == "broadband_damper":
+            m, jt, jp = extra.get(c.attach, (0.0, 0.0, 0.0))
+            extra[c.attach] = (m + sum(r.mass for r in c.rings),
+                               jt + sum(r.transverse_inertia for r in c.rings),
+                               jp + sum(r.inertia for r in c.rings))
+    if not extra:
+        return rotor
+    disks = tuple(replace(d, mass=d.mass + extra[d.name][0],
+                          transverse_inertia=d.transverse_inertia + extra[d.name][1],
+                          polar_inertia=d.polar_inertia + extra[d.name][2])
+                  if d.name in extra else d for d in rotor.disks)
+    return replace(rotor, disks=disks)
