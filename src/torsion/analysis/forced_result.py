@@ -16,6 +16,12 @@ from ..units import RPM
 from .swing import pendulum_swing, swing_json, swing_notes
 from .synthesis import common_cycle, extremes
 
+#: The note of a response that no damping bounds (:attr:`ResponseResult.notes`).
+UNDAMPED_NOTE = ("the model has no damping (no element, station or modal damping "
+                 "dissipates power): near a resonance the amplitudes are bounded only by "
+                 "how close a speed of the sweep falls to it; give damping "
+                 "(docs/model-format-damping.md)")
+
 
 @dataclass(frozen=True, eq=False)
 class Resonance:
@@ -273,8 +279,13 @@ class ResponseResult:
 
     @property
     def notes(self) -> tuple[str, ...]:
-        """Remarks on the model's range (a large swing): :func:`.swing.swing_notes`."""
-        return swing_notes(self)
+        """Remarks on what the results can be trusted for: a pendulum absorber swinging
+        beyond the small-swing model (:func:`.swing.swing_notes`), and a model without
+        any damping, whose resonant amplitudes are set only by the speed grid."""
+        notes = swing_notes(self)
+        if self.speeds.size and not np.any(np.nan_to_num(self.dissipated_power) > 0):
+            notes += (UNDAMPED_NOTE,)
+        return notes
 
     def cycle_revolutions(self) -> int | None:
         """Revolutions of the reference shaft in the common cycle of the orders.
@@ -402,7 +413,7 @@ class ResponseResult:
             "synthesis": {"cycle_revolutions": (None if syn_a.bounded
                                                 else round(syn_a.cycle_deg / 360.0)),
                           "bounded": bool(syn_a.bounded)},
-        } | swing_json(self)
+        } | swing_json(self) | {"notes": list(self.notes)}
 
     def to_csv(self, directory) -> list:
         """Write CSV files: synthesised amplitudes and per-order amplitudes.
