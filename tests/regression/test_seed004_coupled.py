@@ -62,7 +62,7 @@ def test_lateral_rotor_puts_the_rings_on_the_hub(models):
     hub = next(d for d in rotor.disks if d.name == c.attach)
     assert hub.mass == pytest.approx(hub0.mass + sum(r.mass for r in c.rings), rel=1e-15)
     assert hub.polar_inertia == pytest.approx(
-        hub0.polar_inertia + sum(r.inertia for r in c.rings), rel=1e-15)
+        hub0.polar_inertia + c.hub_inertia + sum(r.inertia for r in c.rings), rel=1e-15)
     assert hub.transverse_inertia == pytest.approx(
         hub0.transverse_inertia + sum(r.transverse_inertia for r in c.rings), rel=1e-15)
     others = [d for d in rotor.disks if d.name != c.attach]

@@ -321,7 +321,8 @@ def lateral_rotor(model) -> LateralRotor | None:
 
     A ``[[broadband_damper]]`` attached to a ``[[disk]]`` (its hub) has rings that
     move laterally and tilt with the hub and spin with it (seed 004 eq. 2): their
-    masses, transverse inertias and polar inertias are added to the hub disk's, which
+    masses, transverse inertias and polar inertias, and the damper's ``hub_inertia``,
+    are added to the hub disk's, which
     is what the linear lateral analyses (modes, Campbell diagram, unbalance response)
     must see; the coupled transient carries the same masses
     (:func:`torsion.rotor.coupled.build_coupled`).
@@ -348,7 +349,7 @@ def lateral_rotor(model) -> LateralRotor | None:
             m, jt, jp = extra.get(c.attach, (0.0, 0.0, 0.0))
             extra[c.attach] = (m + sum(r.mass for r in c.rings),
                                jt + sum(r.transverse_inertia for r in c.rings),
-                               jp + sum(r.inertia for r in c.rings))
+                               jp + c.hub_inertia + sum(r.inertia for r in c.rings))
     if not extra:
         return rotor
     disks = tuple(replace(d, mass=d.mass + extra[d.name][0],
