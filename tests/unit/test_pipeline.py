@@ -213,3 +213,27 @@ def test_repr_says_what_is_computed(diesel):
     assert "computed: nothing" in repr(a)
     a.modes(2)
     assert "computed: modes" in repr(a) and "Diesel" in repr(a)
+
+
+def test_lateral_analyses_once_with_the_rings_on_the_hub():
+    from torsion.errors import AnalysisError
+    from torsion.rotor.campbell import lateral_campbell_diagram
+    from torsion.rotor.modes import lateral_modes
+    from torsion.rotor.parts import lateral_rotor
+    from torsion.rotor.unbalance import unbalance_response
+
+    model = torsion.load_model("example:seed004-rotor-damper")
+    a = torsion.Analysis(model)
+    rotor = lateral_rotor(model)
+    assert a.lateral_rotor == rotor and a.lateral_rotor != model.rotor  # rings on HUB
+    assert a.lateral_modes(500.0, 6) == lateral_modes(rotor, 500.0, 6)
+    assert a.lateral_modes(500.0, 6) is a.lateral_modes(500.0, 6)
+    speeds = np.linspace(10.0, 1000.0, 13)
+    c = a.lateral_campbell(speeds)
+    assert c is a.lateral_campbell(list(speeds))
+    assert c.critical_speeds == lateral_campbell_diagram(rotor, speeds).critical_speeds
+    u = a.unbalance_response(speeds)
+    assert u is a.unbalance_response(speeds)
+    assert np.array_equal(u.radius, unbalance_response(rotor, speeds).radius)
+    with pytest.raises(AnalysisError, match="no lateral rotor"):
+        torsion.Analysis(torsion.load_model("example:turbine-generator")).lateral_modes()

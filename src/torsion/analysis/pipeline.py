@@ -322,6 +322,93 @@ class Analysis:
                 (k, id(v)) for k, v in options.items())))
         return self._once(key, compute)
 
+    # ------------------------------------------------------- lateral rotor
+    @cached_property
+    def lateral_rotor(self):
+        """The model's lateral rotor with its broadband dampers' rings on their hubs
+        (:func:`torsion.rotor.parts.lateral_rotor`), or None without ``[[disk]]``s.
+
+        Returns
+        -------
+        LateralRotor or None
+        """
+        from ..rotor.parts import lateral_rotor
+
+        return lateral_rotor(self.model)
+
+    def _rotor(self):
+        if self.lateral_rotor is None:
+            from ..errors import AnalysisError
+
+            raise AnalysisError("the model has no lateral rotor ([[disk]], [[beam]], "
+                                "[[bearing]]; docs/rotor.md)")
+        return self.lateral_rotor
+
+    def lateral_modes(self, speed: float = 0.0, count: int | None = None, *,
+                      heavily_damped: bool = False):
+        """Lateral modes with forward/backward whirl at a spin speed
+        (:func:`torsion.rotor.modes.lateral_modes` of :attr:`lateral_rotor`), once per
+        arguments.
+
+        Parameters
+        ----------
+        speed : float, optional
+            Spin speed, rad/s.
+        count : int, optional
+            Number of lowest modes (default all).
+        heavily_damped : bool, optional
+            Also the roots with a damping ratio of 1/sqrt(2) or more.
+
+        Returns
+        -------
+        list of dict
+        """
+        from ..rotor.modes import lateral_modes
+
+        return self._once(("lateral_modes", float(speed), count, heavily_damped),
+                          lambda: lateral_modes(self._rotor(), speed, count,
+                                                heavily_damped))
+
+    def lateral_campbell(self, speeds, count: int = 6):
+        """The lateral Campbell diagram and critical speeds over a speed grid
+        (:func:`torsion.rotor.campbell.lateral_campbell_diagram`), once per grid.
+
+        Parameters
+        ----------
+        speeds : array_like
+            Spin speeds, rad/s, increasing.
+        count : int, optional
+            Number of whirl lines.
+
+        Returns
+        -------
+        LateralCampbell
+        """
+        from ..rotor.campbell import lateral_campbell_diagram
+
+        grid = tuple(float(v) for v in speeds)
+        return self._once(("lateral_campbell", grid, count),
+                          lambda: lateral_campbell_diagram(self._rotor(), grid, count))
+
+    def unbalance_response(self, speeds):
+        """The steady unbalance response over a speed grid
+        (:func:`torsion.rotor.unbalance.unbalance_response`), once per grid.
+
+        Parameters
+        ----------
+        speeds : array_like
+            Spin speeds, rad/s.
+
+        Returns
+        -------
+        UnbalanceResponse
+        """
+        from ..rotor.unbalance import unbalance_response
+
+        grid = tuple(float(v) for v in speeds)
+        return self._once(("unbalance_response", grid),
+                          lambda: unbalance_response(self._rotor(), grid))
+
     def margins_campbell(self):
         """The Campbell result whose separation margins :meth:`verdicts` include.
 

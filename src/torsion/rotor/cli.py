@@ -25,20 +25,20 @@ def cmd_lateral_modes(args) -> int:
     int
         Exit code (0).
     """
+    from ..analysis.pipeline import Analysis
     from ..cli_commands import _emit_json, _load
     from ..units import to_si
-    from .modes import RESONANT_ZETA, lateral_modes
-    from .parts import lateral_rotor
+    from .modes import RESONANT_ZETA
 
     model = _load(args.model)
     if model.rotor is None:
         raise AnalysisError(f"{args.model}: --lateral needs a lateral rotor "
                             "([[disk]], [[beam]], [[bearing]]; docs/rotor.md)")
     speed = to_si(args.speed, "speed", "--speed") if args.speed is not None else 0.0
-    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
-    modes = lateral_modes(rotor, speed, args.count)
-    damped = (len(lateral_modes(rotor, speed, heavily_damped=True))
-              - len(lateral_modes(rotor, speed)))
+    analysis = Analysis(model)  # its lateral rotor: the dampers' rings on their hubs
+    modes = analysis.lateral_modes(speed, args.count)
+    damped = (len(analysis.lateral_modes(speed, heavily_damped=True))
+              - len(analysis.lateral_modes(speed)))
     if args.json:
         _emit_json({"model": model.name, "speed_rad_s": speed, "lateral_modes": modes,
                     "heavily_damped_roots": damped})

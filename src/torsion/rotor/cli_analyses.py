@@ -15,7 +15,6 @@ import re
 import numpy as np
 
 from ..errors import AnalysisError, ModelError
-from .parts import lateral_rotor
 
 #: Speeds of the default grid: Campbell diagram and unbalance response.
 CAMPBELL_POINTS, RESPONSE_POINTS = 61, 201
@@ -76,25 +75,26 @@ def parse_speeds(text: str, default_points: int) -> np.ndarray:
 
 
 def _rotor(args):
+    """The model of ``args.model`` and its :class:`~torsion.analysis.pipeline.Analysis`
+    (whose lateral rotor has the broadband dampers' rings on their hubs)."""
+    from ..analysis.pipeline import Analysis
     from ..cli_commands import _load
 
     model = _load(args.model)
     if model.rotor is None:
         raise AnalysisError(f"{args.model}: --lateral needs a lateral rotor "
                             "([[disk]], [[beam]], [[bearing]]; docs/rotor.md)")
-    return model
+    return model, Analysis(model)
 
 
-def _speeds(args, model, points: int, mode: int) -> np.ndarray:
+def _speeds(args, model, analysis, points: int, mode: int) -> np.ndarray:
     """The option's grid, the model's sweep, or 0 to 1.5 x the mode-th frequency."""
     if getattr(args, "speeds", None) is not None:
         return parse_speeds(args.speeds, points)
     if model.operating is not None:
         lo, hi = model.operating.sweep
         return np.linspace(lo, hi, points)
-    from .modes import lateral_modes
-
-    modes = lateral_modes(lateral_rotor(model), 0.0, mode)
+    modes = analysis.lateral_modes(0.0, mode)
     return np.linspace(0.0, 1.5 * 2 * math.pi * modes[-1]["frequency_hz"], points)
 
 
@@ -119,14 +119,12 @@ def cmd_lateral_campbell(args) -> int:
         Exit code (0).
     """
     from ..cli_commands import _emit_json
-    from .campbell import lateral_campbell_diagram
 
     _refuse_torsional_options(args, "campbell")
-    model = _rotor(args)
+    model, analysis = _rotor(args)
     count = args.count or 6
-    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
-    result = lateral_campbell_diagram(rotor, _speeds(args, model, CAMPBELL_POINTS, count),
-                                      count)
+    result = analysis.lateral_campbell(
+        _speeds(args, model, analysis, CAMPBELL_POINTS, count), count)
     if args.plot:
         from ..plot._mpl import save
 
@@ -172,12 +170,10 @@ def cmd_lateral_response(args) -> int:
         Exit code (0).
     """
     from ..cli_commands import _emit_json
-    from .unbalance import unbalance_response
 
     _refuse_torsional_options(args, "response")
-    model = _rotor(args)
-    rotor = lateral_rotor(model)  # with the broadband dampers' rings on their hubs
-    result = unbalance_response(rotor, _speeds(args, model, RESPONSE_POINTS, 4))
+    model, analysis = _rotor(args)
+    result = analysis.unbalance_response(_speeds(args, model, analysis, RESPONSE_POINTS, 4))
     if args.plot:
         from ..plot._mpl import save
 
