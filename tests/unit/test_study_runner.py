@@ -295,3 +295,26 @@ def test_scheduler_without_distributed_is_one_line(tmp_path, capsys, monkeypatch
     code = main(["study", str(MODEL_FILE), str(sf), "--scheduler", "tcp://127.0.0.1:1"])
     _, err = capsys.readouterr()
     assert code == 2 and "needs the 'distributed' package" in err
+
+
+def test_notes_of_the_nominal_response(model):
+    # the TVA model has damping: no note; the same main system without the absorber
+    # has no damping at all, so the peak output depends on the speed grid and the
+    # study says so (text and JSON)
+    from torsion.analysis.forced_result import UNDAMPED_NOTE
+    from torsion.io.model_file import loads
+    from torsion.study.report import study_text
+
+    text = MODEL_FILE.read_text(encoding="utf-8")
+    bare = loads(text[:text.index("[[damper]]")] + text[text.index("[operating]"):])
+    s = loads_study((STUDY[:STUDY.index("[[study.parameter]]")] + """
+[[study.parameter]]
+path = "K.stiffness"
+distribution = "normal"
+cv = 0.1
+""" + STUDY[STUDY.index("[[study.output]]"):]).format(cases=3))
+    assert run_study(model, s, workers=1).notes == ()
+    res = run_study(bare, s, workers=1)
+    assert res.notes == (UNDAMPED_NOTE,)
+    assert res.to_dict()["notes"] == [UNDAMPED_NOTE]
+    assert f"note (nominal model): {UNDAMPED_NOTE}" in study_text(res, bare)

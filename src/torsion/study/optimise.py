@@ -59,6 +59,9 @@ class OptimiseResult:
         The local optimiser's message.
     outputs : dict of str to float
         Every ``[[study.output]]`` at ``best``.
+    notes : tuple of str
+        Remarks on the nominal model's forced response (e.g. no damping), from
+        :func:`torsion.study.outputs.check_outputs`.
     """
 
     study: object
@@ -71,12 +74,13 @@ class OptimiseResult:
     elapsed: float = 0.0
     message: str = ""
     outputs: dict = field(default_factory=dict)
+    notes: tuple = ()
 
     def to_dict(self) -> dict:
         """JSON-ready dict: ``study``, ``kind``, ``best`` {path: value, SI},
         ``objective``, ``objective_quantity``, ``nominal_objective``, ``evaluations``,
         ``global`` (``best``, ``objective``), ``outputs`` (every output at ``best``),
-        ``elapsed_s``, ``message``.
+        ``elapsed_s``, ``message``, ``notes``.
 
         Returns
         -------
@@ -93,7 +97,8 @@ class OptimiseResult:
                            "best": {k: float(v) for k, v in self.global_best.items()},
                            "objective": _num(self.global_objective)},
                 "outputs": {k: _num(v) for k, v in self.outputs.items()},
-                "elapsed_s": float(self.elapsed), "message": self.message}
+                "elapsed_s": float(self.elapsed), "message": self.message,
+                "notes": list(self.notes)}
 
 
 def _num(v):
@@ -232,7 +237,7 @@ def optimise(model, study, *, workers: int | None = None) -> OptimiseResult:
     t0 = time.perf_counter()
     resolved = resolve(study, model)
     nominal = Analysis(model)
-    check_outputs(nominal, (study.objective, *study.outputs))
+    notes = check_outputs(nominal, (study.objective, *study.outputs))
     f = Objective(model, study, resolved)
     counter = _Counted(f)
     n = len(resolved)
@@ -272,7 +277,8 @@ def optimise(model, study, *, workers: int | None = None) -> OptimiseResult:
     return OptimiseResult(study, best, best_val, compute(nominal, study.objective),
                           counter.count, dict(zip(paths, (float(v) for v in f.values(u0)),
                                                   strict=True)),
-                          float(g.fun), time.perf_counter() - t0, str(loc.message), outs)
+                          float(g.fun), time.perf_counter() - t0, str(loc.message), outs,
+                          notes)
 
 
 def _simplex(u0) -> np.ndarray:

@@ -126,8 +126,7 @@ def compute(analysis, output) -> float:
         ms = [m.margin_percent for m in camp.margins if m.significant
               and (output.mode is None or m.mode == output.mode)]
         return float(min(ms)) if ms else math.inf
-    if output.points is not None and output.points != op.points:
-        op = op.replace(points=output.points)
+    op = _op(op, output)
     result = analysis.response(op)
     mask = _speed_mask(analysis, op, output)
     if q == "heat":
@@ -197,7 +196,14 @@ def _transient(analysis, output) -> float:
     return float(np.max(rng) if j is None else rng[j])
 
 
-def check_outputs(analysis, outputs) -> None:
+def _op(op, output):
+    """The operating speeds of a response output (its own ``points``)."""
+    if output.points is not None and output.points != op.points:
+        return op.replace(points=output.points)
+    return op
+
+
+def check_outputs(analysis, outputs) -> tuple[str, ...]:
     """Compute every output once on the nominal model, so that a bad ``mode`` or
     ``at`` is one error before any case runs.
 
@@ -207,6 +213,16 @@ def check_outputs(analysis, outputs) -> None:
         The nominal model's analysis.
     outputs : sequence of Output
         The study's outputs (and objective).
+
+    Returns
+    -------
+    tuple of str
+        The notes of the nominal model's forced responses (``ResponseResult.notes``:
+        no damping, a pendulum swinging beyond the small-swing model), each once.
     """
+    notes: dict = {}
     for o in outputs:
         compute(analysis, o)
+        if o.quantity in ("peak_angle", "peak_torque", "peak_stress", "heat"):
+            notes.update(dict.fromkeys(analysis.response(_op(analysis.operating, o)).notes))
+    return tuple(notes)

@@ -59,7 +59,13 @@ def study_text(result, model) -> str:
         lines.append("")
         lines.append(f"{len(result.failures)} case(s) failed (their outputs are nan); "
                      f"the first, case {i}: {msg[:160]}")
+    lines += _notes(result)
     return "\n".join(lines)
+
+
+def _notes(result) -> list:
+    """``note (nominal model): ...`` lines of the result's notes."""
+    return [f"note (nominal model): {n}" for n in getattr(result, "notes", ())]
 
 
 def optimise_text(result, model) -> str:
@@ -95,6 +101,7 @@ def optimise_text(result, model) -> str:
     if result.outputs:
         lines.append("outputs at the best: " + ", ".join(
             f"{k} = {v:.6g} {_unit(model, s, k)}" for k, v in result.outputs.items()))
+    lines += _notes(result)
     return "\n".join(lines)
 
 

@@ -60,6 +60,9 @@ class StudyResult:
         Wall time of the run, s.
     where : str
         Where the cases ran (``"local, N workers"`` or the scheduler address).
+    notes : tuple of str
+        Remarks on the nominal model's forced response (e.g. no damping: peak outputs
+        then depend on the speed grid), from :func:`torsion.study.outputs.check_outputs`.
     """
 
     study: object
@@ -69,6 +72,7 @@ class StudyResult:
     resumed: int = 0
     elapsed: float = 0.0
     where: str = "local"
+    notes: tuple = ()
 
     def column(self, name: str) -> np.ndarray:
         """The values of one column.
@@ -111,7 +115,7 @@ class StudyResult:
 
     def to_dict(self, rows: bool = True) -> dict:
         """JSON-ready dict: ``study``, ``kind``, ``cases``, ``columns``, ``rows`` (lists;
-        non-finite values as null), ``summary``, ``failures``.
+        non-finite values as null), ``summary``, ``failures``, ``notes``.
 
         Parameters
         ----------
@@ -126,7 +130,7 @@ class StudyResult:
              "columns": list(self.columns), "summary": self.summary(),
              "failures": [{"case": int(i), "error": e} for i, e in self.failures],
              "resumed": int(self.resumed), "elapsed_s": float(self.elapsed),
-             "where": self.where}
+             "where": self.where, "notes": list(self.notes)}
         if rows:
             d["rows"] = [[int(r[0])] + [float(v) if math.isfinite(v) else None for v in r[1:]]
                          for r in self.table]
@@ -326,7 +330,7 @@ def run_study(model, study, *, output=None, workers: int | None = None,
                            "torsion.study.optimise.optimise")
     t0 = time.perf_counter()
     resolved = resolve(study, model)
-    check_outputs(Analysis(model), study.outputs)
+    notes = check_outputs(Analysis(model), study.outputs)
     columns = study.columns
     n = int(study.cases)
     done: dict = {}
@@ -387,7 +391,7 @@ def run_study(model, study, *, output=None, workers: int | None = None,
         os.replace(tmp, path)
     table = _parse_rows([lines[i] for i in order], len(columns))
     return StudyResult(study, columns, table, tuple(sorted(failures)), len(done),
-                       time.perf_counter() - t0, where)
+                       time.perf_counter() - t0, where, notes)
 
 
 def _run_local(model, study, resolved, todo, workers, take) -> None:
