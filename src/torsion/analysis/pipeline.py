@@ -369,6 +369,28 @@ class Analysis:
                           lambda: lateral_modes(self._rotor(), speed, count,
                                                 heavily_damped))
 
+    def lateral_speeds(self, points: int, mode: int):
+        """The default speed grid of the lateral analyses: the ``[operating]`` sweep,
+        else 0 to 1.5 times the ``mode``-th lateral frequency at rest, rad/s.
+
+        Parameters
+        ----------
+        points : int
+            Number of speeds.
+        mode : int
+            The lateral mode (1-based) whose frequency sets the top without a sweep.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        import numpy as np
+
+        if self.model.operating is not None:
+            return np.linspace(*self.model.operating.sweep, points)
+        f = self.lateral_modes(0.0, mode)[-1]["frequency_hz"]
+        return np.linspace(0.0, 1.5 * 2 * np.pi * f, points)
+
     def lateral_campbell(self, speeds, count: int = 6):
         """The lateral Campbell diagram and critical speeds over a speed grid
         (:func:`torsion.rotor.campbell.lateral_campbell_diagram`), once per grid.

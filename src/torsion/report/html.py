@@ -23,6 +23,7 @@ from .analysis import (
 )
 from .elements import Section, figure_html, table_html
 from .excitation_sections import excitation_sections
+from .rotor_sections import lateral_sections
 from .transient_sections import transient_sections
 
 _CSS = """
@@ -168,7 +169,8 @@ def build_report(model: Model | Analysis, extra: list[Section] | None = None,
 
         measured = measurement_sections(analysis)
     sections = ([overall_section(model, verdicts, response)] + table
-                + model_sections(analysis) + excitation + rest + measured
+                + model_sections(analysis) + excitation + rest
+                + lateral_sections(analysis) + measured
                 + (transient_sections(analysis, response) if transients else [])
                 + list(extra or []))
     toc = "".join(f'<li><a href="#{s.id}">{html.escape(s.title)}</a></li>' for s in sections)

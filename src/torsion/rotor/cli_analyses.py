@@ -87,15 +87,11 @@ def _rotor(args):
     return model, Analysis(model)
 
 
-def _speeds(args, model, analysis, points: int, mode: int) -> np.ndarray:
+def _speeds(args, analysis, points: int, mode: int) -> np.ndarray:
     """The option's grid, the model's sweep, or 0 to 1.5 x the mode-th frequency."""
     if getattr(args, "speeds", None) is not None:
         return parse_speeds(args.speeds, points)
-    if model.operating is not None:
-        lo, hi = model.operating.sweep
-        return np.linspace(lo, hi, points)
-    modes = analysis.lateral_modes(0.0, mode)
-    return np.linspace(0.0, 1.5 * 2 * math.pi * modes[-1]["frequency_hz"], points)
+    return analysis.lateral_speeds(points, mode)
 
 
 def _refuse_torsional_options(args, command: str) -> None:
@@ -124,7 +120,7 @@ def cmd_lateral_campbell(args) -> int:
     model, analysis = _rotor(args)
     count = args.count or 6
     result = analysis.lateral_campbell(
-        _speeds(args, model, analysis, CAMPBELL_POINTS, count), count)
+        _speeds(args, analysis, CAMPBELL_POINTS, count), count)
     if args.plot:
         from ..plot._mpl import save
 
@@ -173,7 +169,7 @@ def cmd_lateral_response(args) -> int:
 
     _refuse_torsional_options(args, "response")
     model, analysis = _rotor(args)
-    result = analysis.unbalance_response(_speeds(args, model, analysis, RESPONSE_POINTS, 4))
+    result = analysis.unbalance_response(_speeds(args, analysis, RESPONSE_POINTS, 4))
     if args.plot:
         from ..plot._mpl import save
 
