@@ -49,11 +49,6 @@ def _variant(damped, n):
     return dataclasses.replace(damped, train=damped.train.replace(components=comps))
 
 
-def _lateral(model):
-    """The lateral rotor with the damper rings on the hub (mass, both inertias)."""
-    return lateral_rotor(model)
-
-
 def test_lateral_rotor_puts_the_rings_on_the_hub(models):
     _, damped = models
     rotor = lateral_rotor(damped)
@@ -102,7 +97,7 @@ def test_linear_criticals_order_and_shift(models):
     none, damped = models
     w0 = _critical(none.rotor)
     assert w0 == pytest.approx(453.1, rel=5e-3)
-    ws = [_critical(_lateral(_variant(damped, n))) for n in (1, 2, 3, 4)]
+    ws = [_critical(lateral_rotor(_variant(damped, n))) for n in (1, 2, 3, 4)]
     assert all(a > b for a, b in zip([w0] + ws, ws, strict=False))
     for n, w in zip((1, 2, 3, 4), ws, strict=True):
         paper = TABLE1[f"x{n}"][0] / TABLE1["none"][0]

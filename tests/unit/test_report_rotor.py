@@ -5,7 +5,7 @@ import re
 
 import torsion
 from torsion.report.html import build_report
-from torsion.report.rotor_sections import CAMPBELL_POINTS, LINES
+from torsion.rotor.campbell import CAMPBELL_POINTS, LINES
 
 
 def _section(html: str) -> str:

@@ -5,7 +5,6 @@ forms.  Computed by :func:`torsion.analysis.forced.harmonic_response`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -13,7 +12,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..units import RPM
-from .resonance import Resonance, _peaks
+from .resonance import Resonance, _num, _peaks
 from .swing import pendulum_swing, swing_json, swing_notes
 from .synthesis import common_cycle, extremes
 
@@ -333,7 +332,8 @@ class ResponseResult:
             ``synthesis`` (``cycle_revolutions``: the common cycle of the orders, and
             ``bounded``: true when the orders have no common cycle short enough and the
             synthesised amplitudes are the upper bound ``sum_k |X_k|``),
-            ``pendulum_swing_rad`` and ``notes`` (:func:`torsion.analysis.swing.swing_json`).
+            ``pendulum_swing_rad`` (:func:`torsion.analysis.swing.swing_json`) and ``notes``
+            (:attr:`notes`).
         """
         syn_a = self.synthesis("angle")
         a = syn_a.amplitude
@@ -436,11 +436,6 @@ class ResponseResult:
 
 #: CSV column suffix (quantity and SI unit) of each quantity of :meth:`ResponseResult.to_csv`.
 _CSV_UNIT = {"angle": "angle_rad", "torque": "torque_n_m", "stress": "stress_pa"}
-
-
-def _num(v) -> float | None:
-    v = float(v)
-    return v if math.isfinite(v) else None
 
 
 def _list(a) -> list:

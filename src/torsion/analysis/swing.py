@@ -105,7 +105,8 @@ def swing_notes(result) -> tuple[str, ...]:
 
 
 def swing_json(result) -> dict:
-    """The JSON keys of the swing: ``pendulum_swing_rad`` and ``notes``.
+    """The JSON key of the swing: ``pendulum_swing_rad`` (the notes are the result's
+    ``notes``, :func:`swing_notes` among them).
 
     Parameters
     ----------
@@ -116,12 +117,10 @@ def swing_json(result) -> dict:
     -------
     dict
         ``pendulum_swing_rad``: absorber name -> ``{"peak": rad, "speed_rpm": rpm}``
-        (the largest swing, see :func:`pendulum_swing`; null if not finite), and
-        ``notes``: the list of :func:`swing_notes`.
+        (the largest swing, see :func:`pendulum_swing`; null if not finite).
     """
     def num(v):
         return v if math.isfinite(v) else None
 
     return {"pendulum_swing_rad": {n: {"peak": num(a), "speed_rpm": num(s)}
-                                   for n, (a, s) in swing_peaks(result).items()},
-            "notes": list(swing_notes(result))}
+                                   for n, (a, s) in swing_peaks(result).items()}}

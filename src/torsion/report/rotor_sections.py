@@ -19,15 +19,13 @@ import numpy as np
 
 from ..analysis.pipeline import Analysis
 from ..errors import TorsionError
+from ..rotor.campbell import CAMPBELL_POINTS, LINES
+from ..rotor.unbalance import RESPONSE_POINTS
 from .elements import Section, figure_html, table_html
 from .elements import note as _note
 
 #: Lateral modes listed (the lowest; a finite-element rotor has four per node).
 MODE_ROWS = 8
-#: Whirl lines of the Campbell diagram and its speeds (as ``torsion campbell --lateral``).
-LINES, CAMPBELL_POINTS = 6, 61
-#: Speeds of the unbalance response (as ``torsion response --lateral``).
-RESPONSE_POINTS = 201
 
 
 def lateral_sections(analysis: Analysis) -> list[Section]:

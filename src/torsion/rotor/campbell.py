@@ -31,6 +31,9 @@ from .assembly import assemble
 from .modes import _circular_pairs, _eig, _whirl
 from .parts import LateralRotor
 
+#: Default grid of the lateral Campbell diagram (``torsion campbell --lateral``, the
+#: report): speeds and whirl lines.
+CAMPBELL_POINTS, LINES = 61, 6
 #: Weight of the relative frequency change against the MAC when following the lines.
 _NEAR = 0.5
 

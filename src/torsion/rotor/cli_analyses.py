@@ -15,9 +15,10 @@ import re
 import numpy as np
 
 from ..errors import AnalysisError, ModelError
+from .campbell import CAMPBELL_POINTS, LINES
+from .unbalance import RESPONSE_POINTS
 
 #: Speeds of the default grid: Campbell diagram and unbalance response.
-CAMPBELL_POINTS, RESPONSE_POINTS = 61, 201
 #: Most speeds ``--speeds`` may ask for.
 MAX_SPEEDS = 2001
 
@@ -118,7 +119,7 @@ def cmd_lateral_campbell(args) -> int:
 
     _refuse_torsional_options(args, "campbell")
     model, analysis = _rotor(args)
-    count = args.count or 6
+    count = args.count or LINES
     result = analysis.lateral_campbell(
         _speeds(args, analysis, CAMPBELL_POINTS, count), count)
     if args.plot:

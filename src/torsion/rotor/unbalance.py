@@ -37,6 +37,8 @@ from ..errors import AnalysisError
 from .assembly import assemble
 from .parts import LateralRotor
 
+#: Default speeds of the unbalance response (``torsion response --lateral``, the report).
+RESPONSE_POINTS = 201
 #: Complex entries of one batch of the stacked solve (about 64 MB).
 _BATCH_ENTRIES = 4_000_000
 #: Whirl lines searched for the critical speeds marked on the response.
