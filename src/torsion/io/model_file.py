@@ -95,7 +95,7 @@ def _resolve(path_or_name: str | Path) -> Path:
         return Path(s)
     if s.startswith("example:") or ("/" not in s and not s.endswith(".toml")
                                     and s in bundled_examples()):
-        return example_path(s.removeprefix("example:"))
+        return example_path(s)
     raise ModelFileError(f"{s}: no such model file (bundled examples: "
                          f"{', '.join('example:' + n for n in bundled_examples())})")
 
